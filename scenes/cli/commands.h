@@ -1,0 +1,24 @@
+#pragma once
+// The `softcut` subcommands. Each returns the process exit code and throws InputError (exit 2)
+// for bad input; main() maps every other exception to exit 1.
+
+#include <span>
+#include <string>
+
+namespace softcut::cli {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;
+inline constexpr int kExitBadInput = 2;
+
+// Bad command-line use: unknown option, missing argument. Reported like bad input (exit 2).
+struct UsageError {
+  std::string message;
+};
+
+// softcut info MESH [--json]
+int run_info(std::span<const std::string> args);
+// softcut convert IN OUT
+int run_convert(std::span<const std::string> args);
+
+}  // namespace softcut::cli

@@ -1,0 +1,63 @@
+// softcut: the command-line front end. Exit codes: 0 ok, 2 bad input (message on stderr),
+// 1 anything else.
+
+#include <exception>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "softcut/scenes/input_error.h"
+
+namespace {
+
+constexpr const char* kHelp = R"(softcut - corotational FEM soft-tissue simulation with hybrid cutting
+
+Usage:
+  softcut info MESH [--json]   nodes, tets, boundary faces, components, volume, quality
+                               (AvgD, QAR, min dihedral) and validity of a tet mesh
+  softcut convert IN OUT       convert a tet mesh; OUT's extension picks the format
+                               (.vtu, .vtk, .msh = gmsh 4.1)
+  softcut --help               this text
+  softcut --version            the version
+
+Mesh formats read: gmsh .msh (v1, 2.2 and 4.1, ASCII and binary), TetGen .node/.ele,
+legacy VTK .vtk, VTK XML .vtu, Medit .mesh.
+
+Exit codes: 0 ok, 2 bad input (the message names the file and place), 1 any other failure.
+)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace softcut::cli;
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  try {
+    if (args.empty()) {
+      std::cerr << kHelp;
+      return kExitBadInput;
+    }
+    const std::string& command = args.front();
+    const std::span<const std::string> rest(args.data() + 1, args.size() - 1);
+    if (command == "--help" || command == "-h" || command == "help") {
+      std::cout << kHelp;
+      return kExitOk;
+    }
+    if (command == "--version") {
+      std::cout << "softcut " << SOFTCUT_VERSION << "\n";
+      return kExitOk;
+    }
+    if (command == "info") return run_info(rest);
+    if (command == "convert") return run_convert(rest);
+    throw UsageError{"unknown command '" + command + "' (see softcut --help)"};
+  } catch (const UsageError& error) {
+    std::cerr << "softcut: " << error.message << "\n";
+    return kExitBadInput;
+  } catch (const softcut::scenes::InputError& error) {
+    std::cerr << "softcut: " << error.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& error) {
+    std::cerr << "softcut: error: " << error.what() << "\n";
+    return kExitFailure;
+  }
+}

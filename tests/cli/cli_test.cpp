@@ -1,0 +1,118 @@
+// The CLI contract later issues build on: exit codes 0 / 2 / 1, `info --json` keys and values.
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include "test_data.h"
+
+namespace {
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr together
+};
+
+CommandResult run_softcut(const std::string& arguments, bool merge_stderr = true) {
+  const std::string command =
+      std::string("'") + SOFTCUT_CLI + "' " + arguments + (merge_stderr ? " 2>&1" : " 2>/dev/null");
+  CommandResult result;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return result;
+  std::array<char, 4096> buffer{};
+  while (std::fgets(buffer.data(), static_cast<int>(buffer.size()), pipe) != nullptr)
+    result.output += buffer.data();
+  const int status = pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+std::string quoted(const std::filesystem::path& path) { return "'" + path.string() + "'"; }
+
+TEST(Cli, HelpListsTheCommands) {
+  const auto result = run_softcut("--help");
+  EXPECT_EQ(result.exit_code, 0);
+  EXPECT_NE(result.output.find("softcut info MESH"), std::string::npos);
+  EXPECT_NE(result.output.find("softcut convert IN OUT"), std::string::npos);
+}
+
+TEST(Cli, UnknownCommandIsBadInput) {
+  const auto result = run_softcut("frobnicate");
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_NE(result.output.find("unknown command 'frobnicate'"), std::string::npos);
+}
+
+TEST(Cli, InfoOnMissingFileIsBadInputNamingTheFile) {
+  const auto result = run_softcut("info /nonexistent/organ.msh");
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_NE(result.output.find("/nonexistent/organ.msh"), std::string::npos) << result.output;
+}
+
+TEST(Cli, InfoOnMalformedFileIsBadInputNamingTheLine) {
+  const auto file = std::filesystem::temp_directory_path() / "softcut_cli_bad.msh";
+  std::ofstream(file) << "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n4\n1 0 0 0\n2 1 0 zero\n3 0 1 0\n"
+                          "4 0 0 1\n$EndNodes\n$Elements\n1\n1 4 0 1 2 3 4\n$EndElements\n";
+  const auto result = run_softcut("info " + quoted(file));
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_NE(result.output.find(file.string()), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("line 7"), std::string::npos) << result.output;
+  std::filesystem::remove(file);
+}
+
+TEST(Cli, InfoJsonOnTheBunny) {
+  SOFTCUT_EXTERNAL_FILE_OR_RETURN(bunny, "ipc/bunny.msh");
+  const auto result = run_softcut("info " + quoted(bunny) + " --json", /*merge_stderr=*/false);
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const auto info = nlohmann::json::parse(result.output);
+  // Counts from ../shared/data/README.md.
+  EXPECT_EQ(info.at("nodes"), 4670);
+  EXPECT_EQ(info.at("tets"), 19379);
+  EXPECT_EQ(info.at("components"), 1);
+  EXPECT_EQ(info.at("valid"), true);
+  EXPECT_TRUE(info.at("violations").empty());
+  EXPECT_GT(info.at("boundary_faces").get<int>(), 0);
+  // Closed surface of triangles: every edge in two faces, so 3 F = 2 E and F is even.
+  EXPECT_EQ(info.at("boundary_faces").get<int>() % 2, 0);
+  EXPECT_GT(info.at("volume").get<double>(), 0.0);
+  const double qar = info.at("QAR");
+  EXPECT_GT(qar, 0.0);
+  EXPECT_LE(qar, 1.0);
+  EXPECT_GE(info.at("AvgD").get<double>(), 0.0);
+  const double min_dihedral = info.at("min_dihedral_deg");
+  EXPECT_GT(min_dihedral, 0.0);
+  EXPECT_LT(min_dihedral, 70.53);
+}
+
+TEST(Cli, InfoTextReportsValidity) {
+  const auto kidney = softcut::testing::source_dir() / "scenes/meshes/kidney.msh";
+  const auto result = run_softcut("info " + quoted(kidney));
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("valid             yes"), std::string::npos) << result.output;
+}
+
+TEST(Cli, ConvertRoundTripKeepsCounts) {
+  const auto kidney = softcut::testing::source_dir() / "scenes/meshes/kidney.msh";
+  const auto out = std::filesystem::temp_directory_path() / "softcut_cli_kidney.vtu";
+  const auto converted = run_softcut("convert " + quoted(kidney) + " " + quoted(out));
+  ASSERT_EQ(converted.exit_code, 0) << converted.output;
+  const auto original = nlohmann::json::parse(run_softcut("info " + quoted(kidney) + " --json", false).output);
+  const auto round_trip = nlohmann::json::parse(run_softcut("info " + quoted(out) + " --json", false).output);
+  EXPECT_EQ(round_trip.at("nodes"), original.at("nodes"));
+  EXPECT_EQ(round_trip.at("tets"), original.at("tets"));
+  EXPECT_EQ(round_trip.at("QAR"), original.at("QAR"));
+  EXPECT_EQ(round_trip.at("volume"), original.at("volume"));
+  std::filesystem::remove(out);
+}
+
+TEST(Cli, ConvertWithoutArgumentsIsUsageError) {
+  EXPECT_EQ(run_softcut("convert only-one.msh").exit_code, 2);
+  EXPECT_EQ(run_softcut("info").exit_code, 2);
+  EXPECT_EQ(run_softcut("info a.msh --frob").exit_code, 2);
+}
+
+}  // namespace
