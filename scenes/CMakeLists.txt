@@ -17,8 +17,10 @@ softcut_library(scenes
     src/msh_writer.cpp
     src/pvd_writer.cpp
     # ---- end mesh files ----
-  PUBLIC_DEPENDS softcut::fem softcut::coupling
-  PRIVATE_DEPENDS ${VTK_LIBRARIES} nlohmann_json::nlohmann_json
+    # ---- scenes ----
+    src/json_reader.cpp
+  PUBLIC_DEPENDS softcut::fem softcut::coupling nlohmann_json::nlohmann_json
+  PRIVATE_DEPENDS ${VTK_LIBRARIES}
 )
 vtk_module_autoinit(TARGETS softcut_scenes MODULES ${VTK_LIBRARIES})
 

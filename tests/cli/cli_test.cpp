@@ -32,7 +32,13 @@ CommandResult run_softcut(const std::string& arguments, bool merge_stderr = true
   return result;
 }
 
-std::string quoted(const std::filesystem::path& path) { return "'" + path.string() + "'"; }
+// Single-quoted for the shell. (Built by append: GCC 12 warns falsely, -Wrestrict, on
+// "'" + std::string.)
+std::string quoted(const std::filesystem::path& path) {
+  std::string text(1, '\'');
+  text.append(path.string()).push_back('\'');
+  return text;
+}
 
 TEST(Cli, HelpListsTheCommands) {
   const auto result = run_softcut("--help");

@@ -2,6 +2,9 @@
 softcut_add_test(scenes_mesh_file_tests
   SOURCES
     gmsh_reader_test.cpp
+    tetgen_reader_test.cpp
+    medit_reader_test.cpp
+    vtk_reader_test.cpp
     mesh_writer_test.cpp
     real_mesh_files_test.cpp
   LIBS softcut::scenes ${VTK_LIBRARIES})
@@ -16,3 +19,8 @@ set_tests_properties(scenes_missing_external_data_fails PROPERTIES
   ENVIRONMENT "SOFTCUT_EXTERNAL_DATA=${CMAKE_CURRENT_BINARY_DIR}/no-such-data-folder"
   PASS_REGULAR_EXPRESSION "4 FAILED TESTS"
   LABELS unit)
+
+# ---- scenes ----
+softcut_add_test(scenes_json_tests
+  SOURCES json_reader_test.cpp
+  LIBS softcut::scenes)
