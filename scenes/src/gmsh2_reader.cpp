@@ -205,14 +205,8 @@ MeshFileData read_gmsh2(FileCursor& cursor, bool binary) {
         read_gmsh2_binary_elements(cursor, builder);
       else
         read_gmsh2_text_elements(cursor, builder);
-    } else if (section == "$PhysicalNames") {
-      read_gmsh_physical_names(cursor, builder);
-    } else if (section == "$MeshFormat") {
-      cursor.fail("second $MeshFormat section");
-    } else if (section.size() > 1 && section[0] == '$' && section.substr(0, 4) != "$End") {
-      skip_gmsh_section(cursor, section);
     } else {
-      cursor.fail("expected a section name such as $Nodes, found " + quoted(section));
+      read_other_gmsh_section(cursor, section, builder);
     }
   }
   if (!have_nodes) cursor.fail("no $Nodes section");

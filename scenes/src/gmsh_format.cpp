@@ -107,4 +107,16 @@ MeshFileData read_gmsh(std::string_view bytes, const std::string& source) {
   return version_2 ? read_gmsh2(cursor, binary) : read_gmsh4(cursor, binary);
 }
 
+void read_other_gmsh_section(FileCursor& cursor, std::string_view section, MeshFileBuilder& builder) {
+  if (section == "$PhysicalNames") {
+    read_gmsh_physical_names(cursor, builder);
+  } else if (section == "$MeshFormat") {
+    cursor.fail("second $MeshFormat section");
+  } else if (section.size() > 1 && section[0] == '$' && section.substr(0, 4) != "$End") {
+    skip_gmsh_section(cursor, section);
+  } else {
+    cursor.fail("expected a section name such as $Nodes, found " + quoted(section));
+  }
+}
+
 }  // namespace softcut::scenes::detail

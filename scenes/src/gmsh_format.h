@@ -30,6 +30,11 @@ void read_gmsh_physical_names(FileCursor& cursor, MeshFileBuilder& builder);
 // After the section header `section` (e.g. "$Periodic"): skips to just past its end marker.
 void skip_gmsh_section(FileCursor& cursor, std::string_view section);
 
+// A section of version 2.x or 4.1 other than $Nodes, $Elements and (4.1) $Entities: reads
+// $PhysicalNames, skips unknown sections ($Periodic, $NodeData, ...), and fails on a second
+// $MeshFormat or on anything that is not a section header.
+void read_other_gmsh_section(FileCursor& cursor, std::string_view section, MeshFileBuilder& builder);
+
 // Versions 1 and 2.x (after the header) and 4.1 (after the header).
 MeshFileData read_gmsh1(FileCursor& cursor);
 MeshFileData read_gmsh2(FileCursor& cursor, bool binary);

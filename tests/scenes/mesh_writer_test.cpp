@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "mesh_comparison.h"
 #include "scratch_folder.h"
 #include "softcut/fem/mesh_generators.h"
 #include "softcut/scenes/atomic_file.h"
@@ -27,6 +28,7 @@ namespace {
 
 using testing::ScratchFolder;
 using testing::expect_input_error;
+using testing::expect_same_mesh;
 using testing::read_text;
 
 // A small box with irrational coordinates, so that a lossy text round trip would show.
@@ -41,20 +43,6 @@ vtkSmartPointer<vtkUnstructuredGrid> read_vtu_grid(const std::filesystem::path& 
   reader->SetFileName(file.string().c_str());
   reader->Update();
   return reader->GetOutput();
-}
-
-// Every tet and node of `b` equals `a`'s, with live tets compared in increasing id order.
-void expect_same_mesh(const fem::TetMesh& a, const fem::TetMesh& b) {
-  ASSERT_EQ(a.num_nodes(), b.num_nodes());
-  ASSERT_EQ(a.num_tets(), b.num_tets());
-  for (std::size_t node = 0; node < a.num_nodes(); ++node)
-    ASSERT_EQ(a.rest_position(static_cast<fem::NodeId>(node)),
-              b.rest_position(static_cast<fem::NodeId>(node)))
-        << "node " << node << " differs (round trips must be bit-exact)";
-  const std::vector<fem::TetId> a_tets = a.live_tets();
-  const std::vector<fem::TetId> b_tets = b.live_tets();
-  for (std::size_t i = 0; i < a_tets.size(); ++i)
-    ASSERT_EQ(a.tet(a_tets[i]), b.tet(b_tets[i])) << "tet " << i << " differs";
 }
 
 TEST(VtuWriter, PointAndCellFieldsReadBackBitExact) {

@@ -9,6 +9,7 @@
 #include <ostream>
 #include <string>
 
+#include "mesh_comparison.h"
 #include "scratch_folder.h"
 #include "softcut/fem/mesh_quality.h"
 #include "softcut/scenes/mesh_reader.h"
@@ -38,17 +39,6 @@ void PrintTo(const RealMesh& mesh, std::ostream* out) { *out << mesh.file; }
 
 class RealMeshFile : public ::testing::TestWithParam<RealMesh> {};
 
-void expect_bit_identical(const fem::TetMesh& a, const fem::TetMesh& b) {
-  ASSERT_EQ(a.num_nodes(), b.num_nodes());
-  ASSERT_EQ(a.num_tets(), b.num_tets());
-  for (std::size_t node = 0; node < a.num_nodes(); ++node)
-    ASSERT_EQ(a.rest_position(static_cast<fem::NodeId>(node)),
-              b.rest_position(static_cast<fem::NodeId>(node)))
-        << "node " << node;
-  for (fem::TetId tet = 0; tet < static_cast<fem::TetId>(a.num_tets()); ++tet)
-    ASSERT_EQ(a.tet(tet), b.tet(tet)) << "tet " << tet;
-}
-
 TEST_P(RealMeshFile, LoadsWithListedCountsAndValidatesClean) {
   const RealMesh& expected = GetParam();
   SOFTCUT_EXTERNAL_FILE_OR_RETURN(file, expected.file);
@@ -73,7 +63,7 @@ TEST_P(RealMeshFile, SurvivesMshToVtuAndMshRoundTripsUnchanged) {
     SCOPED_TRACE(name);
     write_mesh(folder.path() / name, original.mesh);
     const MeshFileData back = read_mesh(folder.path() / name);
-    expect_bit_identical(original.mesh, back.mesh);
+    testing::expect_same_mesh(original.mesh, back.mesh);
     EXPECT_EQ(back.reoriented_tets, 0u);
     // The metrics the CLI prints are functions of the mesh alone, so they agree exactly.
     const fem::MeshQualityReport a = fem::measure_mesh_quality(original.mesh, original.mesh.rest_positions());
