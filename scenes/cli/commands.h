@@ -4,6 +4,7 @@
 
 #include <span>
 #include <string>
+#include <vector>
 
 namespace softcut::cli {
 
@@ -20,5 +21,11 @@ struct UsageError {
 int run_info(std::span<const std::string> args);
 // softcut convert IN OUT
 int run_convert(std::span<const std::string> args);
+// softcut validate SCENE [--set key.path=value]...
+int run_validate(std::span<const std::string> args);
+
+// Splits "--set K=V" / "--set=K=V" overrides from the positional arguments; other options are
+// UsageErrors.
+std::vector<std::string> take_overrides(std::span<const std::string> args, std::vector<std::string>& positional);
 
 }  // namespace softcut::cli

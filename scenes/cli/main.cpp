@@ -18,6 +18,9 @@ Usage:
                                (AvgD, QAR, min dihedral) and validity of a tet mesh
   softcut convert IN OUT       convert a tet mesh; OUT's extension picks the format
                                (.vtu, .vtk, .msh = gmsh 4.1)
+  softcut validate SCENE [--set key.path=value]...
+                               check a JSON scene and say what it would build
+                               (e.g. --set cutter.variant=mes --set time.dt=0.005)
   softcut --help               this text
   softcut --version            the version
 
@@ -49,6 +52,7 @@ int main(int argc, char** argv) {
     }
     if (command == "info") return run_info(rest);
     if (command == "convert") return run_convert(rest);
+    if (command == "validate") return run_validate(rest);
     throw UsageError{"unknown command '" + command + "' (see softcut --help)"};
   } catch (const UsageError& error) {
     std::cerr << "softcut: " << error.message << "\n";

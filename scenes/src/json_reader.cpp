@@ -213,17 +213,22 @@ std::string json_type_name(const json& value) {
   }
 }
 
+// Optimal string alignment distance: insertions, deletions, substitutions and transpositions
+// of adjacent characters each cost 1 (so the common typo "mse" for "mes" is one edit).
 std::size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> previous(b.size() + 1), current(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) previous[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    current[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j)
-      current[j] = std::min({previous[j] + 1, current[j - 1] + 1,
-                             previous[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
-    std::swap(previous, current);
-  }
-  return previous[b.size()];
+  const std::size_t n = a.size(), m = b.size();
+  std::vector<std::size_t> d((n + 1) * (m + 1));
+  const auto at = [&](std::size_t i, std::size_t j) -> std::size_t& { return d[i * (m + 1) + j]; };
+  for (std::size_t i = 0; i <= n; ++i) at(i, 0) = i;
+  for (std::size_t j = 0; j <= m; ++j) at(0, j) = j;
+  for (std::size_t i = 1; i <= n; ++i)
+    for (std::size_t j = 1; j <= m; ++j) {
+      const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
+      at(i, j) = std::min({at(i - 1, j) + 1, at(i, j - 1) + 1, at(i - 1, j - 1) + cost});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        at(i, j) = std::min(at(i, j), at(i - 2, j - 2) + 1);
+    }
+  return at(n, m);
 }
 
 JsonObject::JsonObject(const json& root, std::string source)
@@ -364,7 +369,7 @@ std::vector<JsonObject> JsonObject::objects(std::string_view key, std::size_t mi
   return list;
 }
 
-std::string JsonObject::enum_choices(std::span<const std::string_view> names) const {
+std::string quoted_list(std::span<const std::string_view> names) {
   std::string text;
   for (std::size_t i = 0; i < names.size(); ++i) {
     if (i > 0) text += i + 1 == names.size() ? " or " : ", ";
@@ -373,34 +378,38 @@ std::string JsonObject::enum_choices(std::span<const std::string_view> names) co
   return text;
 }
 
-std::string JsonObject::lookup_failure(std::string_view /*key*/, const std::string& given,
-                                       std::span<const std::string_view> names) const {
-  std::string problem = "unknown value " + single_quoted(given) + "; allowed: " + enum_choices(names);
+namespace {
+
+// The name in `names` closest to `given`, if it is close enough to be a likely typo.
+std::string_view closest_name(std::string_view given, std::span<const std::string_view> names) {
   std::string_view closest;
-  std::size_t best = given.size() / 2 + 1;  // suggest only reasonably close names
+  std::size_t best = given.size() / 2 + 1;
   for (std::string_view name : names)
     if (const std::size_t d = edit_distance(given, name); d < best) {
       best = d;
       closest = name;
     }
-  if (!closest.empty()) problem += " (did you mean " + single_quoted(closest) + "?)";
+  return closest;
+}
+
+}  // namespace
+
+std::string unknown_name_problem(std::string_view given, std::span<const std::string_view> allowed,
+                                 std::string_view what) {
+  std::string problem = "unknown " + std::string(what) + " " + single_quoted(given) + "; allowed: " + quoted_list(allowed);
+  if (const std::string_view closest = closest_name(given, allowed); !closest.empty())
+    problem += " (did you mean " + single_quoted(closest) + "?)";
   return problem;
 }
 
 void JsonObject::finish() const {
   for (auto it = value_->begin(); it != value_->end(); ++it) {
     if (asked_.contains(it.key())) continue;
-    std::vector<std::string_view> known(asked_.begin(), asked_.end());
+    const std::vector<std::string_view> known(asked_.begin(), asked_.end());
     std::string problem = "unknown key " + single_quoted(it.key());
-    std::string_view closest;
-    std::size_t best = it.key().size() / 2 + 1;
-    for (std::string_view name : known)
-      if (const std::size_t d = edit_distance(it.key(), name); d < best) {
-        best = d;
-        closest = name;
-      }
-    if (!closest.empty()) problem += " (did you mean " + single_quoted(closest) + "?)";
-    problem += known.empty() ? "; this object takes no keys" : "; allowed here: " + enum_choices(known);
+    if (const std::string_view closest = closest_name(it.key(), known); !closest.empty())
+      problem += " (did you mean " + single_quoted(closest) + "?)";
+    problem += known.empty() ? "; this object takes no keys" : "; allowed here: " + quoted_list(known);
     throw InputError(source_, path_of(it.key()), problem);
   }
 }

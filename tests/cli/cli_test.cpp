@@ -121,4 +121,27 @@ TEST(Cli, ConvertWithoutArgumentsIsUsageError) {
   EXPECT_EQ(run_softcut("info a.msh --frob").exit_code, 2);
 }
 
+TEST(Cli, ValidateAcceptsTheShippedSceneAndAppliesOverrides) {
+  const auto scene = softcut::testing::source_dir() / "scenes/kidney-hybrid-cut.json";
+  const auto ok = run_softcut("validate " + quoted(scene) + " --set cutter.variant=mes --set time.dt=0.01");
+  ASSERT_EQ(ok.exit_code, 0) << ok.output;
+  EXPECT_NE(ok.output.find("valid scene 'kidney-hybrid-cut'"), std::string::npos) << ok.output;
+  EXPECT_NE(ok.output.find("100 steps of 0.01 s"), std::string::npos) << ok.output;
+  EXPECT_NE(ok.output.find("cutter      mes"), std::string::npos) << ok.output;
+}
+
+TEST(Cli, ValidateReportsBadScenesWithTheJsonPath) {
+  const auto scene = softcut::testing::source_dir() / "scenes/kidney-hybrid-cut.json";
+  const auto bad = run_softcut("validate " + quoted(scene) + " --set material.poisson_ratio=0.5");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("kidney-hybrid-cut.json:material.poisson_ratio: must be in (-1, 0.5), got 0.5"),
+            std::string::npos)
+      << bad.output;
+  EXPECT_EQ(run_softcut("validate").exit_code, 2);
+  EXPECT_EQ(run_softcut("validate " + quoted(scene) + " --set").exit_code, 2);
+  const auto missing = run_softcut("validate /nonexistent/scene.json");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.output.find("/nonexistent/scene.json"), std::string::npos) << missing.output;
+}
+
 }  // namespace

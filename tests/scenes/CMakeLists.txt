@@ -21,6 +21,6 @@ set_tests_properties(scenes_missing_external_data_fails PROPERTIES
   LABELS unit)
 
 # ---- scenes ----
-softcut_add_test(scenes_json_tests
-  SOURCES json_reader_test.cpp
+softcut_add_test(scenes_scene_tests
+  SOURCES json_reader_test.cpp scene_test.cpp
   LIBS softcut::scenes)

@@ -181,6 +181,7 @@ TEST(NumberRange, DescribesAndContains) {
   EXPECT_EQ(edit_distance("durration", "duration"), 1u);
   EXPECT_EQ(edit_distance("", "abc"), 3u);
   EXPECT_EQ(edit_distance("kitten", "sitting"), 3u);
+  EXPECT_EQ(edit_distance("mse", "mes"), 1u);  // a transposition is one edit
 }
 
 }  // namespace

@@ -124,9 +124,6 @@ class JsonObject {
   JsonObject(const nlohmann::json& value, std::string source, std::string path);
   const nlohmann::json* find(std::string_view key);
   const nlohmann::json& require(std::string_view key);
-  std::string enum_choices(std::span<const std::string_view> names) const;
-  std::string lookup_failure(std::string_view key, const std::string& given,
-                             std::span<const std::string_view> names) const;
 
   const nlohmann::json* value_;
   std::string source_;
@@ -136,8 +133,14 @@ class JsonObject {
 
 // The JSON type of a value in words, for messages: "a number", "an object", ...
 std::string json_type_name(const nlohmann::json& value);
-// Levenshtein distance, for "did you mean" suggestions.
+// Edit distance with adjacent transpositions (optimal string alignment), for "did you mean".
 std::size_t edit_distance(std::string_view a, std::string_view b);
+// "'a', 'b' or 'c'".
+std::string quoted_list(std::span<const std::string_view> names);
+// The problem text for a name that is not among `allowed`: "unknown value 'warpd'; allowed:
+// 'warped' or 'exact-tangent' (did you mean 'warped'?)"; `what` replaces "value".
+std::string unknown_name_problem(std::string_view given, std::span<const std::string_view> allowed,
+                                 std::string_view what = "value");
 
 // ---- templates ----
 
@@ -155,11 +158,11 @@ Enum JsonObject::enumeration(std::string_view key, EnumNames<Enum> names) {
   std::vector<std::string_view> allowed;
   for (const auto& [name, value] : names) allowed.push_back(name);
   if (!v.is_string())
-    fail(key, "must be a string, one of " + enum_choices(allowed) + "; got " + json_type_name(v));
+    fail(key, "must be a string, one of " + quoted_list(allowed) + "; got " + json_type_name(v));
   const std::string& given = v.get_ref<const std::string&>();
   for (const auto& [name, value] : names)
     if (name == given) return value;
-  fail(key, lookup_failure(key, given, allowed));
+  fail(key, unknown_name_problem(given, allowed));
 }
 
 template <class Enum>

@@ -1,0 +1,182 @@
+#pragma once
+// A scene: what one `softcut run` simulates, read from a JSON file in SI units (DESIGN.md,
+// "Scenes"). The scene builds only what it declares: no cutter without a "cutter" object, no
+// damping without "damping", no probe nobody asked for. Every key is checked: unknown keys,
+// wrong types and out-of-range values are InputErrors naming the file and the JSON path.
+//
+// The schema (keys marked * are required; [x, y, z] are arrays of three numbers):
+//
+//   name, description          strings, for reports
+//   mesh*                      {"file": path}  (relative to the scene file's folder), or
+//                              {"generator": "box", "min": [..], "max": [..], "cells": [nx, ny, nz]}
+//                              {"generator": "beam", "resolution": n}  (10 x 1 x 1, 60 n^3 tets)
+//                              optional "scale": s (> 0) multiplies every rest position
+//   material*                  {"youngs_modulus"* > 0, "poisson_ratio"* in (-1, 0.5),
+//                               "density"* > 0, "stiffness": "warped" | "exact-tangent",
+//                               "mass": "lumped" | "consistent"}
+//   damping                    {"mass": alpha >= 0, "stiffness": beta >= 0}   (Rayleigh)
+//   gravity                    [gx, gy, gz]
+//   constraints                [{"select"*: SELECT, "velocity": [..]}]  held at rest, or moving
+//                              with a constant velocity from t = 0
+//   loads                      [{"select"*: SELECT, "force"*: [..]}]  the force on each node
+//   time*                      {"dt"* > 0, "duration"* >= dt}
+//   integrator                 {"type": name (fem::integrator_names(); default "backward-euler"),
+//                               "newton_tolerance" > 0, "max_newton_iterations" >= 1}
+//   solver                     {"type": name (fem::linear_solver_names(); default "cholmod"),
+//                               "tolerance" > 0, "max_iterations" >= 0}
+//   cutter                     {"variant"*: progressive-ss | progressive-ss-shortcut | mes |
+//                               hybrid | element-deletion | nearest-node,
+//                               "snap_threshold": in [0, 0.5) as a fraction of edge length,
+//                               "blade"*: {"points"*: [[..], [..], ...]}  the cutting edge, a
+//                                         polyline in the blade frame, no zero-length segment,
+//                               "trajectory"*: [{"time"*, "position"*: [..],
+//                                                "rotation": {"axis"*: [..], "degrees"*}}, ...]
+//                                         keyframes at strictly increasing times, at least two}
+//   probes                     {"energy", "quality", "inverted", "condition", "lambda_max":
+//                               booleans, default false; "every": steps >= 1}
+//   output                     {"frames_every": steps >= 1 (default 1), "frames": bool
+//                               (default true)}
+//
+// SELECT, a set of nodes chosen on the rest shape, is one of
+//   {"box": {"min"*: [..], "max"*: [..]}}
+//   {"half_space": {"point"*: [..], "normal"*: [..]}}    the side the normal points away from
+//   {"nodes": [id, ...]}
+//   {"physical_group": "name"}                            from the mesh file
+
+#include <array>
+#include <filesystem>
+#include <optional>
+#include <span>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "softcut/fem/corotational_tet.h"
+#include "softcut/fem/mass_matrix.h"
+#include "softcut/fem/material.h"
+#include "softcut/fem/tet_mesh.h"
+
+namespace softcut::scenes {
+
+using Vec3 = fem::Vec3;
+
+struct MeshFromFile {
+  std::filesystem::path file;  // resolved against the scene file's folder
+};
+struct BoxMeshGenerator {
+  Vec3 min_corner = Vec3::Zero();
+  Vec3 max_corner = Vec3::Ones();
+  std::array<int, 3> cells{1, 1, 1};
+};
+struct BeamMeshGenerator {
+  int resolution = 1;
+};
+struct MeshSpec {
+  std::variant<MeshFromFile, BoxMeshGenerator, BeamMeshGenerator> source;
+  double scale = 1.0;
+};
+
+struct BoxSelection {
+  Vec3 min_corner;
+  Vec3 max_corner;
+};
+struct HalfSpaceSelection {
+  Vec3 point;
+  Vec3 normal;
+};
+struct NodeListSelection {
+  std::vector<fem::NodeId> nodes;
+};
+struct PhysicalGroupSelection {
+  std::string name;
+};
+using NodeSelection =
+    std::variant<BoxSelection, HalfSpaceSelection, NodeListSelection, PhysicalGroupSelection>;
+
+struct ConstraintSpec {
+  NodeSelection select;
+  std::optional<Vec3> velocity;  // none: held at rest
+  std::string path;              // JSON path, to name the constraint in later errors
+};
+struct LoadSpec {
+  NodeSelection select;
+  Vec3 force = Vec3::Zero();
+  std::string path;
+};
+
+struct TimeSpec {
+  double dt = 0.01;
+  double duration = 1.0;
+};
+struct IntegratorSpec {
+  std::string type = "backward-euler";
+  std::optional<double> newton_tolerance;
+  std::optional<int> max_newton_iterations;
+};
+struct SolverSpec {
+  std::string type = "cholmod";
+  std::optional<double> tolerance;
+  std::optional<int> max_iterations;
+};
+
+enum class CutterVariant { progressive_ss, progressive_ss_shortcut, mes, hybrid, element_deletion, nearest_node };
+std::string_view to_string(CutterVariant variant);
+
+struct BladeKeyframe {
+  double time = 0.0;
+  Vec3 position = Vec3::Zero();
+  Vec3 rotation_axis = Vec3::UnitZ();  // unit length
+  double rotation_degrees = 0.0;
+};
+struct CutterSpec {
+  CutterVariant variant = CutterVariant::hybrid;
+  double snap_threshold = 0.0;
+  std::vector<Vec3> blade_points;  // the cutting edge in the blade frame
+  std::vector<BladeKeyframe> trajectory;
+};
+
+struct ProbeSpec {
+  bool energy = false;
+  bool quality = false;
+  bool inverted = false;
+  bool condition = false;
+  bool lambda_max = false;
+  int every = 1;
+};
+struct OutputSpec {
+  bool frames = true;
+  int frames_every = 1;
+};
+
+struct Scene {
+  std::filesystem::path file;  // the scene file ("" for a scene from text)
+  std::string name;
+  std::string description;
+  MeshSpec mesh;
+  fem::Material material;
+  fem::StiffnessMode stiffness = fem::StiffnessMode::warped;
+  fem::MassModel mass = fem::MassModel::lumped;
+  std::optional<std::array<double, 2>> damping;  // Rayleigh (mass, stiffness) coefficients
+  Vec3 gravity = Vec3::Zero();
+  std::vector<ConstraintSpec> constraints;
+  std::vector<LoadSpec> loads;
+  TimeSpec time;
+  IntegratorSpec integrator;
+  SolverSpec solver;
+  std::optional<CutterSpec> cutter;
+  std::optional<ProbeSpec> probes;
+  OutputSpec output;
+
+  // Number of steps: round(duration / dt), at least 1.
+  long long num_steps() const;
+};
+
+// Reads and checks a scene file, after applying each "key.path=value" override in order (so a
+// bad override value is reported like a bad file value, at its JSON path). Throws InputError.
+Scene load_scene(const std::filesystem::path& file, std::span<const std::string> overrides = {});
+// The same for JSON text; relative mesh paths resolve against `base_folder`.
+Scene load_scene_text(std::string_view text, const std::string& source,
+                      const std::filesystem::path& base_folder,
+                      std::span<const std::string> overrides = {});
+
+}  // namespace softcut::scenes
