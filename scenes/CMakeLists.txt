@@ -20,6 +20,7 @@ softcut_library(scenes
     # ---- scenes ----
     src/json_reader.cpp
     src/scene.cpp
+    src/run_output.cpp
   PUBLIC_DEPENDS softcut::fem softcut::coupling nlohmann_json::nlohmann_json
   PRIVATE_DEPENDS ${VTK_LIBRARIES}
 )
