@@ -1,6 +1,6 @@
 # ---- mesh core ----
 softcut_add_test(fem_mesh_tests
-  SOURCES tet_mesh_test.cpp mesh_generators_test.cpp
+  SOURCES tet_mesh_test.cpp mesh_generators_test.cpp topology_change_test.cpp
   LIBS softcut::fem)
 # ---- quality ----
 softcut_add_test(fem_quality_tests
