@@ -1,5 +1,7 @@
-# Topology-change events and the co-simulation step (issue "Co-simulation"). Header-only until its
-# first sources land; it already depends on both libraries it couples.
-add_library(softcut_coupling INTERFACE)
-add_library(softcut::coupling ALIAS softcut_coupling)
-target_link_libraries(softcut_coupling INTERFACE softcut::fem softcut::cutting)
+# Topology-change events -> local FEM update, and the co-simulation step (DESIGN.md). Knows both
+# the FEM and the cutter; neither knows it.
+softcut_library(coupling
+  SOURCES
+    src/simulation.cpp
+  PUBLIC_DEPENDS softcut::fem softcut::cutting
+)

@@ -11,6 +11,8 @@ namespace softcut::cli {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;
 inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitNumericalFailure = 3;  // softcut run: the simulation diverged or a solve failed
+inline constexpr int kExitInterrupted = 130;     // softcut run: stopped by Ctrl-C (128 + SIGINT)
 
 // Bad command-line use: unknown option, missing argument. Reported like bad input (exit 2).
 struct UsageError {
@@ -23,6 +25,8 @@ int run_info(std::span<const std::string> args);
 int run_convert(std::span<const std::string> args);
 // softcut validate SCENE [--set key.path=value]...
 int run_validate(std::span<const std::string> args);
+// softcut run SCENE [--out DIR] [--set key.path=value]... [--quiet]
+int run_run(std::span<const std::string> args);
 
 // Splits "--set K=V" / "--set=K=V" overrides from the positional arguments; other options are
 // UsageErrors.

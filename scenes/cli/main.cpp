@@ -18,6 +18,9 @@ Usage:
                                (AvgD, QAR, min dihedral) and validity of a tet mesh
   softcut convert IN OUT       convert a tet mesh; OUT's extension picks the format
                                (.vtu, .vtk, .msh = gmsh 4.1)
+  softcut run SCENE [--out DIR] [--set key.path=value]... [--quiet]
+                               simulate a JSON scene; writes DIR/scene.pvd, DIR/frames/*.vtu,
+                               DIR/metrics.csv and DIR/summary.json (DIR: out/<scene name>)
   softcut validate SCENE [--set key.path=value]...
                                check a JSON scene and say what it would build
                                (e.g. --set cutter.variant=mes --set time.dt=0.005)
@@ -27,7 +30,9 @@ Usage:
 Mesh formats read: gmsh .msh (v1, 2.2 and 4.1, ASCII and binary), TetGen .node/.ele,
 legacy VTK .vtk, VTK XML .vtu, Medit .mesh.
 
-Exit codes: 0 ok, 2 bad input (the message names the file and place), 1 any other failure.
+Exit codes: 0 ok, 2 bad input (the message names the file and place), 3 numerical failure in
+softcut run (the last good state is the final frame), 130 run stopped by Ctrl-C, 1 any other
+failure.
 )";
 
 }  // namespace
@@ -53,6 +58,7 @@ int main(int argc, char** argv) {
     if (command == "info") return run_info(rest);
     if (command == "convert") return run_convert(rest);
     if (command == "validate") return run_validate(rest);
+    if (command == "run") return run_run(rest);
     throw UsageError{"unknown command '" + command + "' (see softcut --help)"};
   } catch (const UsageError& error) {
     std::cerr << "softcut: " << error.message << "\n";

@@ -1,0 +1,118 @@
+#pragma once
+// Simulation: the co-simulation step of DESIGN.md ("One time step") for one elastic body:
+// move the tool, cut, update the FEM locally, integrate, probe. It owns the mesh, the FEM system
+// and state, the integrator and the stability monitor.
+//
+// What exists so far: the FEM part (integrate + probe + per-step metrics). The cut step and the
+// local update on a TopologyChange join here when the cutter lands (issue "Co-simulation").
+
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "softcut/fem/fem_state.h"
+#include "softcut/fem/fem_system.h"
+#include "softcut/fem/integrator.h"
+#include "softcut/fem/mesh_quality.h"
+#include "softcut/fem/stability_probes.h"
+#include "softcut/fem/tet_mesh.h"
+
+namespace softcut::coupling {
+
+// A Dirichlet set: nodes held at rest, or moving rigidly with a constant velocity from t = 0.
+struct ConstraintSet {
+  std::vector<fem::NodeId> nodes;
+  std::optional<fem::Vec3> velocity;
+};
+
+struct SimulationSetup {
+  fem::FemSystemOptions system;
+  std::vector<ConstraintSet> constraints;
+  std::string integrator = "backward-euler";
+  fem::IntegratorOptions integrator_options;
+  double dt = 0.01;
+  // Probes, evaluated every `probe_every` steps (and at the first and last step).
+  bool probe_energy = false;
+  bool probe_quality = false;
+  bool probe_inverted = false;
+  bool probe_condition = false;
+  bool probe_lambda_max = false;
+  int probe_every = 1;
+};
+
+// What one step did and measured. Values a step did not measure are NaN (written as empty CSV
+// fields).
+struct StepMetrics {
+  long long step = 0;
+  double time = 0.0;
+  std::size_t nodes = 0;
+  std::size_t tets = 0;
+  double avg_d = 0.0;
+  double qar = 0.0;
+  double min_dihedral_deg = 0.0;
+  double inverted = 0.0;
+  double kinetic_energy = 0.0;
+  double elastic_energy = 0.0;
+  double potential_energy = 0.0;  // gravity + nodal forces
+  double energy_drift = 0.0;
+  double newton_iterations = 0.0;
+  double solver_iterations = 0.0;
+  double residual = 0.0;
+  double condition_estimate = 0.0;   // 1 / rcond
+  double lambda_max = 0.0;           // of M^-1 K
+  double critical_dt = 0.0;          // 2 / sqrt(lambda_max)
+  double step_ms = 0.0;
+  double cut_ms = 0.0;
+  double update_ms = 0.0;
+  double solve_ms = 0.0;
+  double tets_added = 0.0;
+  double tets_removed = 0.0;
+  double temporary_deletions = 0.0;
+  double temporary_updates = 0.0;
+
+  // Column names, in the order of values().
+  static const std::vector<std::string>& columns();
+  std::vector<double> values() const;
+};
+
+class Simulation {
+ public:
+  // Builds the FEM system on `mesh` (taken over) with the setup's constraints. Throws
+  // std::invalid_argument for bad options (see FemSystem, make_integrator).
+  Simulation(fem::TetMesh mesh, const SimulationSetup& setup);
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  const fem::TetMesh& mesh() const { return *mesh_; }
+  const fem::FemSystem& system() const { return *system_; }
+  const fem::FemState& state() const { return state_; }
+  long long steps_taken() const { return steps_taken_; }
+
+  // Metrics of the current state with no step taken (step 0).
+  StepMetrics initial_metrics();
+  // Advances by one dt. Throws fem::SimulationDiverged or fem::LinearSolverError when the step
+  // fails (the integrator's own guard, or the probes' NaN/Inf and energy checks); the state and
+  // step count are then restored to the last good step.
+  StepMetrics step(bool force_probes = false);
+
+  // Current positions as one Vec3 per node (for output frames).
+  std::vector<fem::Vec3> positions() const;
+  // Displacement x - X and velocity, node-major.
+  std::vector<double> displacements() const;
+  std::vector<double> velocities() const;
+
+ private:
+  StepMetrics measure(const fem::StepReport& report, bool probe);
+
+  std::unique_ptr<fem::TetMesh> mesh_;  // stable address: the system keeps a reference
+  SimulationSetup setup_;
+  std::unique_ptr<fem::FemSystem> system_;
+  std::unique_ptr<fem::Integrator> integrator_;
+  fem::StabilityMonitor monitor_;
+  fem::FemState state_;
+  long long steps_taken_ = 0;
+};
+
+}  // namespace softcut::coupling

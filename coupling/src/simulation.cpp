@@ -1,0 +1,155 @@
+#include "softcut/coupling/simulation.h"
+
+#include <cmath>
+#include <limits>
+#include <utility>
+
+namespace softcut::coupling {
+namespace {
+
+constexpr double kNotMeasured = std::numeric_limits<double>::quiet_NaN();
+
+double milliseconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+fem::StabilityProbeOptions probe_options(const SimulationSetup& setup) {
+  fem::StabilityProbeOptions options;
+  options.energies = setup.probe_energy;
+  options.condition_estimate = setup.probe_condition;
+  options.spectral_estimate = setup.probe_lambda_max;
+  return options;
+}
+
+}  // namespace
+
+const std::vector<std::string>& StepMetrics::columns() {
+  static const std::vector<std::string> names = {
+      "step", "time", "nodes", "tets", "AvgD", "QAR", "min_dihedral_deg", "inverted",
+      "kinetic_energy", "elastic_energy", "potential_energy", "energy_drift", "newton_iterations",
+      "solver_iterations", "residual", "condition_estimate", "lambda_max", "critical_dt",
+      "step_ms", "cut_ms", "update_ms", "solve_ms", "tets_added", "tets_removed",
+      "temporary_deletions", "temporary_updates"};
+  return names;
+}
+
+std::vector<double> StepMetrics::values() const {
+  return {static_cast<double>(step), time, static_cast<double>(nodes), static_cast<double>(tets), avg_d,
+          qar, min_dihedral_deg, inverted, kinetic_energy, elastic_energy, potential_energy, energy_drift,
+          newton_iterations, solver_iterations, residual, condition_estimate, lambda_max, critical_dt,
+          step_ms, cut_ms, update_ms, solve_ms, tets_added, tets_removed, temporary_deletions,
+          temporary_updates};
+}
+
+Simulation::Simulation(fem::TetMesh mesh, const SimulationSetup& setup)
+    : mesh_(std::make_unique<fem::TetMesh>(std::move(mesh))),
+      setup_(setup),
+      monitor_(probe_options(setup)) {
+  if (!(setup.dt > 0.0) || !std::isfinite(setup.dt))
+    throw std::invalid_argument("Simulation: dt must be a positive finite number");
+  if (setup.probe_every < 1) throw std::invalid_argument("Simulation: probe_every must be >= 1");
+  system_ = std::make_unique<fem::FemSystem>(*mesh_, setup.system);
+  for (const ConstraintSet& set : setup.constraints) {
+    if (!set.velocity) {
+      system_->constraints().fix(*mesh_, set.nodes);
+    } else {
+      const fem::Vec3 velocity = *set.velocity;
+      system_->constraints().prescribe(
+          *mesh_, set.nodes, [velocity](const fem::Vec3& rest, double time) { return fem::Vec3(rest + time * velocity); });
+    }
+  }
+  integrator_ = fem::make_integrator(setup.integrator, setup.integrator_options);
+  state_ = fem::make_rest_state(*mesh_);
+  system_->constraints().apply_positions(*mesh_, 0.0, state_.positions);
+}
+
+StepMetrics Simulation::initial_metrics() { return measure(fem::StepReport{}, true); }
+
+StepMetrics Simulation::step(bool force_probes) {
+  const auto start = std::chrono::steady_clock::now();
+  // The probes may reject a state the integrator produced (runaway energy): keep the last good
+  // state to return to, so that a failed step never leaves a bad state behind.
+  const fem::FemState last_good = state_;
+  const long long steps_before = steps_taken_;
+  StepMetrics metrics;
+  double solve_ms = 0.0;
+  try {
+    const fem::StepReport report = integrator_->step(*system_, state_, setup_.dt);
+    solve_ms = milliseconds_since(start);
+    ++steps_taken_;
+    const bool probe = force_probes || steps_taken_ % setup_.probe_every == 0;
+    metrics = measure(report, probe);
+  } catch (...) {
+    state_ = last_good;
+    steps_taken_ = steps_before;
+    throw;
+  }
+  metrics.solve_ms = solve_ms;
+  metrics.cut_ms = 0.0;
+  metrics.update_ms = 0.0;
+  metrics.tets_added = 0.0;
+  metrics.tets_removed = 0.0;
+  metrics.temporary_deletions = 0.0;
+  metrics.temporary_updates = 0.0;
+  metrics.step_ms = milliseconds_since(start);
+  return metrics;
+}
+
+StepMetrics Simulation::measure(const fem::StepReport& report, bool probe) {
+  StepMetrics m;
+  m.step = steps_taken_;
+  m.time = state_.time;
+  m.nodes = mesh_->num_nodes();
+  m.tets = mesh_->num_tets();
+  m.newton_iterations = report.newton_iterations;
+  m.solver_iterations = report.linear_iterations;
+  m.residual = report.linear_residual;
+  m.inverted = report.inverted_tets;
+  m.avg_d = m.qar = m.min_dihedral_deg = kNotMeasured;
+  m.kinetic_energy = m.elastic_energy = m.potential_energy = m.energy_drift = kNotMeasured;
+  m.condition_estimate = m.lambda_max = m.critical_dt = kNotMeasured;
+  if (probe && setup_.probe_quality) {
+    const std::vector<fem::Vec3> x = positions();
+    const fem::MeshQualityReport quality = fem::measure_mesh_quality(*mesh_, x);
+    m.avg_d = quality.avg_d;
+    m.qar = quality.qar;
+    m.min_dihedral_deg = quality.min_dihedral_deg;
+    if (setup_.probe_inverted) m.inverted = static_cast<double>(quality.inverted);
+  }
+  // The monitor also guards against NaN/Inf and runaway energy; it runs every step.
+  const fem::StabilityRecord record = monitor_.record(*system_, state_, report, integrator_.get());
+  if (probe && setup_.probe_energy) {
+    m.kinetic_energy = record.energies.kinetic;
+    m.elastic_energy = record.energies.elastic;
+    m.potential_energy = record.energies.gravitational + record.energies.external_work_potential;
+    m.energy_drift = record.energy_drift;
+  }
+  if (probe && record.reciprocal_condition && *record.reciprocal_condition > 0.0)
+    m.condition_estimate = 1.0 / *record.reciprocal_condition;
+  if (probe && record.spectral) {
+    m.lambda_max = record.spectral->largest_eigenvalue;
+    m.critical_dt = record.spectral->critical_time_step;
+  }
+  return m;
+}
+
+std::vector<fem::Vec3> Simulation::positions() const {
+  std::vector<fem::Vec3> x(mesh_->num_nodes());
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = state_.positions.segment<3>(3 * static_cast<Eigen::Index>(i));
+  return x;
+}
+
+std::vector<double> Simulation::displacements() const {
+  std::vector<double> u(3 * mesh_->num_nodes());
+  for (std::size_t i = 0; i < mesh_->num_nodes(); ++i)
+    for (int k = 0; k < 3; ++k)
+      u[3 * i + static_cast<std::size_t>(k)] =
+          state_.positions[3 * static_cast<Eigen::Index>(i) + k] - mesh_->rest_position(static_cast<fem::NodeId>(i))[k];
+  return u;
+}
+
+std::vector<double> Simulation::velocities() const {
+  return std::vector<double>(state_.velocities.data(), state_.velocities.data() + state_.velocities.size());
+}
+
+}  // namespace softcut::coupling
