@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <unordered_set>
 #include <utility>
 
 namespace softcut::coupling {
@@ -48,8 +50,14 @@ Simulation::Simulation(fem::TetMesh mesh, const SimulationSetup& setup)
   if (!(setup.dt > 0.0) || !std::isfinite(setup.dt))
     throw std::invalid_argument("Simulation: dt must be a positive finite number");
   if (setup.probe_every < 1) throw std::invalid_argument("Simulation: probe_every must be >= 1");
-  system_ = std::make_unique<fem::FemSystem>(*mesh_, setup.system);
-  for (const ConstraintSet& set : setup.constraints) {
+  build_fem();
+  state_ = fem::make_rest_state(*mesh_);
+  system_->constraints().apply_positions(*mesh_, 0.0, state_.positions);
+}
+
+void Simulation::build_fem() {
+  system_ = std::make_unique<fem::FemSystem>(*mesh_, setup_.system);
+  for (const ConstraintSet& set : setup_.constraints) {
     if (!set.velocity) {
       system_->constraints().fix(*mesh_, set.nodes);
     } else {
@@ -58,9 +66,40 @@ Simulation::Simulation(fem::TetMesh mesh, const SimulationSetup& setup)
           *mesh_, set.nodes, [velocity](const fem::Vec3& rest, double time) { return fem::Vec3(rest + time * velocity); });
     }
   }
-  integrator_ = fem::make_integrator(setup.integrator, setup.integrator_options);
-  state_ = fem::make_rest_state(*mesh_);
-  system_->constraints().apply_positions(*mesh_, 0.0, state_.positions);
+  // A new integrator: its linear solver's symbolic analysis belongs to the old pattern.
+  integrator_ = fem::make_integrator(setup_.integrator, setup_.integrator_options);
+}
+
+Simulation::UpdateReport Simulation::apply_topology_change(
+    const std::function<fem::TopologyChange(fem::TetMesh&)>& edit) {
+  const auto start = std::chrono::steady_clock::now();
+  const fem::TopologyChange change = edit(*mesh_);
+  if (const auto problems = fem::check_topology_change(*mesh_, change); !problems.empty()) {
+    std::string message = "the cutter's TopologyChange breaks its contract (" + std::to_string(problems.size()) +
+                          " problems); first: " + problems.front();
+    throw std::logic_error(message);
+  }
+  fem::carry_node_vector(change, state_.positions);
+  fem::carry_node_vector(change, state_.velocities);
+  // A new node joins a Dirichlet set when all its parents are in it (a point on an edge or face
+  // of the fixed region is fixed; prescribed motion then follows from its rest position).
+  for (ConstraintSet& set : setup_.constraints) {
+    const std::unordered_set<fem::NodeId> members(set.nodes.begin(), set.nodes.end());
+    for (const fem::NodePlacement& p : change.new_nodes) {
+      bool all_parents = p.num_parents > 0;
+      for (int i = 0; i < p.num_parents; ++i) all_parents = all_parents && members.contains(p.parents[static_cast<std::size_t>(i)]);
+      if (all_parents) set.nodes.push_back(p.node);
+    }
+  }
+  build_fem();
+  // Constrained nodes sit exactly where their motion puts them, new ones included.
+  system_->constraints().apply_positions(*mesh_, state_.time, state_.positions);
+  UpdateReport report;
+  report.new_nodes = change.new_nodes.size();
+  report.tets_added = change.added_tets.size();
+  report.tets_removed = change.removed_tets.size();
+  report.update_ms = milliseconds_since(start);
+  return report;
 }
 
 StepMetrics Simulation::initial_metrics() { return measure(fem::StepReport{}, true); }

@@ -3,8 +3,11 @@
 // move the tool, cut, update the FEM locally, integrate, probe. It owns the mesh, the FEM system
 // and state, the integrator and the stability monitor.
 //
-// What exists so far: the FEM part (integrate + probe + per-step metrics). The cut step and the
-// local update on a TopologyChange join here when the cutter lands (issue "Co-simulation").
+// What exists so far: the FEM part (integrate + probe + per-step metrics) and the reaction to a
+// mesh edit (a TopologyChange): new nodes get positions and velocities from their parents, the
+// Dirichlet sets grow to new nodes whose parents all belong to one set, and the FEM system is
+// REBUILT from scratch. The local update (only the altered region) and the cutter's own step join
+// here in the co-simulation issue; the rebuild stays as its reference ("verification mode").
 
 #include <chrono>
 #include <memory>
@@ -18,6 +21,9 @@
 #include "softcut/fem/mesh_quality.h"
 #include "softcut/fem/stability_probes.h"
 #include "softcut/fem/tet_mesh.h"
+#include "softcut/fem/topology_change.h"
+
+#include <functional>
 
 namespace softcut::coupling {
 
@@ -97,6 +103,19 @@ class Simulation {
   // step count are then restored to the last good step.
   StepMetrics step(bool force_probes = false);
 
+  // What apply_topology_change did.
+  struct UpdateReport {
+    std::size_t new_nodes = 0;
+    std::size_t tets_added = 0;
+    std::size_t tets_removed = 0;
+    double update_ms = 0.0;
+  };
+  // Lets `edit` change the mesh (a cutting step) and brings the FEM up to date with the
+  // TopologyChange it returns. Throws std::logic_error listing the problems if the change breaks
+  // its contract (check_topology_change), and std::invalid_argument if an added tet is degenerate
+  // (the simulation must then stop: the mesh is edited but the FEM is not rebuilt).
+  UpdateReport apply_topology_change(const std::function<fem::TopologyChange(fem::TetMesh&)>& edit);
+
   // Current positions as one Vec3 per node (for output frames).
   std::vector<fem::Vec3> positions() const;
   // Displacement x - X and velocity, node-major.
@@ -105,6 +124,7 @@ class Simulation {
 
  private:
   StepMetrics measure(const fem::StepReport& report, bool probe);
+  void build_fem();
 
   std::unique_ptr<fem::TetMesh> mesh_;  // stable address: the system keeps a reference
   SimulationSetup setup_;

@@ -1,0 +1,141 @@
+// Simulation: stepping with probes and metrics, failure that restores the last good state, and
+// the reaction to a mesh edit. A conforming edge bisection that places the new node on the
+// current (piecewise linear) deformation changes neither the elastic energy nor the
+// gravitational potential, so both must be equal before and after the edit.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "softcut/coupling/simulation.h"
+#include "softcut/fem/dirichlet_constraints.h"
+#include "softcut/fem/mesh_generators.h"
+
+namespace softcut::coupling {
+namespace {
+
+SimulationSetup beam_setup(const fem::TetMesh& mesh) {
+  SimulationSetup setup;
+  setup.system.material = fem::Material{.youngs_modulus = 5e6, .poisson_ratio = 0.3, .density = 1000};
+  setup.system.loads.gravity = fem::Vec3(0, 0, -9.81);
+  setup.constraints.push_back(
+      ConstraintSet{fem::nodes_in_half_space(mesh, fem::Vec3(1e-9, 0, 0), fem::Vec3(1, 0, 0)), std::nullopt});
+  setup.integrator = "backward-euler";
+  setup.dt = 0.01;
+  setup.probe_energy = true;
+  setup.probe_quality = true;
+  return setup;
+}
+
+// Splits edge (a, b) at parameter t in every tet around it, as a conforming refinement.
+fem::TopologyChange bisect_edge(fem::TetMesh& mesh, fem::NodeId a, fem::NodeId b, double t) {
+  fem::TopologyChange change;
+  change.first_new_node = static_cast<fem::NodeId>(mesh.num_nodes());
+  const fem::NodePlacement split = fem::NodePlacement::on_edge(change.first_new_node, a, b, t);
+  mesh.add_node(split.interpolate(mesh.rest_positions()));
+  change.new_nodes.push_back(split);
+  for (fem::TetId tet : mesh.tets_of_edge(fem::make_edge_key(a, b))) {
+    const fem::TetNodes nodes = mesh.tet(tet);
+    mesh.remove_tet(tet);
+    change.removed_tets.push_back(tet);
+    // Replacing one end of the edge by a point inside it keeps the orientation.
+    for (fem::NodeId end : {a, b}) {
+      fem::TetNodes child = nodes;
+      std::replace(child.begin(), child.end(), end, split.node);
+      change.added_tets.push_back(mesh.add_tet(child));
+    }
+  }
+  return change;
+}
+
+TEST(Simulation, StepsMeasureAndSag) {
+  fem::TetMesh mesh = fem::make_beam_mesh(1);
+  Simulation simulation(std::move(mesh), beam_setup(fem::make_beam_mesh(1)));
+  const StepMetrics initial = simulation.initial_metrics();
+  EXPECT_EQ(initial.step, 0);
+  EXPECT_EQ(initial.tets, 60u);
+  EXPECT_DOUBLE_EQ(initial.elastic_energy, 0.0);
+  StepMetrics last;
+  for (int i = 0; i < 5; ++i) last = simulation.step();
+  EXPECT_EQ(last.step, 5);
+  EXPECT_NEAR(last.time, 0.05, 1e-12);
+  EXPECT_GT(last.elastic_energy, 0.0);
+  EXPECT_LT(last.potential_energy, initial.potential_energy) << "gravity pulled the beam down";
+  EXPECT_GT(last.qar, 0.0);
+  EXPECT_TRUE(std::isnan(last.condition_estimate)) << "condition was not asked for";
+  EXPECT_EQ(last.values().size(), StepMetrics::columns().size());
+  // The clamped end stays put.
+  EXPECT_EQ(simulation.positions()[0], fem::Vec3(0, 0, 0));
+}
+
+TEST(Simulation, EdgeBisectionKeepsTheDeformationEnergyAndGrowsTheFixedSet) {
+  const fem::TetMesh reference_mesh = fem::make_beam_mesh(1);
+  Simulation simulation(fem::make_beam_mesh(1), beam_setup(reference_mesh));
+  for (int i = 0; i < 10; ++i) simulation.step();
+  const fem::SystemEnergies before = simulation.system().energies(simulation.state());
+
+  // An interior edge in the deformed middle of the beam, and an edge on the clamped face.
+  const fem::NodeId a = 5 * 1 + 0, b = a + 1;  // nodes (5,0,0) and (6,0,0) of the 11 x 2 x 2 grid
+  const auto report = simulation.apply_topology_change([&](fem::TetMesh& m) { return bisect_edge(m, a, b, 0.3); });
+  EXPECT_EQ(report.new_nodes, 1u);
+  EXPECT_EQ(report.tets_added, 2 * report.tets_removed);
+  EXPECT_TRUE(simulation.mesh().validate().empty());
+  const fem::SystemEnergies after = simulation.system().energies(simulation.state());
+  // F is unchanged in every child tet, and the lumped first moment of mass is exact for a
+  // linear field: both energies agree to rounding (1e-12 relative).
+  EXPECT_NEAR(after.elastic, before.elastic, 1e-12 * std::abs(before.elastic));
+  EXPECT_NEAR(after.gravitational, before.gravitational, 1e-12 * std::abs(before.gravitational));
+  const fem::Vec3 expected = 0.7 * simulation.positions()[static_cast<std::size_t>(a)] +
+                             0.3 * simulation.positions()[static_cast<std::size_t>(b)];
+  EXPECT_TRUE(simulation.positions().back().isApprox(expected, 1e-14));
+
+  // Node 0 and node (0,1,0) = 11 are both clamped: the node splitting their edge is clamped too.
+  const auto clamped = simulation.apply_topology_change([&](fem::TetMesh& m) { return bisect_edge(m, 0, 11, 0.5); });
+  EXPECT_EQ(clamped.new_nodes, 1u);
+  const fem::NodeId new_node = static_cast<fem::NodeId>(simulation.mesh().num_nodes() - 1);
+  EXPECT_TRUE(simulation.system().constraints().is_constrained(new_node));
+  for (int i = 0; i < 3; ++i) simulation.step();
+  EXPECT_EQ(simulation.positions()[static_cast<std::size_t>(new_node)], simulation.mesh().rest_position(new_node));
+}
+
+TEST(Simulation, ABrokenChangeIsRefusedWithItsProblem) {
+  const fem::TetMesh reference_mesh = fem::make_beam_mesh(1);
+  Simulation simulation(fem::make_beam_mesh(1), beam_setup(reference_mesh));
+  try {
+    simulation.apply_topology_change([](fem::TetMesh& m) {
+      fem::TopologyChange change;
+      change.first_new_node = static_cast<fem::NodeId>(m.num_nodes());
+      change.removed_tets.push_back(3);  // claimed removed, still live
+      return change;
+    });
+    ADD_FAILURE() << "no error";
+  } catch (const std::logic_error& error) {
+    EXPECT_NE(std::string(error.what()).find("removed tet 3 is still live"), std::string::npos) << error.what();
+  }
+}
+
+TEST(Simulation, AFailedStepRestoresTheLastGoodState) {
+  const fem::TetMesh reference_mesh = fem::make_beam_mesh(1);
+  SimulationSetup setup = beam_setup(reference_mesh);
+  setup.integrator = "symplectic-euler";
+  setup.dt = 0.05;  // far above the explicit critical step of this beam
+  Simulation simulation(fem::make_beam_mesh(1), setup);
+  long long good_steps = 0;
+  bool failed = false;
+  for (int i = 0; i < 2000 && !failed; ++i) {
+    try {
+      simulation.step();
+      good_steps = simulation.steps_taken();
+    } catch (const std::exception&) {
+      failed = true;
+    }
+  }
+  ASSERT_TRUE(failed) << "an explicit step 100x too large did not diverge";
+  EXPECT_EQ(simulation.steps_taken(), good_steps);
+  EXPECT_TRUE(simulation.state().positions.allFinite());
+  EXPECT_TRUE(simulation.state().velocities.allFinite());
+}
+
+}  // namespace
+}  // namespace softcut::coupling
