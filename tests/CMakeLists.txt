@@ -29,6 +29,7 @@ function(softcut_add_test name)
 endfunction()
 
 add_subdirectory(fem)
+add_subdirectory(cutting)
 add_subdirectory(coupling)
 add_subdirectory(scenes)
 add_subdirectory(cli)

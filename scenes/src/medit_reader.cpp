@@ -4,13 +4,17 @@
 //   Vertices <n>    then n lines "x y z ref"
 //   Tetrahedra <n>  then n lines "v1 v2 v3 v4 ref" (1-based vertex numbers)
 //   End
-// Cell keywords other than Tetrahedra are skipped and counted; any other keyword is skipped
-// with the numbers that follow it. '#' starts a comment.
+// Cell keywords other than Tetrahedra are skipped and counted; the other keywords of the format
+// that carry no cells (Corners, Ridges, Normals, ...) are skipped with the numbers that follow
+// them. A word that is no Medit keyword is an error: skipping it would also skip the records of a
+// misspelt or truncated "Tetrahedra". '#' starts a comment.
 
 #include <algorithm>
 #include <array>
 #include <cctype>
 #include <string>
+#include <iterator>
+#include <string_view>
 
 #include "file_cursor.h"
 #include "mesh_file_builder.h"
@@ -43,6 +47,21 @@ constexpr std::array kSkippedCellKeywords{
     SkippedCellKeyword{"Triangles", 4},      SkippedCellKeyword{"Quadrilaterals", 5},
     SkippedCellKeyword{"Prisms", 7},         SkippedCellKeyword{"Pyramids", 6},
     SkippedCellKeyword{"Hexahedra", 9},
+    SkippedCellKeyword{"EdgesP2", 4},        SkippedCellKeyword{"TrianglesP2", 7},
+    SkippedCellKeyword{"QuadrilateralsQ2", 10},
+};
+
+// Keywords of the format (libMeshb's list) that carry no cells: each is followed by numbers only
+// (a count and its records), which are skipped.
+constexpr std::string_view kSkippedDataKeywords[] = {
+    "Corners", "Ridges", "RequiredVertices", "RequiredEdges", "RequiredTriangles",
+    "RequiredQuadrilaterals", "RequiredTetrahedra", "RequiredHexahedra", "Normals", "Tangents",
+    "NormalAtVertices", "NormalAtTriangleVertices", "NormalAtQuadrilateralVertices",
+    "TangentAtVertices", "TangentAtEdges", "TangentAtEdgeVertices", "AngleOfCornerBound",
+    "BoundingBox", "VerticesOnGeometricVertices", "VerticesOnGeometricEdges",
+    "VerticesOnGeometricTriangles", "EdgesOnGeometricEdges", "TrianglesOnGeometricTriangles",
+    "SubDomainFromMesh", "SubDomainFromGeom", "Iterations", "Time", "Crack", "Fault_NearTri",
+    "Fault_Inter",
 };
 
 void read_vertices(FileCursor& cursor, MeshFileBuilder& builder, std::int64_t& vertices_read) {
@@ -86,7 +105,7 @@ MeshFileData read_medit(std::string_view bytes, const std::string& source) {
     const std::string_view keyword = cursor.next_token("a keyword");
     if (looks_numeric(keyword))
       cursor.fail("expected a keyword such as Vertices, found the number " + quoted(keyword) +
-                  " (a count larger than its records?)");
+                  " (a count smaller than its records?)");
     if (!have_version && !same_keyword(keyword, "MeshVersionFormatted"))
       cursor.fail("a Medit mesh must start with MeshVersionFormatted, found " + quoted(keyword));
     if (same_keyword(keyword, "MeshVersionFormatted")) {
@@ -114,8 +133,11 @@ MeshFileData read_medit(std::string_view bytes, const std::string& source) {
         const std::uint64_t count = cursor.next_count("number of cells", 2 * per_record);
         for (std::uint64_t i = 0; i < count * per_record; ++i) cursor.next_int64("cell vertex number");
         builder.count_skipped_cells(count);
-      } else {
+      } else if (std::any_of(std::begin(kSkippedDataKeywords), std::end(kSkippedDataKeywords),
+                             [&](std::string_view known) { return same_keyword(keyword, known); })) {
         while (looks_numeric(cursor.peek_token())) cursor.next_token("a number");
+      } else {
+        cursor.fail("unknown Medit keyword " + quoted(keyword));
       }
     }
   }

@@ -91,6 +91,41 @@ fem::NodeId MeshFileBuilder::resolve(std::int64_t file_node, std::int64_t elemen
   return found->second;
 }
 
+namespace {
+
+// Whether a violation found by validate() makes the file unusable. A boundary that is not a
+// 2-manifold at an edge or a vertex (two parts touching along an edge or at a point) is a
+// legitimate mesh, e.g. one written after cuts, and is read; a face in three tets, two tets
+// overlapping across a face, or a boundary with a hole or T-junction (a non-conforming mesh) is
+// not.
+bool refuses_file(const fem::MeshViolation& violation) {
+  using Kind = fem::MeshViolation::Kind;
+  return violation.kind != Kind::non_manifold_boundary_edge &&
+         violation.kind != Kind::non_manifold_boundary_vertex;
+}
+
+}  // namespace
+
+// The per-tet checks in finish() cannot see how tets fit together; TetMesh::validate() can. Its
+// first finding that refuses the file becomes the error, named by the file's element number and
+// place where a tet is involved.
+void MeshFileBuilder::check_mesh(const fem::TetMesh& mesh) const {
+  std::vector<fem::MeshViolation> violations = mesh.validate();
+  std::erase_if(violations, [](const fem::MeshViolation& v) { return !refuses_file(v); });
+  if (violations.empty()) return;
+  const fem::MeshViolation& first = violations.front();
+  std::string problem = "the mesh is not valid (" + fem::to_string(first.kind) + "): " +
+                        first.message + " [tet and node ids count from 0 in file order]";
+  if (violations.size() > 1)
+    problem += "; " + std::to_string(violations.size() - 1) + " more problem(s)";
+  if (!first.tets.empty() && first.tets.front() >= 0 &&
+      static_cast<std::size_t>(first.tets.front()) < tets_.size()) {
+    const RawTet& raw = tets_[static_cast<std::size_t>(first.tets.front())];
+    fail_element(raw.element_number, raw.where, "is part of an invalid mesh: " + problem);
+  }
+  throw InputError(elements_source_, "", problem);
+}
+
 MeshFileData MeshFileBuilder::finish(std::string format) {
   if (tets_.empty())
     throw InputError(elements_source_, "",
@@ -166,6 +201,7 @@ MeshFileData MeshFileBuilder::finish(std::string format) {
     data.mesh.add_tet(tets[index]);
     data.tet_physical_tag.push_back(tets_[index].physical_tag);
   }
+  check_mesh(data.mesh);
   for (auto& [key, nodes] : group_nodes) {
     std::sort(nodes.begin(), nodes.end());
     nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());

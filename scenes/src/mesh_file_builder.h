@@ -2,7 +2,8 @@
 // MeshFileBuilder: collects what a mesh reader parsed (nodes by file number, tets and group cells
 // by file node numbers) and turns it into a checked MeshFileData. All checks that are common to
 // every format live here: unknown or repeated nodes, non-finite coordinates, zero-volume and
-// duplicate tets, orientation. Internal to softcut::scenes.
+// duplicate tets, orientation, and finally TetMesh::validate() on the whole mesh (so a reader
+// never returns a mesh that fails it). Internal to softcut::scenes.
 
 #include <array>
 #include <cstddef>
@@ -57,6 +58,7 @@ class MeshFileBuilder {
 
   fem::NodeId resolve(std::int64_t file_node, std::int64_t element_number,
                       const FileLocation& where) const;
+  void check_mesh(const fem::TetMesh& mesh) const;
   [[noreturn]] void fail_element(std::int64_t element_number, const FileLocation& where,
                                  const std::string& problem) const;
 

@@ -1,23 +1,37 @@
 // Legacy .vtk and XML .vtu unstructured grids, read by VTK's own readers. VTK readers report
-// problems through error events and return what they could read; we observe those events and
-// throw, so a bad file never yields a partial mesh. Before handing a legacy file to VTK, its
-// declared counts are checked against the file size: VTK would otherwise allocate whatever a
-// corrupt header asks for.
+// problems through error events and return what they could read; we observe those events (and
+// capture whatever other VTK objects would print to the console) and throw, so a bad file never
+// yields a partial mesh and never prints. VTK trusts a file's structure more than a reader of
+// untrusted files may, so:
+//   - before a legacy file goes to VTK, its declared counts are checked against the file size
+//     (VTK would otherwise allocate whatever a corrupt header asks for), and a classic
+//     "CELLS n size" list is walked to check that its point counts stay inside the list (VTK's
+//     import of that list reads past its end otherwise);
+//   - after VTK has read a grid, its cell arrays (offsets, connectivity, types) are checked for
+//     consistency before any cell is looked at.
 
 #include <vtkCellData.h>
 #include <vtkCellType.h>
 #include <vtkDataArray.h>
 #include <vtkExecutive.h>
-#include <vtkIdList.h>
+#include <vtkCellArray.h>
 #include <vtkNew.h>
 #include <vtkPoints.h>
 #include <vtkSmartPointer.h>
+#include <vtkUnsignedCharArray.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkUnstructuredGridReader.h>
 #include <vtkXMLUnstructuredGridReader.h>
 
+#include <algorithm>
+#include <array>
+#include <cctype>
 #include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <limits>
 #include <new>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -47,6 +61,262 @@ bool parse_count(std::string_view token, std::uint64_t& value) {
   return error == std::errc() && end == token.data() + token.size();
 }
 
+bool parse_integer(std::string_view token, std::int64_t& value) {
+  if (token.size() > 1 && token[0] == '+') token.remove_prefix(1);
+  const auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), value);
+  return error == std::errc() && end == token.data() + token.size();
+}
+
+// "# vtk DataFile Version 3.0": VTK's legacy reader knows versions 1.0 to 5.1. Returns the
+// major version (from 5 on, cells are OFFSETS and CONNECTIVITY arrays).
+int check_legacy_version(std::string_view first_line, const std::string& source) {
+  std::string_view version = first_line.substr(22);
+  while (!version.empty() && (version.front() == ' ' || version.front() == '\t'))
+    version.remove_prefix(1);
+  while (!version.empty() && (version.back() == ' ' || version.back() == '\r')) version.remove_suffix(1);
+  int major = -1, minor = -1;
+  const auto dot = version.find('.');
+  const bool parsed =
+      dot != std::string_view::npos &&
+      std::from_chars(version.data(), version.data() + dot, major).ptr == version.data() + dot &&
+      std::from_chars(version.data() + dot + 1, version.data() + version.size(), minor).ptr ==
+          version.data() + version.size();
+  if (!parsed || major < 1 || major > 5 || minor < 0 || (major == 5 && minor > 1))
+    throw InputError(source, "line 1",
+                     "unknown legacy VTK file version " + quoted(version) + " (known: 1.0 to 5.1)");
+  return major;
+}
+
+// The classic cell list after "CELLS <cells> <size>": <size> integers, each cell its point count
+// then its point ids. Walks the list so that no point count runs past its end and the number of
+// cells is the declared one. `list_start` is the offset of the line after the CELLS line.
+void check_classic_cell_list(std::string_view bytes, std::size_t list_start, std::uint64_t cells,
+                             std::uint64_t size, bool binary, std::uint64_t first_line,
+                             const std::string& source) {
+  std::uint64_t position = 0, cells_found = 0, next_cell_start = 0;
+  std::uint64_t line = first_line;
+  std::size_t offset = list_start;
+  std::string location;
+  const auto fail = [&](const std::string& problem) { throw InputError(source, location, problem); };
+  while (position < size) {
+    std::int64_t value = 0;
+    if (binary) {
+      location = "byte " + std::to_string(offset);
+      if (bytes.size() - offset < 4)
+        fail("unexpected end of file in the CELLS list (" + std::to_string(position) + " of " +
+             std::to_string(size) + " values read)");
+      // Legacy VTK binary data is big-endian.
+      const auto byte = [&](std::size_t k) {
+        return static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[offset + k]));
+      };
+      value = static_cast<std::int32_t>(byte(0) << 24 | byte(1) << 16 | byte(2) << 8 | byte(3));
+      offset += 4;
+    } else {
+      while (offset < bytes.size() && (bytes[offset] == ' ' || bytes[offset] == '\t' ||
+                                       bytes[offset] == '\r' || bytes[offset] == '\n')) {
+        if (bytes[offset] == '\n') ++line;
+        ++offset;
+      }
+      location = "line " + std::to_string(line);
+      if (offset == bytes.size())
+        fail("unexpected end of file in the CELLS list (" + std::to_string(position) + " of " +
+             std::to_string(size) + " values read)");
+      const std::size_t start = offset;
+      while (offset < bytes.size() && bytes[offset] != ' ' && bytes[offset] != '\t' &&
+             bytes[offset] != '\r' && bytes[offset] != '\n')
+        ++offset;
+      const std::string_view token = bytes.substr(start, offset - start);
+      if (!parse_integer(token, value))
+        fail("expected an integer in the CELLS list, found " + quoted(token));
+    }
+    if (position == next_cell_start) {
+      if (value < 0 || static_cast<std::uint64_t>(value) > size - position - 1)
+        fail("cell " + std::to_string(cells_found) + " declares " + std::to_string(value) +
+             " points, more than the rest of the CELLS list (" + std::to_string(size - position - 1) +
+             " values) holds");
+      next_cell_start = position + 1 + static_cast<std::uint64_t>(value);
+      ++cells_found;
+    }
+    ++position;
+  }
+  if (cells_found != cells)
+    fail("CELLS declares " + std::to_string(cells) + " cells, but its list holds " +
+         std::to_string(cells_found));
+}
+
+// Reads the integers of a legacy data block, ASCII tokens or big-endian binary values, and
+// knows the line (ASCII) or byte offset (binary) of the last one read.
+class LegacyValues {
+ public:
+  LegacyValues(std::string_view bytes, std::size_t start, std::uint64_t line, bool binary,
+               const std::string& source)
+      : bytes_(bytes), offset_(start), line_(line), binary_(binary), source_(source) {}
+
+  // The next whitespace-separated word (ASCII and binary: keyword lines are text in both).
+  std::string_view next_word(std::string_view what) {
+    skip_blanks();
+    mark();
+    if (offset_ == bytes_.size()) fail("unexpected end of file, expected " + std::string(what));
+    const std::size_t start = offset_;
+    while (offset_ < bytes_.size() && !is_blank(bytes_[offset_])) ++offset_;
+    return bytes_.substr(start, offset_ - start);
+  }
+  // After a keyword line in a binary file: moves past the rest of the line.
+  void skip_line() {
+    while (offset_ < bytes_.size() && bytes_[offset_] != '\n') ++offset_;
+    if (offset_ < bytes_.size()) {
+      ++offset_;
+      ++line_;
+    }
+  }
+  // The next integer: a token, or a big-endian value of `width` bytes (4 or 8).
+  std::int64_t next_integer(std::string_view what, int width) {
+    std::int64_t value = 0;
+    if (binary_) {
+      mark();
+      if (bytes_.size() - offset_ < static_cast<std::size_t>(width))
+        fail("unexpected end of file, expected " + std::string(what));
+      std::uint64_t raw = 0;
+      for (int k = 0; k < width; ++k)
+        raw = raw << 8 | static_cast<unsigned char>(bytes_[offset_ + static_cast<std::size_t>(k)]);
+      offset_ += static_cast<std::size_t>(width);
+      value = width == 4 ? static_cast<std::int32_t>(raw) : static_cast<std::int64_t>(raw);
+    } else {
+      const std::string_view token = next_word(what);
+      if (!parse_integer(token, value))
+        fail("expected " + std::string(what) + " (an integer), found " + quoted(token));
+    }
+    return value;
+  }
+  [[noreturn]] void fail(const std::string& problem) const {
+    throw InputError(source_, location_, problem);
+  }
+
+ private:
+  static bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
+  void skip_blanks() {
+    while (offset_ < bytes_.size() && is_blank(bytes_[offset_])) {
+      if (bytes_[offset_] == '\n') ++line_;
+      ++offset_;
+    }
+  }
+  void mark() {
+    location_ = binary_ ? "byte " + std::to_string(offset_) : "line " + std::to_string(line_);
+  }
+
+  std::string_view bytes_;
+  std::size_t offset_;
+  std::uint64_t line_;
+  bool binary_;
+  const std::string& source_;
+  std::string location_;
+};
+
+// The 5.x cell block after "CELLS <offsets> <connectivity>": "OFFSETS <type>" with <offsets>
+// values, then "CONNECTIVITY <type>" with <connectivity> values. The offsets must start at 0,
+// never decrease and end at <connectivity>: VTK's reader trusts them (and leaks its arrays on a
+// malformed block).
+void check_modern_cell_block(std::string_view bytes, std::size_t block_start,
+                             std::uint64_t block_line, std::uint64_t offset_count,
+                             std::uint64_t connectivity_count, bool binary,
+                             const std::string& source) {
+  LegacyValues values(bytes, block_start, block_line, binary, source);
+  const auto array_width = [&](std::string_view keyword) {
+    const std::string_view found = values.next_word(keyword);
+    if (found != keyword)
+      values.fail("expected " + std::string(keyword) + ", found " + quoted(found));
+    const std::string_view type = values.next_word("an array type");
+    if (type != "vtktypeint64" && type != "vtktypeint32")
+      values.fail("expected the " + std::string(keyword) +
+                  " type vtktypeint64 or vtktypeint32, found " + quoted(type));
+    if (binary) values.skip_line();
+    return type == "vtktypeint64" ? 8 : 4;
+  };
+  if (offset_count == 0) values.fail("CELLS declares no offsets (it needs cells + 1)");
+  const int offset_width = array_width("OFFSETS");
+  std::int64_t previous = 0;
+  for (std::uint64_t i = 0; i < offset_count; ++i) {
+    const std::int64_t offset = values.next_integer("a cell offset", offset_width);
+    if (i == 0 && offset != 0) values.fail("the first cell offset is " + std::to_string(offset) + ", not 0");
+    if (offset < previous)
+      values.fail("cell offset " + std::to_string(offset) + " is smaller than the one before it");
+    if (static_cast<std::uint64_t>(offset) > connectivity_count)
+      values.fail("cell offset " + std::to_string(offset) + " is past the " +
+                  std::to_string(connectivity_count) + " connectivity values");
+    previous = offset;
+  }
+  if (static_cast<std::uint64_t>(previous) != connectivity_count)
+    values.fail("the last cell offset is " + std::to_string(previous) + ", not the " +
+                std::to_string(connectivity_count) + " connectivity values");
+  const int connectivity_width = array_width("CONNECTIVITY");
+  for (std::uint64_t i = 0; i < connectivity_count; ++i)
+    values.next_integer("a point id", connectivity_width);
+}
+
+// VTK's legacy reader takes any word that starts with "cells" (in any case) for the CELLS
+// keyword and reads its two counts as a stream would (across line breaks, stopping at the first
+// non-digit). A word can also start where a binary block ends, inside what looks like one token
+// here. So every "cells" after the DATASET line that is followed by two integers is checked as
+// the cell block VTK would read there: before version 5 a classic list (the line break after the
+// counts, then the list, in binary files), from 5 on OFFSETS and CONNECTIVITY arrays.
+void check_every_cell_list(std::string_view bytes, std::size_t search_start,
+                           std::uint64_t search_line, int major_version, bool binary,
+                           const std::string& source) {
+  std::string lower(bytes);
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const auto blank = [](char c) {
+    return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f';
+  };
+  std::size_t counted_to = search_start;
+  std::uint64_t line = search_line;
+  const auto line_of = [&](std::size_t offset) {  // offsets may go back: "cells" inside a list
+    const auto from = bytes.begin() + static_cast<std::ptrdiff_t>(std::min(offset, counted_to));
+    const auto to = bytes.begin() + static_cast<std::ptrdiff_t>(std::max(offset, counted_to));
+    const auto breaks = static_cast<std::uint64_t>(std::count(from, to, '\n'));
+    line = offset >= counted_to ? line + breaks : line - breaks;
+    counted_to = offset;
+    return line;
+  };
+  // A stream's >> of an integer: skips blanks, reads an optional sign and digits.
+  const auto read_integer = [&](std::size_t& position, std::int64_t& value) {
+    while (position < bytes.size() && blank(bytes[position])) ++position;
+    std::size_t start = position;
+    if (start < bytes.size() && bytes[start] == '+') ++start;
+    const auto [end, error] = std::from_chars(bytes.data() + start, bytes.data() + bytes.size(), value);
+    if (error != std::errc()) return false;
+    position = static_cast<std::size_t>(end - bytes.data());
+    return true;
+  };
+  for (std::size_t found = lower.find("cells", search_start); found != std::string::npos;
+       found = lower.find("cells", found + 5)) {
+    std::size_t position = found + 5;
+    while (position < bytes.size() && !blank(bytes[position])) ++position;  // rest of the word
+    std::int64_t first = 0, second = 0;
+    if (!read_integer(position, first) || !read_integer(position, second)) continue;
+    const std::string location = binary ? "byte " + std::to_string(found)
+                                        : "line " + std::to_string(line_of(found));
+    if (first < 0 || second < 0 || static_cast<std::uint64_t>(first) > bytes.size() ||
+        static_cast<std::uint64_t>(second) > bytes.size())
+      throw InputError(source, location,
+                       "CELLS declares " + std::to_string(first) + " and " + std::to_string(second) +
+                           " values; the " + std::to_string(bytes.size()) +
+                           " bytes of the file cannot hold that");
+    const auto cells = static_cast<std::uint64_t>(first), size = static_cast<std::uint64_t>(second);
+    if (major_version >= 5) {
+      check_modern_cell_block(bytes, position, binary ? 0 : line_of(position), cells, size, binary,
+                              source);
+    } else {
+      std::size_t list_start = position;
+      if (binary) {
+        while (list_start < bytes.size() && bytes[list_start] != '\n') ++list_start;
+        if (list_start < bytes.size()) ++list_start;
+      }
+      check_classic_cell_list(bytes, list_start, cells, size, binary,
+                              binary ? 0 : line_of(list_start), source);
+    }
+  }
+}
+
 bool is_vtk_type_name(std::string_view token) {
   for (std::string_view name : {"bit", "unsigned_char", "char", "unsigned_short", "short",
                                 "unsigned_int", "int", "unsigned_long", "long", "float", "double",
@@ -68,10 +338,12 @@ void check_legacy_header_and_counts(std::string_view bytes, const std::string& s
   const auto line_location = [](std::size_t index) { return "line " + std::to_string(index + 1); };
   if (lines.empty() || lines[0].substr(0, 22) != "# vtk DataFile Version")
     throw InputError(source, "line 1", "not a legacy VTK file (expected '# vtk DataFile Version')");
+  const int major_version = check_legacy_version(lines[0], source);
   if (lines.size() < 4) throw InputError(source, "", "truncated legacy VTK header");
   const auto encoding = split_blanks(lines[2]);
   if (encoding.size() != 1 || (encoding[0] != "ASCII" && encoding[0] != "BINARY"))
     throw InputError(source, "line 3", "expected ASCII or BINARY, found " + quoted(lines[2]));
+  const bool binary = encoding[0] == "BINARY";
   std::size_t dataset_line = 3;
   while (dataset_line < lines.size() && split_blanks(lines[dataset_line]).empty()) ++dataset_line;
   const auto dataset = dataset_line < lines.size() ? split_blanks(lines[dataset_line])
@@ -82,6 +354,8 @@ void check_legacy_header_and_counts(std::string_view bytes, const std::string& s
                          quoted(dataset_line < lines.size() ? lines[dataset_line] : ""));
 
   const std::uint64_t size = bytes.size();
+  std::optional<std::uint64_t> declared_cells, declared_types;
+  std::size_t types_line = 0;
   for (std::size_t index = dataset_line + 1; index < lines.size(); ++index) {
     const auto tokens = split_blanks(lines[index]);
     if (tokens.empty()) continue;
@@ -113,7 +387,20 @@ void check_legacy_header_and_counts(std::string_view bytes, const std::string& s
       throw InputError(source, line_location(index),
                        "declares " + std::to_string(values) + " values, more than the " +
                            std::to_string(size) + " bytes of the file can hold");
+    if (keyword == "CELLS" && tokens.size() >= 3 && parse_count(tokens[2], b))
+      declared_cells = major_version >= 5 && a > 0 ? a - 1 : a;
+    if (keyword == "CELL_TYPES" && tokens.size() >= 2 && parse_count(tokens[1], a)) {
+      declared_types = a;
+      types_line = index;
+    }
   }
+  check_every_cell_list(bytes, static_cast<std::size_t>(lines[dataset_line].data() - bytes.data()),
+                        dataset_line + 1, major_version, binary, source);
+  // VTK sizes the grid's type array by the cell count, whatever CELL_TYPES declares.
+  if (declared_cells && declared_types && *declared_cells != *declared_types)
+    throw InputError(source, line_location(types_line),
+                     "CELL_TYPES declares " + std::to_string(*declared_types) +
+                         " types for the " + std::to_string(*declared_cells) + " cells");
 }
 
 bool is_higher_order_tet(int cell_type) {
@@ -121,7 +408,21 @@ bool is_higher_order_tet(int cell_type) {
          cell_type == VTK_LAGRANGE_TETRAHEDRON || cell_type == VTK_BEZIER_TETRAHEDRON;
 }
 
-// Points and tets of a grid VTK has read without error.
+// The physical tag a "gmsh:physical" value gives: the value when it is an integer in int's
+// range, else 0 (as for TetGen's region attribute).
+int physical_tag(double value) {
+  if (value == std::trunc(value) && std::abs(value) <= std::numeric_limits<int>::max())
+    return static_cast<int>(value);
+  return 0;
+}
+
+std::string format_id(double id) {
+  if (std::abs(id) < 9.2e18) return std::to_string(static_cast<std::int64_t>(id));
+  return std::to_string(id);
+}
+
+// Points and tets of a grid VTK has read without error. The cell arrays are checked before use:
+// VTK's accessors trust them, and a corrupt file can make them disagree.
 MeshFileData convert_grid(vtkUnstructuredGrid* grid, const std::string& source,
                           const std::string& format) {
   if (grid == nullptr) throw InputError(source, "", "VTK read no unstructured grid");
@@ -133,14 +434,46 @@ MeshFileData convert_grid(vtkUnstructuredGrid* grid, const std::string& source,
     grid->GetPoint(point, p);
     builder.add_node(point, fem::Vec3(p[0], p[1], p[2]), {});
   }
+
+  vtkCellArray* cells = grid->GetCells();
+  const vtkIdType cell_count = cells != nullptr ? cells->GetNumberOfCells() : 0;
+  vtkUnsignedCharArray* types = grid->GetCellTypesArray();
+  const vtkIdType type_count = types != nullptr ? types->GetNumberOfTuples() : 0;
+  if (type_count != cell_count)
+    throw InputError(source, "", "the file has " + std::to_string(cell_count) + " cells but " +
+                                     std::to_string(type_count) + " cell types");
+  vtkDataArray* offsets = cell_count > 0 ? cells->GetOffsetsArray() : nullptr;
+  vtkDataArray* connectivity = cell_count > 0 ? cells->GetConnectivityArray() : nullptr;
+  if (cell_count > 0) {
+    if (offsets == nullptr || connectivity == nullptr ||
+        offsets->GetNumberOfTuples() != cell_count + 1 || offsets->GetComponent(0, 0) != 0.0 ||
+        offsets->GetComponent(cell_count, 0) !=
+            static_cast<double>(connectivity->GetNumberOfTuples()))
+      throw InputError(source, "", "the cell offsets do not match the cell connectivity");
+    for (vtkIdType cell = 0; cell < cell_count; ++cell)
+      if (offsets->GetComponent(cell + 1, 0) < offsets->GetComponent(cell, 0))
+        throw InputError(source, "", "the cell offsets decrease at cell " + std::to_string(cell));
+  }
+
   vtkDataArray* physical = grid->GetCellData()->GetArray("gmsh:physical");
   if (physical != nullptr &&
-      (physical->GetNumberOfComponents() != 1 || physical->GetNumberOfTuples() != grid->GetNumberOfCells()))
-    physical = nullptr;
-  vtkNew<vtkIdList> cell_points;
-  const vtkIdType cell_count = grid->GetNumberOfCells();
+      (physical->GetNumberOfComponents() != 1 || physical->GetNumberOfTuples() != cell_count))
+    throw InputError(source, "", "the \"gmsh:physical\" cell array has " +
+                                     std::to_string(physical->GetNumberOfTuples()) + " tuples of " +
+                                     std::to_string(physical->GetNumberOfComponents()) +
+                                     " components; expected one value per cell (" +
+                                     std::to_string(cell_count) + ")");
   for (vtkIdType cell = 0; cell < cell_count; ++cell) {
-    const int type = grid->GetCellType(cell);
+    const auto begin = static_cast<vtkIdType>(offsets->GetComponent(cell, 0));
+    const auto end = static_cast<vtkIdType>(offsets->GetComponent(cell + 1, 0));
+    for (vtkIdType k = begin; k < end; ++k) {
+      const double id = connectivity->GetComponent(k, 0);
+      if (!(id >= 0 && id < static_cast<double>(point_count)))
+        throw InputError(source, "", "cell " + std::to_string(cell) + " refers to point " +
+                                         format_id(id) + ", which is not defined (the file has " +
+                                         std::to_string(point_count) + " points)");
+    }
+    const int type = types->GetValue(cell);
     if (is_higher_order_tet(type))
       throw InputError(source, "", "cell " + std::to_string(cell) +
                                        " is a second-order tetrahedron, which is not supported");
@@ -148,19 +481,17 @@ MeshFileData convert_grid(vtkUnstructuredGrid* grid, const std::string& source,
       builder.count_skipped_cells();
       continue;
     }
-    grid->GetCellPoints(cell, cell_points);
-    if (cell_points->GetNumberOfIds() != 4)
+    const auto first = static_cast<vtkIdType>(offsets->GetComponent(cell, 0));
+    const auto size = static_cast<vtkIdType>(offsets->GetComponent(cell + 1, 0)) - first;
+    if (size != 4)
       throw InputError(source, "", "tetrahedron cell " + std::to_string(cell) + " has " +
-                                       std::to_string(cell_points->GetNumberOfIds()) + " points");
-    int tag = 0;
-    if (physical != nullptr) {
-      const double value = physical->GetTuple1(cell);
-      if (value == static_cast<double>(static_cast<int>(value))) tag = static_cast<int>(value);
-    }
-    builder.add_tet(cell,
-                    {cell_points->GetId(0), cell_points->GetId(1), cell_points->GetId(2),
-                     cell_points->GetId(3)},
-                    tag, {});
+                                       std::to_string(size) + " points");
+    std::array<std::int64_t, 4> nodes{};  // in range, as checked above
+    for (vtkIdType k = 0; k < 4; ++k)
+      nodes[static_cast<std::size_t>(k)] =
+          static_cast<std::int64_t>(connectivity->GetComponent(first + k, 0));
+    const int tag = physical != nullptr ? physical_tag(physical->GetComponent(cell, 0)) : 0;
+    builder.add_tet(cell, nodes, tag, {});
   }
   return builder.finish(format);
 }
@@ -168,6 +499,7 @@ MeshFileData convert_grid(vtkUnstructuredGrid* grid, const std::string& source,
 template <class Reader>
 MeshFileData read_with_vtk(const std::filesystem::path& file, const std::string& format) {
   const std::string source = file.string();
+  VtkOutputCapture console;
   vtkNew<Reader> reader;
   vtkNew<VtkErrorObserver> observer;
   observer->watch(reader);
@@ -179,7 +511,141 @@ MeshFileData read_with_vtk(const std::filesystem::path& file, const std::string&
     throw InputError(source, "", "VTK ran out of memory reading the file (corrupt counts?)");
   }
   if (observer->has_error()) throw InputError(source, "", "VTK: " + observer->first_error());
+  if (!console.first_error().empty()) throw InputError(source, "", "VTK: " + console.first_error());
   return convert_grid(reader->GetOutput(), source, format);
+}
+
+// ---- .vtu pre-checks ----
+// VTK's XML reader sizes its arrays from the counts the file declares, and the block table of
+// compressed data from the count in its header, before any data is read: a few corrupt bytes ask
+// for gigabytes. These checks bound every such count by what the file could hold.
+
+// The value of `name="..."` in the tag that starts at `tag_start`, or "" if absent.
+std::string_view attribute_in_tag(std::string_view text, std::size_t tag_start, std::string_view name) {
+  const std::size_t tag_end = text.find('>', tag_start);
+  const std::string_view tag = text.substr(tag_start, tag_end == std::string_view::npos
+                                                          ? std::string_view::npos
+                                                          : tag_end - tag_start);
+  const std::string key = " " + std::string(name) + "=\"";
+  const std::size_t at = tag.find(key);
+  if (at == std::string_view::npos) return {};
+  const std::size_t start = at + key.size();
+  const std::size_t end = tag.find('"', start);
+  return end == std::string_view::npos ? tag.substr(start) : tag.substr(start, end - start);
+}
+
+int base64_value(char c) {
+  if (c >= 'A' && c <= 'Z') return c - 'A';
+  if (c >= 'a' && c <= 'z') return c - 'a' + 26;
+  if (c >= '0' && c <= '9') return c - '0' + 52;
+  if (c == '+') return 62;
+  if (c == '/') return 63;
+  return -1;
+}
+
+// The first `count` bytes that the base64 text from `start` decodes to (fewer if it ends).
+std::string decode_base64_prefix(std::string_view text, std::size_t start, std::size_t count) {
+  std::string out;
+  std::uint32_t bits = 0;
+  int bit_count = 0;
+  for (std::size_t i = start; i < text.size() && out.size() < count; ++i) {
+    const char c = text[i];
+    if (c == ' ' || c == '\n' || c == '\r' || c == '\t') continue;
+    const int value = base64_value(c);
+    if (value < 0) break;
+    bits = bits << 6 | static_cast<std::uint32_t>(value);
+    bit_count += 6;
+    if (bit_count >= 8) {
+      bit_count -= 8;
+      out.push_back(static_cast<char>((bits >> bit_count) & 0xff));
+    }
+  }
+  return out;
+}
+
+std::uint64_t header_word(std::string_view bytes, int width, bool big_endian) {
+  std::uint64_t value = 0;
+  for (int k = 0; k < width; ++k) {
+    const auto byte = static_cast<unsigned char>(bytes[static_cast<std::size_t>(big_endian ? k : width - 1 - k)]);
+    value = value << 8 | byte;
+  }
+  return value;
+}
+
+void check_vtu_declared_sizes(std::string_view text, const std::string& source) {
+  const std::size_t file_tag = text.find("<VTKFile");
+  if (file_tag == std::string_view::npos) return;  // CanReadFile refuses it
+  const bool compressed = !attribute_in_tag(text, file_tag, "compressor").empty();
+  const int word = attribute_in_tag(text, file_tag, "header_type") == "UInt64" ? 8 : 4;
+  const bool big_endian = attribute_in_tag(text, file_tag, "byte_order") == "BigEndian";
+  // zlib, the strongest of VTK's compressors on real data, shrinks at most about 1000 : 1.
+  const std::uint64_t limit = text.size() * (compressed ? 1100 : 1);
+  const auto byte_location = [](std::size_t offset) { return "byte " + std::to_string(offset); };
+
+  std::uint64_t largest_count = 0;
+  for (std::string_view name : {"NumberOfPoints", "NumberOfCells"}) {
+    const std::string key = std::string(name) + "=\"";
+    for (std::size_t at = text.find(key); at != std::string_view::npos; at = text.find(key, at + 1)) {
+      const std::size_t start = at + key.size();
+      const std::size_t end = text.find('"', start);
+      std::uint64_t value = 0;
+      if (end == std::string_view::npos || !parse_count(text.substr(start, end - start), value))
+        throw InputError(source, byte_location(at), std::string(name) + " is not a count");
+      if (value > limit)
+        throw InputError(source, byte_location(at),
+                         std::string(name) + " " + std::to_string(value) + " is more than the " +
+                             std::to_string(text.size()) + " bytes of the file can hold");
+      largest_count = std::max(largest_count, value);
+    }
+  }
+
+  const std::size_t appended_tag = text.find("<AppendedData");
+  const std::size_t appended_start =
+      appended_tag == std::string_view::npos ? std::string_view::npos : text.find('_', appended_tag);
+  const bool appended_base64 = appended_tag != std::string_view::npos &&
+                               attribute_in_tag(text, appended_tag, "encoding") == "base64";
+  for (std::size_t at = text.find("<DataArray"); at != std::string_view::npos;
+       at = text.find("<DataArray", at + 1)) {
+    const std::string_view components_text = attribute_in_tag(text, at, "NumberOfComponents");
+    std::uint64_t components = 1;
+    if (!components_text.empty() &&
+        (!parse_count(components_text, components) || components == 0 ||
+         (largest_count > 0 && components > limit / largest_count) || components > limit))
+      throw InputError(source, byte_location(at),
+                       "NumberOfComponents " + quoted(components_text) + " is more than the " +
+                           std::to_string(text.size()) + " bytes of the file can hold");
+    if (!compressed) continue;
+    // A compressed array starts with its block count; the block table follows it.
+    const std::string_view format = attribute_in_tag(text, at, "format");
+    std::string header;
+    std::uint64_t room = 0;
+    if (format == "binary") {
+      const std::size_t data = text.find('>', at);
+      if (data == std::string_view::npos) continue;
+      header = decode_base64_prefix(text, data + 1, static_cast<std::size_t>(word));
+      const std::size_t data_end = text.find('<', data);
+      room = (data_end == std::string_view::npos ? text.size() : data_end) - data;
+    } else if (format == "appended" && appended_start != std::string_view::npos) {
+      std::uint64_t offset = 0;
+      if (!parse_count(attribute_in_tag(text, at, "offset"), offset)) continue;
+      const std::uint64_t start = appended_start + 1 + offset;
+      if (start >= text.size())
+        throw InputError(source, byte_location(at),
+                         "the array's offset " + std::to_string(offset) + " is past the end of the file");
+      header = appended_base64
+                   ? decode_base64_prefix(text, static_cast<std::size_t>(start), static_cast<std::size_t>(word))
+                   : std::string(text.substr(static_cast<std::size_t>(start), static_cast<std::size_t>(word)));
+      room = text.size() - start;
+    } else {
+      continue;
+    }
+    if (header.size() < static_cast<std::size_t>(word)) continue;  // VTK reports the short data
+    const std::uint64_t blocks = header_word(header, word, big_endian);
+    if (blocks > room / static_cast<std::uint64_t>(word))
+      throw InputError(source, byte_location(at),
+                       "compressed data declares " + std::to_string(blocks) +
+                           " blocks, more than the rest of the file can hold");
+  }
 }
 
 }  // namespace
@@ -190,7 +656,9 @@ MeshFileData read_vtk_legacy(const std::filesystem::path& file) {
 }
 
 MeshFileData read_vtu(const std::filesystem::path& file) {
-  read_file_bytes(file);  // an unreadable file is an InputError before VTK sees it
+  // An unreadable file is an InputError before VTK sees it.
+  check_vtu_declared_sizes(read_file_bytes(file), file.string());
+  VtkOutputCapture console;
   vtkNew<vtkXMLUnstructuredGridReader> tester;
   if (!tester->CanReadFile(file.string().c_str()))
     throw InputError(file.string(), "", "not a VTK XML UnstructuredGrid (.vtu) file");

@@ -1,0 +1,37 @@
+#pragma once
+// The blade and the surface it sweeps in one step (Zhang et al. 2009 §2.3): the cutting edge is
+// a polyline (one segment for a straight scalpel, linked segments for a curved one), posed by
+// the caller at every step; its sweep between two poses is a strip of triangles.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <array>
+#include <vector>
+
+namespace softcut::cutting {
+
+using Vec3 = Eigen::Vector3d;
+
+// One pose of the cutting edge: its polyline vertices, at least two, all finite.
+struct BladePose {
+  std::vector<Vec3> points;
+};
+
+// The triangles swept by the blade between two poses. Segment i (points i, i+1) sweeps the quad
+// from[i], from[i+1], to[i+1], to[i], split along from[i]-to[i+1] into two triangles, listed in
+// segment order; every triangle is ordered so that adjacent triangles of the strip traverse
+// their shared edge in opposite directions (a consistently oriented strip).
+struct SweptSurface {
+  std::vector<std::array<Vec3, 3>> triangles;
+  // The cutting edge at the end of the step (the segments of the second pose): where it stands
+  // inside a tet, it is the crack front and crosses the tet's faces at front points.
+  std::vector<std::array<Vec3, 2>> front;
+  Eigen::AlignedBox3d bounds;  // of all triangles
+};
+
+// Throws std::invalid_argument (naming the pose and point) if a pose has fewer than two points,
+// the two poses differ in point count, or a coordinate is not finite.
+SweptSurface sweep(const BladePose& from, const BladePose& to);
+
+}  // namespace softcut::cutting

@@ -1,0 +1,46 @@
+#pragma once
+// A minimal non-progressive (MES-only) cut, the first end-to-end use of the pieces: one step of
+// the blade is applied at once, as if the tool were withdrawn at its end. Every tet whose edges
+// the swept surface crosses, or whose faces the final cutting edge crosses (front points), is
+// subdivided with the MES pattern of its end state: complete (A, B) where the blade passed
+// through, partial (C, D, E) where the cutting edge stands inside. Each edge point becomes two
+// nodes, one per side, so the pieces separate; each front point is one node, so a partial cut
+// keeps its crack front joined. Cutting happens in the rest configuration.
+//
+// What it refuses, leaving the mesh untouched (std::runtime_error naming the tet, edge or
+// face): a degenerate contact (a vertex on the swept surface, the surface through an edge, the
+// cutting edge through a tet edge; snapping and symbolic perturbation are not built), an edge
+// crossed twice or a face pierced twice by the cutting edge, a tet left in a state the machine
+// cannot represent (e.g. the blade's tip inside it: tip paths are not built).
+
+#include <vector>
+
+#include "softcut/cutting/blade.h"
+#include "softcut/cutting/pattern_node.h"
+#include "softcut/cutting/spatial_grid.h"
+#include "softcut/fem/tet_mesh.h"
+
+namespace softcut::cutting {
+
+// A node created by the cut, at sum_k weights[k] * position(parents[k]):
+//   edge point copy: parents = the edge's two nodes (third kInvalidNode, weight 0), `side` the
+//                    end whose side the copy is on;
+//   face point:      parents = the face's three nodes (barycentric weights), side kInvalidNode.
+struct CutNode {
+  fem::NodeId node = fem::kInvalidNode;
+  PatternNodeKind kind = PatternNodeKind::edge_point;
+  std::array<fem::NodeId, 3> parents{fem::kInvalidNode, fem::kInvalidNode, fem::kInvalidNode};
+  std::array<double, 3> weights{0.0, 0.0, 0.0};
+  fem::NodeId side = fem::kInvalidNode;
+};
+
+struct ThroughCutResult {
+  std::vector<fem::TetId> removed_tets;
+  std::vector<fem::TetId> added_tets;
+  std::vector<CutNode> new_nodes;
+};
+
+// Cuts `mesh` (and keeps `grid`, built over its rest positions, in step) along `surface`.
+ThroughCutResult cut_through(fem::TetMesh& mesh, SpatialGrid& grid, const SweptSurface& surface);
+
+}  // namespace softcut::cutting

@@ -1,0 +1,106 @@
+#include "softcut/cutting/mes_through_cut.h"
+
+#include <algorithm>
+#include <map>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
+
+#include "cut_geometry.h"
+#include "softcut/cutting/cut_state.h"
+#include "softcut/cutting/subdivision_pattern.h"
+
+namespace softcut::cutting {
+ThroughCutResult cut_through(fem::TetMesh& mesh, SpatialGrid& grid, const SweptSurface& surface) {
+  using detail::barycentric;
+  using detail::crossing_of;
+  using detail::front_point_of;
+  // 1. Candidate tets from the grid, one query per swept triangle.
+  std::set<fem::TetId> candidates;
+  for (const auto& triangle : surface.triangles) {
+    Eigen::AlignedBox3d box;
+    box.setEmpty();
+    for (const Vec3& corner : triangle) box.extend(corner);
+    for (fem::TetId t : grid.query(box)) candidates.insert(t);
+  }
+  // 2. Cut data per edge, decided once per edge key so all tets around an edge agree.
+  std::map<fem::EdgeKey, std::optional<double>> crossing;
+  for (fem::TetId t : candidates)
+    for (int e = 0; e < 6; ++e) {
+      const fem::EdgeKey edge = fem::edge_key_of(mesh.tet(t), e);
+      if (!crossing.count(edge)) crossing.emplace(edge, crossing_of(mesh, edge, surface));
+    }
+  // Front points per face, likewise once per face key.
+  std::map<fem::FaceKey, std::optional<fem::Vec3>> front;
+  for (fem::TetId t : candidates)
+    for (int f = 0; f < 4; ++f) {
+      const fem::FaceKey face = fem::face_key_of(mesh.tet(t), f);
+      if (!front.count(face)) front.emplace(face, front_point_of(mesh, face, surface));
+    }
+  // 3. Every tet holding a cut edge or a front point is cut, into a valid end state (all checked
+  // before any change).
+  std::vector<std::pair<fem::TetId, CutState>> cut_tets;
+  for (fem::TetId t : candidates) {
+    CutState state;
+    for (int e = 0; e < 6; ++e)
+      if (crossing.at(fem::edge_key_of(mesh.tet(t), e)))
+        state.cut_edges = static_cast<std::uint8_t>(state.cut_edges | 1u << e);
+    for (int f = 0; f < 4; ++f)
+      if (front.at(fem::face_key_of(mesh.tet(t), f))) state.front_points[static_cast<std::size_t>(f)] = 1;
+    if (state.cut_edges == 0 && state.front_point_count() == 0) continue;
+    const CutDefect defect = find_defect(state);
+    if (defect != CutDefect::none)
+      throw std::runtime_error("cut_through: tet " + std::to_string(t) + " would be left in " +
+                               to_string(state) + ", which has no pattern (" +
+                               std::string(to_string(defect)) + ")");
+    cut_tets.emplace_back(t, state);
+  }
+  // 4. Subdivide: one node per (edge, side), shared by all tets around the edge on that side.
+  ThroughCutResult result;
+  std::map<std::pair<fem::EdgeKey, fem::NodeId>, fem::NodeId> copies;
+  std::map<fem::FaceKey, fem::NodeId> front_nodes;
+  auto node_of = [&](const MeshPatternNode& node) -> fem::NodeId {
+    if (node.kind == PatternNodeKind::vertex) return node.vertex;
+    if (node.kind == PatternNodeKind::face_point) {
+      if (const auto found = front_nodes.find(node.face); found != front_nodes.end()) return found->second;
+      const fem::Vec3 position = *front.at(node.face);
+      const fem::NodeId id = mesh.add_node(position);
+      front_nodes.emplace(node.face, id);
+      const auto& [a, b, c] = node.face.nodes;
+      result.new_nodes.push_back({id, PatternNodeKind::face_point, {a, b, c},
+                                  barycentric(position, mesh.rest_position(a), mesh.rest_position(b),
+                                              mesh.rest_position(c)),
+                                  fem::kInvalidNode});
+      return id;
+    }
+    const auto key = std::pair{node.edge, node.vertex};
+    if (const auto found = copies.find(key); found != copies.end()) return found->second;
+    const double weight = *crossing.at(node.edge);
+    const fem::Vec3 position = (1 - weight) * mesh.rest_position(node.edge.nodes[0]) +
+                               weight * mesh.rest_position(node.edge.nodes[1]);
+    const fem::NodeId id = mesh.add_node(position);
+    copies.emplace(key, id);
+    result.new_nodes.push_back({id, PatternNodeKind::edge_point,
+                                {node.edge.nodes[0], node.edge.nodes[1], fem::kInvalidNode},
+                                {1 - weight, weight, 0.0}, node.vertex});
+    return id;
+  };
+  for (const auto& [t, state] : cut_tets) {
+    const fem::TetNodes tet = mesh.tet(t);
+    const SubdivisionPattern sub = mes_pattern(state, tet);
+    grid.remove(t);
+    mesh.remove_tet(t);
+    result.removed_tets.push_back(t);
+    for (const auto& sub_tet : sub.tets) {
+      fem::TetNodes ids{};
+      for (std::size_t k = 0; k < 4; ++k) ids[k] = node_of(mesh_node(sub_tet[k], tet));
+      const fem::TetId added = mesh.add_tet(ids);
+      grid.insert(added, SpatialGrid::tet_box(ids, mesh.rest_positions()));
+      result.added_tets.push_back(added);
+    }
+  }
+  return result;
+}
+
+}  // namespace softcut::cutting

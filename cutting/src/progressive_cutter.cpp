@@ -1,0 +1,250 @@
+#include "softcut/cutting/progressive_cutter.h"
+
+#include <chrono>
+#include <set>
+#include <stdexcept>
+#include <string>
+
+#include "cut_geometry.h"
+#include "softcut/cutting/subdivision_pattern.h"
+
+namespace softcut::cutting {
+namespace {
+
+bool is_cutting(const StateCatalog& catalog, StateId id) {
+  return catalog.class_of(id).phase == CutPhase::cutting;
+}
+
+std::string tet_text(const fem::TetNodes& nodes) {
+  return "tet (" + std::to_string(nodes[0]) + ", " + std::to_string(nodes[1]) + ", " +
+         std::to_string(nodes[2]) + ", " + std::to_string(nodes[3]) + ")";
+}
+
+}  // namespace
+
+CutterCounters& CutterCounters::operator+=(const CutterCounters& other) {
+  tets_added += other.tets_added;
+  tets_removed += other.tets_removed;
+  temporary_deletions += other.temporary_deletions;
+  temporary_updates += other.temporary_updates;
+  transitions += other.transitions;
+  shortcuts += other.shortcuts;
+  seconds += other.seconds;
+  return *this;
+}
+
+ProgressiveCutter::ProgressiveCutter(fem::TetMesh& mesh, ShortcutMode shortcuts)
+    : mesh_(mesh),
+      grid_(SpatialGrid::over_mesh(mesh, mesh.rest_positions())),
+      shortcuts_(shortcuts),
+      machine_(cut_state_machine()) {}
+
+std::vector<fem::TetNodes> ProgressiveCutter::penetrated() const {
+  std::vector<fem::TetNodes> tets;
+  for (const auto& [key, record] : records_) tets.push_back(record.nodes);
+  return tets;
+}
+
+CutStepReport ProgressiveCutter::step(const BladePose& from, const BladePose& to) {
+  const auto start_time = std::chrono::steady_clock::now();
+  const SweptSurface surface = sweep(from, to);
+  const StateCatalog& catalog = machine_.catalog();
+
+  // 1. The original tets to look at: the penetrated ones, and those the grid finds near the
+  // strip (a temporary sub-tet stands for its original).
+  std::set<int> record_keys;
+  std::set<fem::TetId> ordinary;
+  for (const auto& [key, record] : records_) record_keys.insert(key);
+  for (const auto& triangle : surface.triangles) {
+    Eigen::AlignedBox3d box;
+    box.setEmpty();
+    for (const Vec3& corner : triangle) box.extend(corner);
+    for (fem::TetId t : grid_.query(box)) {
+      if (const auto found = record_of_piece_.find(t); found != record_of_piece_.end())
+        record_keys.insert(found->second);
+      else
+        ordinary.insert(t);
+    }
+  }
+  std::vector<Change> changes;
+  for (int key : record_keys) changes.push_back({key, fem::kInvalidTet, records_.at(key).nodes, records_.at(key).state, -1});
+  for (fem::TetId t : ordinary) changes.push_back({-1, t, mesh_.tet(t), catalog.start(), -1});
+
+  // 2. Cut data on the originals' edges and faces, once per key (exact decisions).
+  std::map<fem::EdgeKey, double> new_edges;
+  std::map<fem::FaceKey, fem::Vec3> fronts;
+  std::set<fem::EdgeKey> edges_seen;
+  std::set<fem::FaceKey> faces_seen;
+  for (const Change& change : changes) {
+    for (int e = 0; e < 6; ++e) {
+      const fem::EdgeKey edge = fem::edge_key_of(change.nodes, e);
+      if (edge_parameter_.count(edge) || !edges_seen.insert(edge).second) continue;
+      if (const auto t = detail::crossing_of(mesh_, edge, surface)) new_edges.emplace(edge, *t);
+    }
+    for (int f = 0; f < 4; ++f) {
+      const fem::FaceKey face = fem::face_key_of(change.nodes, f);
+      if (!faces_seen.insert(face).second) continue;
+      if (const auto x = detail::front_point_of(mesh_, face, surface)) fronts.emplace(face, *x);
+    }
+  }
+
+  // 3. New states and their plans, all checked before any edit.
+  std::vector<Change> effective;
+  for (Change& change : changes) {
+    CutState state;
+    for (int e = 0; e < 6; ++e) {
+      const fem::EdgeKey edge = fem::edge_key_of(change.nodes, e);
+      if (edge_parameter_.count(edge) || new_edges.count(edge))
+        state.cut_edges = static_cast<std::uint8_t>(state.cut_edges | 1u << e);
+    }
+    for (int f = 0; f < 4; ++f)
+      if (fronts.count(fem::face_key_of(change.nodes, f))) state.front_points[static_cast<std::size_t>(f)] = 1;
+    state.tool_inside = state.front_point_count() > 0;
+    const auto id = catalog.observe(state);
+    if (!id)
+      throw std::runtime_error("ProgressiveCutter::step: " + tet_text(change.nodes) + " would be in " +
+                               to_string(state) + ", which has no pattern (" +
+                               std::string(to_string(find_defect(StateCatalog::normalise_observation(state)))) + ")");
+    change.to = *id;
+    if (machine_.plan_step(change.from, change.to).kind == StepKind::unreachable)
+      throw std::runtime_error("ProgressiveCutter::step: " + tet_text(change.nodes) + " cannot go from " +
+                               to_string(catalog.at(change.from).state) + " to " + to_string(state));
+    if (change.record < 0 && change.to == catalog.start()) continue;  // untouched
+    effective.push_back(change);
+  }
+
+  // 4. Edit: commit the cut data, move or create the temporary front nodes, re-subdivide.
+  CutStepReport report;
+  for (const auto& [edge, t] : new_edges) edge_parameter_.emplace(edge, t);
+  std::map<fem::FaceKey, fem::NodeId> front_nodes;
+  for (const auto& [face, x] : fronts) {
+    if (const auto found = front_nodes_.find(face); found != front_nodes_.end()) {
+      mesh_.set_rest_position(found->second, x);
+      report.moved_nodes.push_back(found->second);
+      front_nodes.emplace(face, found->second);
+    } else {
+      const fem::NodeId id = mesh_.add_node(x);
+      const auto& [a, b, c] = face.nodes;
+      report.new_nodes.push_back({id, PatternNodeKind::face_point, {a, b, c},
+                                  detail::barycentric(x, mesh_.rest_position(a), mesh_.rest_position(b),
+                                                      mesh_.rest_position(c)),
+                                  fem::kInvalidNode});
+      front_nodes.emplace(face, id);
+    }
+  }
+  front_nodes_.swap(front_nodes);
+  apply(effective, report, start_time);
+  return report;
+}
+
+CutStepReport ProgressiveCutter::withdraw() {
+  const auto start_time = std::chrono::steady_clock::now();
+  const StateCatalog& catalog = machine_.catalog();
+  std::vector<Change> changes;
+  for (const auto& [key, record] : records_) {
+    CutState frozen = catalog.at(record.state).state;
+    frozen.tool_inside = false;
+    const auto id = catalog.observe(frozen);
+    if (!id) throw std::logic_error("ProgressiveCutter::withdraw: no frozen state for " + to_string(frozen));
+    changes.push_back({key, fem::kInvalidTet, record.nodes, record.state, *id});
+  }
+  CutStepReport report;
+  apply(changes, report, start_time);
+  front_nodes_.clear();  // the front points stay as crack tips, no longer temporary
+  return report;
+}
+
+fem::NodeId ProgressiveCutter::node_for(const MeshPatternNode& node, CutStepReport& report) {
+  switch (node.kind) {
+    case PatternNodeKind::vertex: return node.vertex;
+    case PatternNodeKind::face_point: return front_nodes_.at(node.face);
+    case PatternNodeKind::edge_point: break;
+  }
+  const auto key = std::pair{node.edge, node.vertex};
+  if (const auto found = edge_copies_.find(key); found != edge_copies_.end()) return found->second;
+  const double t = edge_parameter_.at(node.edge);
+  const fem::NodeId id = mesh_.add_node((1 - t) * mesh_.rest_position(node.edge.nodes[0]) +
+                                        t * mesh_.rest_position(node.edge.nodes[1]));
+  edge_copies_.emplace(key, id);
+  report.new_nodes.push_back({id, PatternNodeKind::edge_point,
+                              {node.edge.nodes[0], node.edge.nodes[1], fem::kInvalidNode},
+                              {1 - t, t, 0.0}, node.vertex});
+  return id;
+}
+
+void ProgressiveCutter::apply(const std::vector<Change>& changes, CutStepReport& report,
+                              std::chrono::steady_clock::time_point start_time) {
+  const StateCatalog& catalog = machine_.catalog();
+  CutterCounters& counters = report.counters;
+  for (const Change& change : changes) {
+    const bool was_temporary = change.record >= 0 && is_cutting(catalog, change.from);
+    if (change.from == change.to) {
+      if (was_temporary) {  // only the front nodes moved: refit the pieces' boxes
+        ++counters.temporary_updates;
+        for (fem::TetId t : records_.at(change.record).pieces) {
+          grid_.remove(t);
+          grid_.insert(t, SpatialGrid::tet_box(mesh_.tet(t), mesh_.rest_positions()));
+        }
+      }
+      continue;
+    }
+    const StepPlan plan = machine_.plan_step(change.from, change.to);
+    PatternFamily family = PatternFamily::ss;
+    if (plan.kind == StepKind::shortcut && shortcuts_ == ShortcutMode::on) {
+      family = PatternFamily::mes;
+      ++counters.shortcuts;
+    } else {
+      const auto events = machine_.shortest_transitions(change.from, change.to);
+      counters.transitions += static_cast<int>(events->size());
+    }
+    const CutState& target = catalog.at(change.to).state;
+    const SubdivisionPattern next = pattern(family, target, change.nodes);
+
+    std::vector<fem::TetId> old_pieces =
+        change.record >= 0 ? records_.at(change.record).pieces : std::vector<fem::TetId>{change.ordinary};
+    // A state change that keeps the sub-tets (e.g. freezing a cutting state into its partial
+    // class) is no deletion: the pieces stay.
+    const bool same_pieces =
+        change.record >= 0 && catalog.at(change.from).state.cut_edges != 0 &&
+        pattern(PatternFamily::ss, catalog.at(change.from).state, change.nodes).tets == next.tets;
+    std::vector<fem::TetId> pieces;
+    if (same_pieces) {
+      pieces = old_pieces;
+    } else {
+      if (was_temporary) ++counters.temporary_deletions;
+      for (fem::TetId t : old_pieces) {
+        grid_.remove(t);
+        mesh_.remove_tet(t);
+        record_of_piece_.erase(t);
+        report.removed_tets.push_back(t);
+        ++counters.tets_removed;
+      }
+      for (const auto& sub_tet : next.tets) {
+        fem::TetNodes ids{};
+        for (std::size_t k = 0; k < 4; ++k) ids[k] = node_for(mesh_node(sub_tet[k], change.nodes), report);
+        const fem::TetId added = mesh_.add_tet(ids);
+        grid_.insert(added, SpatialGrid::tet_box(ids, mesh_.rest_positions()));
+        report.added_tets.push_back(added);
+        pieces.push_back(added);
+        ++counters.tets_added;
+      }
+    }
+    // Still being cut: keep (or start) its record; otherwise its pieces become ordinary tets.
+    if (is_cutting(catalog, change.to)) {
+      const int key = change.record >= 0 ? change.record : next_record_++;
+      CutRecord& record = records_[key];
+      record.nodes = change.nodes;
+      record.state = change.to;
+      record.pieces = pieces;
+      for (fem::TetId t : pieces) record_of_piece_[t] = key;
+    } else if (change.record >= 0) {
+      for (fem::TetId t : records_.at(change.record).pieces) record_of_piece_.erase(t);
+      records_.erase(change.record);
+    }
+  }
+  counters.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+  totals_ += counters;
+}
+
+}  // namespace softcut::cutting

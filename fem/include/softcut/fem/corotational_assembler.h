@@ -1,0 +1,73 @@
+#pragma once
+// Global elastic forces, energy and stiffness of an ElasticBody: gather 4 positions per tet, call
+// the corotational kernel, scatter into the global vector and the CSR matrix through the
+// pattern's precomputed entry indices.
+//
+// Threading by row ownership: the nodes are split into num_threads contiguous id ranges holding
+// about equal numbers of tet incidences; thread t evaluates every tet with a node in its range and
+// writes only the rows (forces and matrix rows) of its own nodes. Tets across a range boundary
+// are evaluated by both threads (a few percent more kernel calls), but there is no race and no
+// barrier, so a busy second core does not stall the first. Every entry receives its
+// contributions in increasing tet id order on any thread count: threaded results are bitwise
+// equal to the serial ones.
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <vector>
+
+#include "softcut/fem/corotational_tet.h"
+#include "softcut/fem/elastic_body.h"
+#include "softcut/fem/stiffness_pattern.h"
+
+namespace softcut::fem {
+
+struct ElasticForces {
+  Eigen::VectorXd forces;           // f = -dE/dx, 3 * num_nodes [N]
+  double elastic_energy = 0.0;      // [J]
+  int inverted_tets = 0;            // tets with det F <= 0
+  int warped_fallback_tets = 0;     // exact_tangent only: tets where dR/dx was singular
+  std::vector<double> tet_energies; // per tet slot [J] (0 for dead slots)
+};
+
+class CorotationalAssembler {
+ public:
+  // Keeps a reference to `body` (and through it the mesh). Builds the pattern and the thread
+  // partition of the mesh as it is now.
+  explicit CorotationalAssembler(const ElasticBody& body);
+
+  const ElasticBody& body() const { return *body_; }
+  const StiffnessPattern& pattern() const { return pattern_; }
+
+  // Threads used by assembly (1 to 64; default 1). Throws std::invalid_argument otherwise.
+  void set_num_threads(int num_threads);
+  int num_threads() const { return num_threads_; }
+
+  // Forces and energy at `positions` (3 * num_nodes).
+  void assemble_forces(const Eigen::VectorXd& positions, ElasticForces& out) const;
+
+  // Forces, energy and K = -df/dx. `stiffness` must have this assembler's pattern (from
+  // pattern().make_matrix()); its values are overwritten.
+  void assemble_tangent(const Eigen::VectorXd& positions, StiffnessMode mode, ElasticForces& out,
+                        SparseMatrix& stiffness) const;
+
+ private:
+  template <bool with_stiffness>
+  void assemble(const Eigen::VectorXd& positions, StiffnessMode mode, ElasticForces& out,
+                SparseMatrix* stiffness) const;
+
+  // The tets one thread evaluates (increasing id) and, per tet, a 4-bit mask of the local nodes
+  // whose rows it owns.
+  struct ThreadShare {
+    std::vector<TetId> tets;
+    std::vector<std::uint8_t> owned_nodes;
+  };
+  void partition();
+
+  const ElasticBody* body_;
+  StiffnessPattern pattern_;
+  int num_threads_ = 1;
+  std::vector<ThreadShare> shares_;
+};
+
+}  // namespace softcut::fem

@@ -1,0 +1,91 @@
+#pragma once
+// FemSystem: the semi-discrete equations of motion of one elastic body,
+//   M a + D v = f(x) + f_ext,   x = target(t) on constrained nodes,
+// with f the corotational elastic force, D = alpha M + beta K Rayleigh damping, and f_ext gravity
+// plus constant nodal forces. Integrators advance a FemState of this system.
+
+#include <utility>
+#include <vector>
+
+#include "softcut/fem/corotational_assembler.h"
+#include "softcut/fem/dirichlet_constraints.h"
+#include "softcut/fem/elastic_body.h"
+#include "softcut/fem/fem_state.h"
+#include "softcut/fem/mass_matrix.h"
+
+namespace softcut::fem {
+
+// D = mass_coefficient M + stiffness_coefficient K [1/s and s].
+struct RayleighDamping {
+  double mass_coefficient = 0.0;
+  double stiffness_coefficient = 0.0;
+};
+
+struct ExternalLoads {
+  Vec3 gravity = Vec3::Zero();                          // [m/s^2]
+  std::vector<std::pair<NodeId, Vec3>> nodal_forces;    // constant forces [N]
+};
+
+struct FemSystemOptions {
+  Material material;
+  MassModel mass_model = MassModel::lumped;
+  StiffnessMode stiffness_mode = StiffnessMode::warped;
+  RayleighDamping damping;
+  ExternalLoads loads;
+  int num_threads = 1;
+};
+
+// Energies of a state [J]. gravitational = -sum_i m_i g . x_i, external_work_potential =
+// -sum F . x for the nodal forces; total is their sum with kinetic and elastic.
+struct SystemEnergies {
+  double kinetic = 0.0;
+  double elastic = 0.0;
+  double gravitational = 0.0;
+  double external_work_potential = 0.0;
+  double total() const { return kinetic + elastic + gravitational + external_work_potential; }
+};
+
+class FemSystem {
+ public:
+  // Keeps a reference to `mesh`. Throws std::invalid_argument for bad options (material range,
+  // negative damping, thread count, unknown node in nodal forces).
+  FemSystem(const TetMesh& mesh, const FemSystemOptions& options);
+  // Members refer to each other (the assembler to the body), so a system stays where it is built.
+  FemSystem(const FemSystem&) = delete;
+  FemSystem& operator=(const FemSystem&) = delete;
+
+  const TetMesh& mesh() const { return body_.mesh(); }
+  const ElasticBody& body() const { return body_; }
+  const CorotationalAssembler& assembler() const { return assembler_; }
+  const MassMatrix& mass() const { return mass_; }
+  const FemSystemOptions& options() const { return options_; }
+  StiffnessMode stiffness_mode() const { return options_.stiffness_mode; }
+  const RayleighDamping& damping() const { return options_.damping; }
+  std::size_t num_dofs() const { return body_.num_dofs(); }
+
+  DirichletConstraints& constraints() { return constraints_; }
+  const DirichletConstraints& constraints() const { return constraints_; }
+
+  // f_ext (gravity on the lumped masses + nodal forces), constant in time.
+  const Eigen::VectorXd& external_forces() const { return external_forces_; }
+  // Per dof: 1 / lumped mass, 0 for constrained dofs and massless (orphan) nodes, which
+  // explicit integrators therefore keep where the constraints put them.
+  Eigen::VectorXd free_inverse_lumped_mass() const;
+  // Per dof: 1 for constrained dofs, 0 otherwise.
+  Eigen::VectorXd constrained_dof_mask() const;
+
+  SystemEnergies energies(const FemState& state) const;
+  SystemEnergies energies(const FemState& state, double elastic_energy) const;
+
+ private:
+  FemSystemOptions options_;
+  ElasticBody body_;
+  CorotationalAssembler assembler_;
+  MassMatrix mass_;
+  DirichletConstraints constraints_;
+  Eigen::VectorXd gravity_forces_;  // m_i g per node (lumped masses)
+  Eigen::VectorXd nodal_forces_;    // the constant nodal forces
+  Eigen::VectorXd external_forces_;  // their sum
+};
+
+}  // namespace softcut::fem

@@ -1,0 +1,61 @@
+#include "system_matrix.h"
+
+#include <stdexcept>
+#include <vector>
+
+namespace softcut::fem::detail {
+
+void combine_mass_and_stiffness(const FemSystem& system, double mass_weight, const SparseMatrix& stiffness,
+                                double stiffness_weight, SparseMatrix& out) {
+  const StiffnessPattern& pattern = system.assembler().pattern();
+  const int entries = pattern.num_entries();
+  if (stiffness.nonZeros() != entries || out.nonZeros() != entries)
+    throw std::invalid_argument("combine_mass_and_stiffness: matrices do not have the pattern");
+  double* result = out.valuePtr();
+  const double* k = stiffness.valuePtr();
+  for (int e = 0; e < entries; ++e) result[e] = stiffness_weight * k[e];
+  const MassMatrix& mass = system.mass();
+  if (mass.model() == MassModel::consistent) {
+    const double* m = mass.consistent().valuePtr();
+    for (int e = 0; e < entries; ++e) result[e] += mass_weight * m[e];
+  } else {
+    for (int dof = 0; dof < pattern.num_dofs(); ++dof)
+      result[pattern.diagonal_entry(dof)] += mass_weight * mass.lumped()(dof);
+  }
+}
+
+void impose_dirichlet(const StiffnessPattern& pattern, std::span<const int> dofs,
+                      const Eigen::VectorXd& values, SparseMatrix& a, Eigen::VectorXd& rhs) {
+  if (dofs.empty()) return;
+  std::vector<char> constrained(static_cast<std::size_t>(pattern.num_dofs()), 0);
+  for (int dof : dofs) constrained[static_cast<std::size_t>(dof)] = 1;
+  double* entries = a.valuePtr();
+  const auto& rows = pattern.row_offsets();
+  const auto& columns = pattern.column_indices();
+  for (int c : dofs) {
+    const double value = values(c);
+    const int diagonal = pattern.diagonal_entry(c);
+    for (int e = rows[static_cast<std::size_t>(c)]; e < rows[static_cast<std::size_t>(c) + 1]; ++e) {
+      if (e == diagonal) continue;
+      const int r = columns[static_cast<std::size_t>(e)];
+      if (!constrained[static_cast<std::size_t>(r)]) rhs(r) -= entries[e] * value;  // A_rc = A_cr
+      entries[e] = 0.0;
+      entries[pattern.transposed_entry(e)] = 0.0;
+    }
+    if (entries[diagonal] == 0.0) entries[diagonal] = 1.0;
+    rhs(c) = entries[diagonal] * value;
+  }
+}
+
+void pin_isolated_dofs(const StiffnessPattern& pattern, SparseMatrix& a, Eigen::VectorXd& rhs) {
+  double* entries = a.valuePtr();
+  for (int dof = 0; dof < pattern.num_dofs(); ++dof) {
+    const int diagonal = pattern.diagonal_entry(dof);
+    if (entries[diagonal] == 0.0) {
+      entries[diagonal] = 1.0;
+      rhs(dof) = 0.0;
+    }
+  }
+}
+
+}  // namespace softcut::fem::detail

@@ -1,0 +1,27 @@
+#pragma once
+// Helpers of the implicit integrators: system matrices in the stiffness pattern and Dirichlet
+// rows (private to the library).
+
+#include <span>
+
+#include "softcut/fem/fem_system.h"
+
+namespace softcut::fem::detail {
+
+// out = mass_weight M + stiffness_weight K, entry by entry in the shared pattern. `out` and
+// `stiffness` must come from system.assembler().pattern().make_matrix().
+void combine_mass_and_stiffness(const FemSystem& system, double mass_weight, const SparseMatrix& stiffness,
+                                double stiffness_weight, SparseMatrix& out);
+
+// Imposes u_c = values(c) on the dofs `dofs` of A u = rhs while keeping A symmetric and its pattern:
+// rhs_r -= A_rc values(c) for free r, then row and column c are zeroed except the diagonal d_c
+// (kept, so the scaling of A is unchanged) and rhs_c = d_c values(c). A dof with a zero diagonal
+// (a node no tet uses) gets d = 1.
+void impose_dirichlet(const StiffnessPattern& pattern, std::span<const int> dofs,
+                      const Eigen::VectorXd& values, SparseMatrix& a, Eigen::VectorXd& rhs);
+
+// Gives massless dofs (no live tet) a unit diagonal so the system stays non-singular; their rhs
+// is zero, so they do not move.
+void pin_isolated_dofs(const StiffnessPattern& pattern, SparseMatrix& a, Eigen::VectorXd& rhs);
+
+}  // namespace softcut::fem::detail

@@ -1,0 +1,37 @@
+# ---- cutting: state machine ----
+softcut_add_test(cutting_state_machine_tests
+  SOURCES
+    tet_symmetry_test.cpp
+    cut_state_test.cpp
+    canonical_form_test.cpp
+    state_machine_test.cpp
+    readme_tables_test.cpp
+  LIBS softcut::cutting softcut_cutting_tables)
+
+# ---- cutting: single-tet subdivision patterns ----
+softcut_add_test(cutting_pattern_tests
+  SOURCES
+    planar_cut.cpp
+    subdivision_pattern_test.cpp
+  LIBS softcut::cutting)
+
+# ---- cutting: geometry (predicates, blade sweep, spatial grid) and the MES through-cut ----
+softcut_add_test(cutting_geometry_tests
+  SOURCES
+    exact_predicates_test.cpp
+    segment_triangle_test.cpp
+    spatial_grid_test.cpp
+    mes_through_cut_test.cpp
+  LIBS softcut::cutting)
+
+# ---- cutting: progressive cutting across steps ----
+softcut_add_test(cutting_progressive_tests
+  SOURCES progressive_cutter_test.cpp
+  LIBS softcut::cutting)
+
+# ---- cutting: cuts of the real meshes in ../shared/data ----
+softcut_add_test(cutting_real_mesh_tests
+  SOURCES
+    gmsh_v1.cpp
+    real_mesh_cut_test.cpp
+  LIBS softcut::cutting)

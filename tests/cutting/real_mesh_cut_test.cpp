@@ -1,0 +1,113 @@
+// Cuts of the real meshes of ../shared/data (SOFTCUT_EXTERNAL_DATA): a planar blade through the
+// middle of each, in one step (cut_through) and in several (ProgressiveCutter).
+#include <gtest/gtest.h>
+
+#include <numeric>
+#include <string>
+
+#include "gmsh_v1.h"
+#include "softcut/cutting/exact_predicates.h"
+#include "softcut/cutting/mes_through_cut.h"
+#include "softcut/cutting/progressive_cutter.h"
+#include "test_data.h"
+
+namespace softcut::cutting {
+namespace {
+
+struct PlanarBlade {
+  fem::Vec3 centre, along, across;
+  double reach = 0;
+  BladePose at(double s) const {
+    return BladePose{{centre + s * across - reach * along, centre + s * across + reach * along}};
+  }
+};
+
+PlanarBlade blade_through_middle(const fem::TetMesh& mesh) {
+  Eigen::AlignedBox3d bounds;
+  bounds.setEmpty();
+  for (const fem::Vec3& x : mesh.rest_positions()) bounds.extend(x);
+  const fem::Vec3 normal = fem::Vec3(0.31, 0.83, 0.46).normalized();
+  const fem::Vec3 along = normal.unitOrthogonal();
+  return {bounds.center(), along, normal.cross(along), bounds.sizes().norm()};
+}
+
+// The pieces a complete planar cut must leave, counted independently of the cutter: every
+// sub-tet of the MES patterns holds an original vertex, so the pieces are the components of the
+// original vertices joined by edges the plane does not cross (sides decided exactly, against the
+// strip's first triangle).
+int expected_pieces(const fem::TetMesh& mesh, const SweptSurface& strip) {
+  const auto& t = strip.triangles.front();
+  std::vector<int> side(mesh.num_nodes());
+  for (std::size_t n = 0; n < mesh.num_nodes(); ++n)
+    side[n] = orient3d(t[0], t[1], t[2], mesh.rest_position(static_cast<fem::NodeId>(n)));
+  std::vector<int> parent(mesh.num_nodes());
+  std::iota(parent.begin(), parent.end(), 0);
+  auto root = [&](int x) {
+    while (parent[static_cast<std::size_t>(x)] != x) x = parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
+    return x;
+  };
+  mesh.for_each_tet([&](fem::TetId, const fem::TetNodes& tet) {
+    for (int e = 0; e < 6; ++e) {
+      const fem::EdgeKey edge = fem::edge_key_of(tet, e);
+      if (side[static_cast<std::size_t>(edge.nodes[0])] == side[static_cast<std::size_t>(edge.nodes[1])])
+        parent[static_cast<std::size_t>(root(edge.nodes[0]))] = root(edge.nodes[1]);
+    }
+  });
+  int pieces = 0;
+  for (std::size_t n = 0; n < mesh.num_nodes(); ++n)
+    if (root(static_cast<int>(n)) == static_cast<int>(n) && !mesh.tets_of_node(static_cast<fem::NodeId>(n)).empty()) ++pieces;
+  return pieces;
+}
+
+void expect_valid(const fem::TetMesh& mesh, double volume, const std::string& context) {
+  const auto violations = mesh.validate();
+  ASSERT_TRUE(violations.empty()) << context << ": " << violations.size() << " violations, first: "
+                                  << violations.front().message;
+  // The tolerance; rounding of ~1e4 sub-tet volumes stays near 1e-14 relative.
+  ASSERT_NEAR(mesh.total_volume(), volume, 1e-12 * volume) << context;
+}
+
+class RealMeshCut : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(RealMeshCut, OneStepThroughCutLeavesTheExpectedPieces) {
+  SOFTCUT_EXTERNAL_FILE_OR_RETURN(path, GetParam());
+  fem::TetMesh mesh = testing::read_gmsh_v1_tets(path);
+  ASSERT_TRUE(mesh.validate().empty());
+  const double volume = mesh.total_volume();
+  const PlanarBlade blade = blade_through_middle(mesh);
+  const SweptSurface strip = sweep(blade.at(-blade.reach), blade.at(blade.reach));
+  const int pieces = expected_pieces(mesh, strip);
+  SpatialGrid grid = SpatialGrid::over_mesh(mesh, mesh.rest_positions());
+  const ThroughCutResult result = cut_through(mesh, grid, strip);
+  EXPECT_FALSE(result.removed_tets.empty());
+  expect_valid(mesh, volume, GetParam());
+  RecordProperty("pieces", pieces);
+  RecordProperty("tets_after", static_cast<int>(mesh.num_tets()));
+  EXPECT_GE(pieces, 2);
+  EXPECT_EQ(mesh.connected_components().count, pieces) << GetParam();
+}
+
+TEST_P(RealMeshCut, ProgressiveCutMatchesTheOneStepCut) {
+  SOFTCUT_EXTERNAL_FILE_OR_RETURN(path, GetParam());
+  fem::TetMesh mesh = testing::read_gmsh_v1_tets(path);
+  const double volume = mesh.total_volume();
+  const PlanarBlade blade = blade_through_middle(mesh);
+  const int pieces = expected_pieces(mesh, sweep(blade.at(-blade.reach), blade.at(blade.reach)));
+  ProgressiveCutter cutter(mesh, ShortcutMode::on);
+  const int steps = 7;
+  for (int k = 0; k < steps; ++k) {
+    cutter.step(blade.at(-blade.reach + 2 * blade.reach * k / steps),
+                blade.at(-blade.reach + 2 * blade.reach * (k + 1) / steps));
+    expect_valid(mesh, volume, GetParam() + " step " + std::to_string(k));
+  }
+  EXPECT_TRUE(cutter.penetrated().empty());
+  EXPECT_EQ(mesh.connected_components().count, pieces) << GetParam();
+  EXPECT_GT(cutter.totals().temporary_deletions + cutter.totals().temporary_updates, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(SofaLivers, RealMeshCut,
+                         ::testing::Values("sofa/liver.msh", "sofa/liver2.msh"),
+                         [](const auto& info) { return info.index == 0 ? std::string("liver") : std::string("liver2"); });
+
+}  // namespace
+}  // namespace softcut::cutting

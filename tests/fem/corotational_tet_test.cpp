@@ -1,0 +1,267 @@
+// Element-level properties of the corotational linear tet: rigid invariance, the rest stiffness
+// null space, the patch test, and finite-difference checks of force and tangent.
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+#include "softcut/fem/corotational_tet.h"
+#include "softcut/fem/polar_decomposition.h"
+#include "softcut/fem/tet_rest_data.h"
+
+namespace softcut::fem {
+namespace {
+
+const LameParameters kLame = lame_parameters(Material{.youngs_modulus = 1e4, .poisson_ratio = 0.45, .density = 1000});
+
+std::array<Vec3, 4> reference_tet() {
+  // A generic (not right-angled) positively oriented tet, edges of order 1.
+  return {Vec3(0.1, -0.2, 0.05), Vec3(1.2, 0.1, -0.1), Vec3(0.3, 0.9, 0.2), Vec3(0.2, 0.3, 1.1)};
+}
+
+TetPositions as_columns(const std::array<Vec3, 4>& points) {
+  TetPositions columns;
+  for (int a = 0; a < 4; ++a) columns.col(a) = points[a];
+  return columns;
+}
+
+Eigen::Matrix3d random_rotation(std::mt19937& rng) {
+  std::normal_distribution<double> normal;
+  Eigen::Quaterniond q(normal(rng), normal(rng), normal(rng), normal(rng));
+  return q.normalized().toRotationMatrix();
+}
+
+double relative_difference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return (a - b).norm() / std::max(b.norm(), 1e-300);
+}
+
+TEST(Material, RejectsValuesOutsideTheirRangesAndNamesThem) {
+  EXPECT_THROW(validate(Material{.youngs_modulus = 0.0}), std::invalid_argument);
+  EXPECT_THROW(validate(Material{.poisson_ratio = 0.5}), std::invalid_argument);
+  EXPECT_THROW(validate(Material{.poisson_ratio = -1.0}), std::invalid_argument);
+  EXPECT_THROW(validate(Material{.density = -1.0}), std::invalid_argument);
+  EXPECT_THROW(validate(Material{.youngs_modulus = std::nan("")}), std::invalid_argument);
+  try {
+    validate(Material{.poisson_ratio = 0.7});
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("poisson_ratio"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("0.7"), std::string::npos) << error.what();
+  }
+}
+
+TEST(Material, LameParametersMatchTheTextbookFormulas) {
+  const LameParameters lame = lame_parameters(Material{.youngs_modulus = 2.6, .poisson_ratio = 0.3});
+  EXPECT_DOUBLE_EQ(lame.mu, 1.0);                      // 2.6 / (2 * 1.3)
+  EXPECT_DOUBLE_EQ(lame.lambda, 2.6 * 0.3 / (1.3 * 0.4));
+}
+
+TEST(TetRestData, VolumeGradientsAndDegenerateRejection) {
+  const auto rest = compute_tet_rest_data(
+      {Vec3(0, 0, 0), Vec3(2, 0, 0), Vec3(0, 3, 0), Vec3(0, 0, 4)}, kLame);
+  EXPECT_DOUBLE_EQ(rest.volume, 4.0);
+  // Shape functions: N1 = x/2, N2 = y/3, N3 = z/4, N0 = 1 - N1 - N2 - N3.
+  EXPECT_NEAR((rest.shape_gradients.row(1) - Eigen::RowVector3d(0.5, 0, 0)).norm(), 0, 1e-15);
+  EXPECT_NEAR((rest.shape_gradients.row(3) - Eigen::RowVector3d(0, 0, 0.25)).norm(), 0, 1e-15);
+  EXPECT_NEAR(rest.shape_gradients.colwise().sum().norm(), 0.0, 1e-15);
+
+  EXPECT_THROW(compute_tet_rest_data({Vec3(0, 0, 0), Vec3(0, 1, 0), Vec3(1, 0, 0), Vec3(0, 0, 1)}, kLame),
+               std::invalid_argument);  // inverted
+  EXPECT_THROW(compute_tet_rest_data({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(1, 1, 0)}, kLame),
+               std::invalid_argument);  // flat
+}
+
+TEST(TetRestData, RestStiffnessIsSymmetricAndAnnihilatesTheSixRigidModes) {
+  const std::array<Vec3, 4> points = reference_tet();
+  const TetRestData rest = compute_tet_rest_data(points, kLame);
+  const Matrix12 k0 = rest_stiffness_matrix(rest);
+  EXPECT_LT((k0 - k0.transpose()).norm(), 1e-12 * k0.norm());
+
+  Eigen::Matrix<double, 12, 6> rigid_modes;
+  for (int a = 0; a < 4; ++a) {
+    for (int k = 0; k < 3; ++k) {
+      rigid_modes.block<3, 1>(3 * a, k) = Vec3::Unit(k);                        // translation
+      rigid_modes.block<3, 1>(3 * a, 3 + k) = Vec3::Unit(k).cross(points[a]);  // infinitesimal rotation
+    }
+  }
+  // Tolerance: a few ulps of |K0| |mode|, i.e. exact up to rounding.
+  EXPECT_LT((k0 * rigid_modes).norm(), 1e-12 * k0.norm() * rigid_modes.norm());
+  // Rank exactly 6: the other eigenvalues are well away from zero.
+  const Eigen::SelfAdjointEigenSolver<Matrix12> eigen(k0);
+  EXPECT_GT(eigen.eigenvalues()(6), 1e-3 * eigen.eigenvalues()(11));
+}
+
+TEST(SignedSvd, GivesAProperRotationForGeneralFlatAndInvertedGradients) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    Eigen::Matrix3d f;
+    for (int i = 0; i < 9; ++i) f(i) = uniform(rng);
+    if (trial % 3 == 1) f.col(2) = 0.3 * f.col(0) - 0.7 * f.col(1);  // flat: det F = 0
+    if (trial % 3 == 2 && f.determinant() > 0) f.col(0) *= -1.0;    // inverted
+    const SignedSvd svd = signed_svd(f);
+    const Eigen::Matrix3d r = svd.rotation();
+    EXPECT_NEAR(r.determinant(), 1.0, 1e-12);
+    EXPECT_LT((r.transpose() * r - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+    EXPECT_LT((svd.left * svd.singular_values.asDiagonal() * svd.right.transpose() - f).norm(), 1e-12);
+    EXPECT_GE(svd.singular_values(1), std::abs(svd.singular_values(2)));
+    // S = R^T F is symmetric.
+    const Eigen::Matrix3d s = r.transpose() * f;
+    EXPECT_LT((s - s.transpose()).norm(), 1e-12);
+  }
+}
+
+class CorotationalTetModes : public ::testing::TestWithParam<StiffnessMode> {};
+
+TEST_P(CorotationalTetModes, RigidMotionGivesZeroForceAndEnergy) {
+  const std::array<Vec3, 4> points = reference_tet();
+  const TetRestData rest = compute_tet_rest_data(points, kLame);
+  std::mt19937 rng(11);
+  // Scale of the forces a 10% strain would give, to make "zero" relative.
+  TetPositions stretched = as_columns(points);
+  stretched.row(0) *= 1.1;
+  const double force_scale = corotational_tet_forces(rest, stretched).forces.norm();
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::Matrix3d rotation = random_rotation(rng);
+    const Vec3 translation(1.5 * trial, -2.0, 0.5);
+    TetPositions moved;
+    for (int a = 0; a < 4; ++a) moved.col(a) = rotation * points[a] + translation;
+    const CorotationalTetTangent result = corotational_tet_tangent(rest, moved, GetParam());
+    EXPECT_LT(result.forces.norm(), 1e-10 * force_scale);
+    EXPECT_LT(result.elastic_energy, 1e-20 * rest.lame.mu * rest.volume);
+    EXPECT_LT((result.rotation - rotation).norm(), 1e-10);
+    // At a rigid pose both modes reduce to R K0 R^T.
+    Eigen::Matrix<double, 12, 12> rotation_blocks = Eigen::Matrix<double, 12, 12>::Zero();
+    for (int a = 0; a < 4; ++a) rotation_blocks.block<3, 3>(3 * a, 3 * a) = rotation;
+    const Matrix12 warped = rotation_blocks * rest_stiffness_matrix(rest) * rotation_blocks.transpose();
+    EXPECT_LT(relative_difference(result.stiffness, warped), 1e-10);
+  }
+}
+
+// Random deformed states: rigid motion composed with a random affine stretch of up to 30% and
+// independent nodal noise of 10% of the edge length, so F is far from a rotation.
+TetPositions random_deformed(const std::array<Vec3, 4>& points, std::mt19937& rng) {
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  Eigen::Matrix3d stretch = Eigen::Matrix3d::Identity();
+  for (int i = 0; i < 9; ++i) stretch(i) += 0.3 * uniform(rng);
+  const Eigen::Matrix3d rotation = random_rotation(rng);
+  TetPositions deformed;
+  for (int a = 0; a < 4; ++a)
+    deformed.col(a) = rotation * stretch * points[a] +
+                      0.1 * Vec3(uniform(rng), uniform(rng), uniform(rng));
+  return deformed;
+}
+
+// Central differences with step 1e-6 of the edge length: truncation ~1e-12 and rounding
+// ~1e-16 / 1e-6 = 1e-10 relative, so 1e-6 relative is a safe yet sharp bound.
+constexpr double kStep = 1e-6;
+constexpr double kFiniteDifferenceTolerance = 1e-6;
+
+TEST(CorotationalTet, ForceIsMinusTheEnergyGradient) {
+  const std::array<Vec3, 4> points = reference_tet();
+  const TetRestData rest = compute_tet_rest_data(points, kLame);
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 50; ++trial) {
+    const TetPositions x = random_deformed(points, rng);
+    const Vector12 force = corotational_tet_forces(rest, x).forces;
+    Vector12 difference;
+    for (int i = 0; i < 12; ++i) {
+      TetPositions plus = x, minus = x;
+      plus(i) += kStep;
+      minus(i) -= kStep;
+      difference(i) = -(corotational_tet_forces(rest, plus).elastic_energy -
+                        corotational_tet_forces(rest, minus).elastic_energy) / (2 * kStep);
+    }
+    EXPECT_LT(relative_difference(force, difference), kFiniteDifferenceTolerance) << "trial " << trial;
+  }
+}
+
+TEST(CorotationalTet, ExactTangentIsMinusTheForceJacobian) {
+  const std::array<Vec3, 4> points = reference_tet();
+  const TetRestData rest = compute_tet_rest_data(points, kLame);
+  std::mt19937 rng(5);
+  double warped_error = 0.0;
+  for (int trial = 0; trial < 50; ++trial) {
+    const TetPositions x = random_deformed(points, rng);
+    const CorotationalTetTangent exact = corotational_tet_tangent(rest, x, StiffnessMode::exact_tangent);
+    ASSERT_FALSE(exact.used_warped_fallback);
+    Matrix12 difference;
+    for (int i = 0; i < 12; ++i) {
+      TetPositions plus = x, minus = x;
+      plus(i) += kStep;
+      minus(i) -= kStep;
+      difference.col(i) = -(corotational_tet_forces(rest, plus).forces -
+                            corotational_tet_forces(rest, minus).forces) / (2 * kStep);
+    }
+    EXPECT_LT(relative_difference(exact.stiffness, difference), kFiniteDifferenceTolerance)
+        << "trial " << trial;
+    EXPECT_LT((exact.stiffness - exact.stiffness.transpose()).norm(), 1e-12 * exact.stiffness.norm());
+    warped_error = std::max(warped_error,
+        relative_difference(corotational_tet_tangent(rest, x, StiffnessMode::warped).stiffness, difference));
+  }
+  // The warped stiffness is only an approximation away from rest: the check above is sharp.
+  EXPECT_GT(warped_error, 1e-2);
+}
+
+// The kernel's fast rotation (Higham's iteration, non-inverted well-shaped F) is the rotation of
+// the signed SVD, to rounding (1e-12), on the random deformed states.
+TEST(CorotationalTet, FastRotationEqualsTheSignedSvdRotation) {
+  const std::array<Vec3, 4> points = reference_tet();
+  const TetRestData rest = compute_tet_rest_data(points, kLame);
+  std::mt19937 rng(13);
+  for (int trial = 0; trial < 100; ++trial) {
+    const TetPositions x = random_deformed(points, rng);
+    const Eigen::Matrix3d f = deformation_gradient(rest, x);
+    const Eigen::Matrix3d kernel_rotation = corotational_tet_forces(rest, x).rotation;
+    EXPECT_LT((kernel_rotation - signed_svd(f).rotation()).norm(), 1e-12) << "trial " << trial;
+  }
+}
+
+TEST(CorotationalTet, InvertedElementGetsAProperRotationAndARestoringForce) {
+  const std::array<Vec3, 4> points = reference_tet();
+  const TetRestData rest = compute_tet_rest_data(points, kLame);
+  // Push node 3 through the opposite face: reflect it across the plane of nodes 0, 1, 2.
+  TetPositions inverted = as_columns(points);
+  const Vec3 normal = (points[1] - points[0]).cross(points[2] - points[0]).normalized();
+  const Vec3 node3 = points[3] - 2.0 * normal.dot(points[3] - points[0]) * normal;
+  inverted.col(3) = node3;
+  const CorotationalTetTangent result = corotational_tet_tangent(rest, inverted, StiffnessMode::exact_tangent);
+  EXPECT_LT(result.deformation_determinant, 0.0);
+  EXPECT_NEAR(result.rotation.determinant(), 1.0, 1e-12);
+  EXPECT_TRUE(result.forces.allFinite());
+  EXPECT_TRUE(result.stiffness.allFinite());
+  // The force on node 3 pushes it back towards the side it came from (+normal).
+  EXPECT_GT(result.forces.segment<3>(9).dot(normal), 0.0);
+}
+
+TEST(CorotationalTet, FlatAndCollapsedElementsStayFinite) {
+  const std::array<Vec3, 4> points = reference_tet();
+  const TetRestData rest = compute_tet_rest_data(points, kLame);
+  TetPositions flat = as_columns(points);
+  flat.row(2).setZero();  // squashed into the plane z = 0
+  TetPositions line = flat;
+  line.row(1).setZero();  // collapsed onto the x axis: sigma2 = sigma3 = 0, dR/dF undefined
+  TetPositions point = TetPositions::Zero();
+  for (const TetPositions& x : {flat, line, point}) {
+    for (StiffnessMode mode : {StiffnessMode::warped, StiffnessMode::exact_tangent}) {
+      const CorotationalTetTangent result = corotational_tet_tangent(rest, x, mode);
+      EXPECT_TRUE(result.forces.allFinite());
+      EXPECT_TRUE(result.stiffness.allFinite());
+      EXPECT_NEAR(result.rotation.determinant(), 1.0, 1e-12);
+    }
+  }
+  EXPECT_TRUE(corotational_tet_tangent(rest, line, StiffnessMode::exact_tangent).used_warped_fallback);
+  EXPECT_FALSE(corotational_tet_tangent(rest, flat, StiffnessMode::exact_tangent).used_warped_fallback);
+}
+
+INSTANTIATE_TEST_SUITE_P(BothModes, CorotationalTetModes,
+                         ::testing::Values(StiffnessMode::warped, StiffnessMode::exact_tangent));
+
+}  // namespace
+}  // namespace softcut::fem

@@ -1,0 +1,190 @@
+// The linear solvers by name: accuracy on an FEM system matrix, reuse of the symbolic analysis,
+// warm start, the iteration cap, and clear errors for matrices that are not positive definite.
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "softcut/fem/corotational_assembler.h"
+#include "softcut/fem/fem_state.h"
+#include "softcut/fem/linear_solver.h"
+#include "softcut/fem/mass_matrix.h"
+#include "softcut/fem/mesh_generators.h"
+
+namespace softcut::fem {
+namespace {
+
+struct SystemMatrix {
+  TetMesh mesh = make_box_mesh(BoxMeshSpec{.max_corner = Vec3(1.0, 0.4, 0.3), .cells = {6, 3, 2}});
+  ElasticBody body{mesh, Material{.youngs_modulus = 1e5, .poisson_ratio = 0.45, .density = 1000}};
+  CorotationalAssembler assembler{body};
+  SparseMatrix stiffness = assembler.pattern().make_matrix();
+  SparseMatrix matrix = assembler.pattern().make_matrix();
+
+  // A = M + h^2 K (lumped M, warped K at rest), the backward Euler matrix: SPD.
+  explicit SystemMatrix(double h = 0.01) {
+    ElasticForces forces;
+    assembler.assemble_tangent(make_rest_state(mesh).positions, StiffnessMode::warped, forces, stiffness);
+    const MassMatrix mass(body, assembler.pattern(), MassModel::lumped);
+    for (int e = 0; e < matrix.nonZeros(); ++e) matrix.valuePtr()[e] = h * h * stiffness.valuePtr()[e];
+    for (int dof = 0; dof < assembler.pattern().num_dofs(); ++dof)
+      matrix.valuePtr()[assembler.pattern().diagonal_entry(dof)] += mass.lumped()(dof);
+  }
+};
+
+Eigen::VectorXd test_rhs(Eigen::Index size) {
+  Eigen::VectorXd b(size);
+  for (Eigen::Index i = 0; i < size; ++i) b(i) = std::sin(0.37 * static_cast<double>(i)) + 0.1;
+  return b;
+}
+
+class EveryLinearSolver : public ::testing::TestWithParam<std::string> {};
+
+// Direct solvers are exact to rounding (1e-10 relative residual for cond ~1e3 is loose); PCG
+// stops at its tolerance 1e-10, and its reported residual is the true |b - A x| / |b|.
+TEST_P(EveryLinearSolver, SolvesTheSystemAndReportsAnHonestResidual) {
+  SystemMatrix system;
+  auto solver = make_linear_solver(GetParam(), LinearSolverOptions{.relative_tolerance = 1e-10});
+  EXPECT_EQ(solver->name(), GetParam());
+  solver->setup(system.matrix);
+  const Eigen::VectorXd b = test_rhs(system.matrix.rows());
+  Eigen::VectorXd x;
+  const LinearSolveReport report = solver->solve(b, x);
+  EXPECT_TRUE(report.converged);
+  EXPECT_GE(report.iterations, 1);
+  const double true_residual = (b - system.matrix * x).norm() / b.norm();
+  EXPECT_LT(true_residual, 1e-9);
+  EXPECT_NEAR(report.relative_residual, true_residual, 1e-12);
+}
+
+// Same pattern, new values: the symbolic analysis is done once, the numeric step every time.
+TEST_P(EveryLinearSolver, ReusesTheSymbolicAnalysisWhileThePatternIsUnchanged) {
+  SystemMatrix system;
+  auto solver = make_linear_solver(GetParam());
+  const Eigen::VectorXd b = test_rhs(system.matrix.rows());
+  Eigen::VectorXd x;
+  for (int k = 0; k < 3; ++k) {
+    for (int e = 0; e < system.matrix.nonZeros(); ++e) system.matrix.valuePtr()[e] *= 1.1;
+    solver->setup(system.matrix);
+    solver->solve(b, x);
+  }
+  EXPECT_EQ(solver->counters().symbolic_analyses, 1);
+  // pcg-factor keeps the factor of the first matrix as its (constant) preconditioner.
+  EXPECT_EQ(solver->counters().numeric_factorizations, GetParam() == "pcg-factor" ? 1 : 3);
+  EXPECT_EQ(solver->counters().solves, 3);
+  // A different pattern (another mesh) is analysed again.
+  const TetMesh other_mesh = make_box_mesh(BoxMeshSpec{.cells = {2, 2, 2}});
+  ElasticBody body(other_mesh, Material{});
+  CorotationalAssembler assembler(body);
+  SparseMatrix different = assembler.pattern().make_matrix();
+  for (int dof = 0; dof < different.rows(); ++dof) different.valuePtr()[assembler.pattern().diagonal_entry(dof)] = 1.0;
+  solver->setup(different);
+  EXPECT_EQ(solver->counters().symbolic_analyses, 2);
+}
+
+// An indefinite matrix (A - 2 lambda_typical I) is a LinearSolverError that says "not positive
+// definite", never a NaN solution.
+TEST_P(EveryLinearSolver, RejectsAMatrixThatIsNotPositiveDefinite) {
+  SystemMatrix system;
+  for (int e = 0; e < system.matrix.nonZeros(); ++e) system.matrix.valuePtr()[e] *= -1.0;
+  auto solver = make_linear_solver(GetParam());
+  const Eigen::VectorXd b = test_rhs(system.matrix.rows());
+  Eigen::VectorXd x;
+  try {
+    solver->setup(system.matrix);
+    solver->solve(b, x);
+    FAIL() << "expected LinearSolverError";
+  } catch (const LinearSolverError& error) {
+    EXPECT_NE(std::string(error.what()).find("not positive definite"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find(GetParam()), std::string::npos) << error.what();
+  }
+}
+
+TEST_P(EveryLinearSolver, RejectsANonFiniteRightHandSide) {
+  SystemMatrix system;
+  auto solver = make_linear_solver(GetParam());
+  solver->setup(system.matrix);
+  Eigen::VectorXd b = test_rhs(system.matrix.rows());
+  b(4) = std::nan("");
+  Eigen::VectorXd x;
+  EXPECT_THROW(solver->solve(b, x), LinearSolverError);
+}
+
+INSTANTIATE_TEST_SUITE_P(ByName, EveryLinearSolver,
+                         ::testing::Values("cholmod", "eigen-ldlt", "pcg-jacobi", "pcg-ic", "pcg-factor"),
+                         [](const auto& info) {
+                           std::string name = info.param;
+                           for (char& c : name)
+                             if (c == '-') c = '_';
+                           return name;
+                         });
+
+TEST(LinearSolverRegistry, UnknownNameListsTheKnownSolvers) {
+  try {
+    make_linear_solver("superlu");
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("superlu"), std::string::npos);
+    EXPECT_NE(std::string(error.what()).find("cholmod"), std::string::npos);
+    EXPECT_NE(std::string(error.what()).find("pcg-jacobi"), std::string::npos);
+  }
+}
+
+TEST(CholmodSolver, ReportsAReciprocalConditionEstimateThatFallsWithTheStiffness) {
+  auto solver = make_linear_solver("cholmod");
+  EXPECT_FALSE(solver->reciprocal_condition_estimate().has_value());
+  SystemMatrix soft(1e-3), stiff(1.0);
+  solver->setup(soft.matrix);
+  const double soft_rcond = *solver->reciprocal_condition_estimate();
+  solver->setup(stiff.matrix);
+  const double stiff_rcond = *solver->reciprocal_condition_estimate();
+  EXPECT_GT(soft_rcond, 0.0);
+  EXPECT_LE(soft_rcond, 1.0);
+  EXPECT_LT(stiff_rcond, soft_rcond);
+}
+
+// Warm start: starting from the previous solution of a slightly changed system takes far fewer
+// PCG iterations than starting from zero; a cap below the need gives converged = false.
+TEST(PcgSolver, WarmStartSavesIterationsAndTheCapIsReported) {
+  SystemMatrix system(0.1);
+  const Eigen::VectorXd b = test_rhs(system.matrix.rows());
+  auto solver = make_linear_solver("pcg-jacobi", LinearSolverOptions{.relative_tolerance = 1e-8});
+  solver->setup(system.matrix);
+  Eigen::VectorXd x;
+  const LinearSolveReport cold = solver->solve(b, x);
+  ASSERT_TRUE(cold.converged);
+  // A change of 1e-5: the warm start begins 5 orders of magnitude closer than a cold one.
+  const Eigen::VectorXd b_changed = b * (1.0 + 1e-5);
+  Eigen::VectorXd zero_start;
+  const LinearSolveReport from_zero = solver->solve(b_changed, zero_start);
+  const LinearSolveReport warm = solver->solve(b_changed, x);
+  EXPECT_TRUE(warm.converged);
+ EXPECT_LT(warm.iterations, 0.75 * from_zero.iterations) << "warm " << warm.iterations << ", cold " << from_zero.iterations;
+
+  auto capped = make_linear_solver("pcg-jacobi", LinearSolverOptions{.relative_tolerance = 1e-12, .max_iterations = 3});
+  capped->setup(system.matrix);
+  Eigen::VectorXd y;
+  const LinearSolveReport report = capped->solve(b, y);
+  EXPECT_FALSE(report.converged);
+  EXPECT_EQ(report.iterations, 3);
+  EXPECT_GT(report.relative_residual, 1e-12);
+  EXPECT_TRUE(y.allFinite());
+}
+
+// Incomplete Cholesky is a much better preconditioner than Jacobi on the stiffness-dominated system.
+TEST(PcgSolver, IncompleteCholeskyNeedsFewerIterationsThanJacobi) {
+  SystemMatrix system(0.1);
+  const Eigen::VectorXd b = test_rhs(system.matrix.rows());
+  int iterations[2];
+  int k = 0;
+  for (const char* name : {"pcg-jacobi", "pcg-ic"}) {
+    auto solver = make_linear_solver(name, LinearSolverOptions{.relative_tolerance = 1e-8});
+    solver->setup(system.matrix);
+    Eigen::VectorXd x;
+    iterations[k++] = solver->solve(b, x).iterations;
+  }
+  EXPECT_LT(iterations[1], iterations[0]);
+}
+
+}  // namespace
+}  // namespace softcut::fem
