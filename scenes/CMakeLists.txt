@@ -22,13 +22,14 @@ softcut_library(scenes
     src/scene.cpp
     src/run_output.cpp
     src/scene_builder.cpp
+    src/mesh_picture.cpp
   PUBLIC_DEPENDS softcut::fem softcut::coupling nlohmann_json::nlohmann_json
   PRIVATE_DEPENDS ${VTK_LIBRARIES}
 )
 vtk_module_autoinit(TARGETS softcut_scenes MODULES ${VTK_LIBRARIES})
 
 # ---- cli ----
-add_executable(softcut cli/main.cpp cli/info_command.cpp cli/convert_command.cpp cli/validate_command.cpp cli/run_command.cpp)
+add_executable(softcut cli/main.cpp cli/info_command.cpp cli/convert_command.cpp cli/validate_command.cpp cli/run_command.cpp cli/render_command.cpp)
 target_link_libraries(softcut PRIVATE softcut::scenes nlohmann_json::nlohmann_json softcut_compile_options)
 target_compile_definitions(softcut PRIVATE SOFTCUT_VERSION="${PROJECT_VERSION}")
 # The CLI lands at the top of the build tree: ./build/softcut, as the README says.

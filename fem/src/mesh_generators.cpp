@@ -21,7 +21,8 @@ TetMesh make_box_mesh(const BoxMeshSpec& spec) {
       for (int i = 0; i <= nx; ++i)
         mesh.add_node(spec.min_corner + Vec3(extent.x() * i / nx, extent.y() * j / ny,
                                              extent.z() * k / nz));
-  auto node_id = [&](int i, int j, int k) { return static_cast<NodeId>(i + (nx + 1) * (j + (ny + 1) * k)); };
+  // Captured by value: clang before 16 cannot capture structured bindings.
+  auto node_id = [nx = nx, ny = ny](int i, int j, int k) { return static_cast<NodeId>(i + (nx + 1) * (j + (ny + 1) * k)); };
 
   // Freudenthal (Kuhn) split: one tet per axis order (a, b, c), walking the cube from corner 000
   // to 111 along e_a, then e_b, then e_c. Odd axis orders give negative volume and get two

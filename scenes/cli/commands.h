@@ -25,6 +25,8 @@ int run_info(std::span<const std::string> args);
 int run_convert(std::span<const std::string> args);
 // softcut validate SCENE [--set key.path=value]...
 int run_validate(std::span<const std::string> args);
+// softcut render MESH OUT.png [--cut-away PX,PY,PZ,NX,NY,NZ] [--view RX,RZ] [--size W,H]
+int run_render(std::span<const std::string> args);
 // softcut run SCENE [--out DIR] [--set key.path=value]... [--quiet]
 int run_run(std::span<const std::string> args);
 

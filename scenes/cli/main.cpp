@@ -21,6 +21,9 @@ Usage:
   softcut run SCENE [--out DIR] [--set key.path=value]... [--quiet]
                                simulate a JSON scene; writes DIR/scene.pvd, DIR/frames/*.vtu,
                                DIR/metrics.csv and DIR/summary.json (DIR: out/<scene name>)
+  softcut render MESH OUT.png [--cut-away PX,PY,PZ,NX,NY,NZ] [--view RX,RZ] [--size W,H]
+                               a PNG picture of a mesh (by gnuplot); --cut-away keeps the tets
+                               behind the plane and shows the inside
   softcut validate SCENE [--set key.path=value]...
                                check a JSON scene and say what it would build
                                (e.g. --set cutter.variant=mes --set time.dt=0.005)
@@ -59,6 +62,7 @@ int main(int argc, char** argv) {
     if (command == "convert") return run_convert(rest);
     if (command == "validate") return run_validate(rest);
     if (command == "run") return run_run(rest);
+    if (command == "render") return run_render(rest);
     throw UsageError{"unknown command '" + command + "' (see softcut --help)"};
   } catch (const UsageError& error) {
     std::cerr << "softcut: " << error.message << "\n";

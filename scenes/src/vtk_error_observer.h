@@ -1,6 +1,7 @@
 #pragma once
 // VtkErrorObserver: catches the errors and warnings a VTK object reports, so that they become
-// InputError (readers) or exceptions (writers) instead of text on the console.
+// InputError (readers) or exceptions (writers) instead of text on the console. VtkOutputCapture:
+// silences (and keeps the first error of) what other VTK objects would print meanwhile.
 // Internal to softcut::scenes.
 
 #include <vtkCommand.h>

@@ -4,11 +4,15 @@
 // yields a partial mesh and never prints. VTK trusts a file's structure more than a reader of
 // untrusted files may, so:
 //   - before a legacy file goes to VTK, its declared counts are checked against the file size
-//     (VTK would otherwise allocate whatever a corrupt header asks for), and a classic
-//     "CELLS n size" list is walked to check that its point counts stay inside the list (VTK's
-//     import of that list reads past its end otherwise);
+//     (VTK would otherwise allocate whatever a corrupt header asks for); every cell block VTK
+//     could read is walked (a classic "CELLS n size" list whose point counts run past its end
+//     makes VTK read out of bounds; 5.x OFFSETS must fit CONNECTIVITY); and every FIELD block
+//     among the dataset keywords is read as VTK would (VTK 9.1 crashes on one it cannot read);
+//   - before a .vtu goes to VTK, its NumberOfPoints / NumberOfCells / NumberOfComponents and the
+//     block count of compressed data are bounded by the file size;
 //   - after VTK has read a grid, its cell arrays (offsets, connectivity, types) are checked for
-//     consistency before any cell is looked at.
+//     consistency and every point id for range before any cell is looked at.
+// These checks came from fuzzing (tests/fuzz/); each finding has a case in vtk_reader_test.cpp.
 
 #include <vtkCellData.h>
 #include <vtkCellType.h>
@@ -317,6 +321,98 @@ void check_every_cell_list(std::string_view bytes, std::size_t search_start,
   }
 }
 
+// Bytes per value of a legacy data type name (lower case), 0 for "bit", -1 if unknown; "string"
+// arrays are not followed here (-2).
+int legacy_type_size(std::string_view type) {
+  if (type == "bit") return 0;
+  if (type == "unsigned_char" || type == "char" || type == "signed_char") return 1;
+  if (type == "unsigned_short" || type == "short") return 2;
+  if (type == "unsigned_int" || type == "int" || type == "float") return 4;
+  if (type == "unsigned_long" || type == "long" || type == "double" || type == "vtkidtype" ||
+      type == "vtktypeint64" || type == "vtktypeuint64" || type == "unsigned_long_long" ||
+      type == "long_long")
+    return 8;
+  if (type == "string" || type == "utf8_string" || type == "variant") return -2;
+  return -1;
+}
+
+// A FIELD block among the dataset's own keywords: when any of its arrays fails to read, VTK 9.1's
+// vtkUnstructuredGridReader dereferences the null field data it gets back and crashes. Where the
+// dataset keywords end cannot be told without following every binary block as VTK does, so every
+// word that starts with "field" is read here as the FIELD block VTK would read there (blocks in
+// POINT_DATA and CELL_DATA have the same form), and a block VTK could not read is an error.
+void check_dataset_field_blocks(std::string_view bytes, std::size_t search_start, bool binary,
+                                const std::string& source) {
+  std::string lower(bytes);
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const auto blank = [](char c) {
+    return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f';
+  };
+  std::size_t position = search_start;  // where the last block read ends
+  for (std::size_t found = lower.find("field", search_start); found != std::string::npos;
+       found = lower.find("field", std::max(found + 5, position))) {
+    if (found > 0 && !blank(bytes[found - 1])) continue;  // inside a word, e.g. an array name
+    position = found;
+    const auto fail = [&](const std::string& problem) {
+      throw InputError(source, "byte " + std::to_string(found), "in the FIELD block here: " + problem);
+    };
+    const auto word = [&]() {
+      while (position < bytes.size() && blank(bytes[position])) ++position;
+      const std::size_t start = position;
+      while (position < bytes.size() && !blank(bytes[position])) ++position;
+      return std::string_view(lower).substr(start, position - start);
+    };
+    const auto integer = [&](std::string_view what) {
+      while (position < bytes.size() && blank(bytes[position])) ++position;
+      std::int64_t value = 0;
+      const auto [stop, error] = std::from_chars(bytes.data() + position, bytes.data() + bytes.size(), value);
+      if (error != std::errc() || value < 0) fail("expected " + std::string(what));
+      position = static_cast<std::size_t>(stop - bytes.data());
+      return static_cast<std::uint64_t>(value);
+    };
+    word();  // "field" and whatever the word holds after it
+    word();  // the block's name
+    const std::uint64_t arrays = integer("the number of arrays");
+    if (arrays > bytes.size()) fail("more arrays than the file can hold");
+    for (std::uint64_t a = 0; a < arrays; ++a) {
+      const std::string_view name = word();
+      if (name.empty()) fail("unexpected end of file, expected an array");
+      if (name == "null_array") continue;
+      const std::uint64_t components = integer("the number of components");
+      const std::uint64_t tuples = integer("the number of tuples");
+      const std::string_view type = word();
+      const int size = legacy_type_size(type);
+      if (size == -1) fail("unknown array type " + quoted(type));
+      if (size == -2) break;  // string arrays: the rest of this block is left to VTK
+      if (components != 0 && tuples > bytes.size() / components) fail("an array larger than the file");
+      const std::uint64_t values = components * tuples;
+      if (binary) {
+        while (position < bytes.size() && bytes[position] != '\n') ++position;  // VTK's getline
+        if (position < bytes.size()) ++position;
+        const std::uint64_t length = size == 0 ? (values + 7) / 8 : values * static_cast<std::uint64_t>(size);
+        if (length > bytes.size() - position) fail("an array that runs past the end of the file");
+        position += static_cast<std::size_t>(length);
+      } else {
+        for (std::uint64_t v = 0; v < values; ++v) {
+          while (position < bytes.size() && blank(bytes[position])) ++position;
+          double value = 0;
+          const auto [stop, error] = std::from_chars(bytes.data() + position, bytes.data() + bytes.size(), value);
+          if (error != std::errc() && error != std::errc::result_out_of_range)
+            fail("an array value that is not a number");
+          position = static_cast<std::size_t>(stop - bytes.data());
+        }
+      }
+      // An optional METADATA block (VTK 8.2 and later) ends at an empty line.
+      std::size_t peek = position;
+      while (peek < bytes.size() && blank(bytes[peek])) ++peek;
+      if (std::string_view(lower).substr(peek, 8) == "metadata") {
+        const std::size_t empty_line = bytes.find("\n\n", peek);
+        position = empty_line == std::string_view::npos ? bytes.size() : empty_line + 1;
+      }
+    }
+  }
+}
+
 bool is_vtk_type_name(std::string_view token) {
   for (std::string_view name : {"bit", "unsigned_char", "char", "unsigned_short", "short",
                                 "unsigned_int", "int", "unsigned_long", "long", "float", "double",
@@ -394,8 +490,9 @@ void check_legacy_header_and_counts(std::string_view bytes, const std::string& s
       types_line = index;
     }
   }
-  check_every_cell_list(bytes, static_cast<std::size_t>(lines[dataset_line].data() - bytes.data()),
-                        dataset_line + 1, major_version, binary, source);
+  const auto dataset_offset = static_cast<std::size_t>(lines[dataset_line].data() - bytes.data());
+  check_dataset_field_blocks(bytes, dataset_offset, binary, source);
+  check_every_cell_list(bytes, dataset_offset, dataset_line + 1, major_version, binary, source);
   // VTK sizes the grid's type array by the cell count, whatever CELL_TYPES declares.
   if (declared_cells && declared_types && *declared_cells != *declared_types)
     throw InputError(source, line_location(types_line),

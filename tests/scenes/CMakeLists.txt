@@ -22,5 +22,5 @@ set_tests_properties(scenes_missing_external_data_fails PROPERTIES
 
 # ---- scenes ----
 softcut_add_test(scenes_scene_tests
-  SOURCES json_reader_test.cpp scene_test.cpp run_output_test.cpp
+  SOURCES json_reader_test.cpp scene_test.cpp run_output_test.cpp mesh_picture_test.cpp
   LIBS softcut::scenes)

@@ -259,6 +259,51 @@ TEST_F(VtkBadFiles, LegacyBinaryGarbage) {
   bad("garbage.vtk", garbage, {"garbage.vtk", "CELLS"});
 }
 
+// Files the fuzzer found that crashed VTK 9.1 itself or made it ask for gigabytes; each must
+// now be one InputError, found before VTK reads the file.
+TEST_F(VtkBadFiles, LegacyFilesThatCrashedVtk) {
+  // VTK takes any word starting with "cells" for CELLS, and walks a classic list past its end.
+  bad("prefix.vtk", legacy30("CELLSxyz 3 12\n1 4\n10 0 1 2 3\n4 1 2 3 4\n", kTypes),
+      {"prefix.vtk:line 13", "cell 1 declares 10 points"});
+  // Before version 5, VTK reads a classic list whatever follows CELLS.
+  bad("offsets.vtk",
+      "# vtk DataFile Version 2.0\nt\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 5 double\n"
+      "0 0 0\n1 0 0\n0 1 0\n0 0 1\n1 1 1\nCELLS 3 8\nOFFSETS vtktypeint64\n0 4 8\n"
+      "CONNECTIVITY vtktypeint64\n0 1 2 3 1 2 3 4\nCELL_TYPES 2\n10\n10\n",
+      {"offsets.vtk:line 12", "integer in the CELLS list", "'OFFSETS'"});
+  // Version 5 offsets that do not fit the connectivity.
+  bad("modern.vtk",
+      "# vtk DataFile Version 5.1\nt\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 5 double\n"
+      "0 0 0\n1 0 0\n0 1 0\n0 0 1\n1 1 1\nCELLS 3 8\nOFFSETS vtktypeint64\n0 4 9\n"
+      "CONNECTIVITY vtktypeint64\n0 1 2 3 1 2 3 4\nCELL_TYPES 2\n10\n10\n",
+      {"modern.vtk:line 13", "cell offset 9 is past the 8 connectivity values"});
+  // A dataset FIELD block VTK cannot read (it dereferences the null field data it gets back).
+  bad("field.vtk",
+      "# vtk DataFile Version 3.0\nt\nASCII\nDATASET UNSTRUCTURED_GRID\n"
+      "FIELD FieldData 1\nTIME 1 1 quaternion\n0\n" + std::string(kLegacy30Head).substr(68) +
+          kCells + kTypes,
+      {"field.vtk:byte 61", "FIELD block", "unknown array type 'quaternion'"});
+}
+
+TEST_F(VtkBadFiles, VtuCompressedHeaderAskingForGigabytes) {
+  vtkNew<vtkXMLUnstructuredGridWriter> writer;
+  const auto file = folder_.path() / "zlib.vtu";
+  writer->SetFileName(file.string().c_str());
+  writer->SetInputData(make_grid(true));
+  writer->SetDataModeToBinary();
+  writer->SetCompressorTypeToZLib();
+  ASSERT_EQ(writer->Write(), 1);
+  std::string text = testing::read_text(file);
+  // The first base64 characters of the connectivity hold its block count: make it 2^32 - 1.
+  const std::size_t connectivity = text.find("Name=\"connectivity\"");
+  ASSERT_NE(connectivity, std::string::npos);
+  const std::size_t data = text.find_first_not_of(" \n", text.find('>', connectivity) + 1);
+  text.replace(data, 8, "/////wAA");
+  bad("blocks.vtu", text, {"blocks.vtu:byte", "compressed data declares 4294967295 blocks"});
+  text.replace(text.find("NumberOfPoints=\"5\""), 18, "NumberOfPoints=\"99999999999\"");
+  bad("points.vtu", text, {"points.vtu:byte", "NumberOfPoints 99999999999 is more than"});
+}
+
 TEST_F(VtkBadFiles, Vtu) {
   bad("empty.vtu", "", {"empty.vtu", "not a VTK XML UnstructuredGrid"});
   bad("text.vtu", "hello world\n", {"text.vtu", "not a VTK XML UnstructuredGrid"});

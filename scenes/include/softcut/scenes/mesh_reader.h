@@ -12,7 +12,8 @@
 //   .vtk         legacy VTK unstructured grid, ASCII or binary (through vtkUnstructuredGridReader).
 //   .vtu         VTK XML unstructured grid (through vtkXMLUnstructuredGridReader).
 //   .mesh        Medit ASCII: Vertices and Tetrahedra (their reference is the physical tag);
-//                other keywords are skipped.
+//                Medit's other keywords are skipped; an unknown word is an error (a misspelt or
+//                cut-off "Tetrahedra" must not silently drop its records).
 // For .vtk and .vtu a cell data array "gmsh:physical" (as meshio writes it), if present, gives
 // the physical tags.
 //
@@ -33,6 +34,12 @@
 //     using a node twice, a NaN or Inf coordinate;
 //   - a zero-volume tet: |6V| <= 1e-14 * Lmax^3 (Lmax its longest edge), or 6V exactly 0;
 //   - two tets with the same node set;
+//   - tets that do not fit together (a face in three tets, tets overlapping across a face, a
+//     boundary with a hole or a T-junction), as TetMesh::validate() finds them; a boundary that is
+//     non-manifold at an edge or a vertex is accepted (it is not corrupt data, and cut meshes
+//     written with removed tets have it);
+//   - VTK structures that disagree (cell offsets, the cell types count, FIELD blocks VTK cannot
+//     read), checked before VTK's own reader sees them;
 //   - second-order tets (10 or more nodes): refused rather than silently dropped or linearised;
 //   - a file with no tets at all.
 
