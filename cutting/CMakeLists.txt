@@ -18,6 +18,7 @@ softcut_library(cutting
     src/cut_geometry.cpp
     src/mes_through_cut.cpp
     src/progressive_cutter.cpp
+    src/topology_change.cpp
   PUBLIC_DEPENDS softcut::fem
 )
 

@@ -155,17 +155,20 @@ StepMetrics Simulation::measure(const fem::StepReport& report, bool probe) {
     m.min_dihedral_deg = quality.min_dihedral_deg;
     if (setup_.probe_inverted) m.inverted = static_cast<double>(quality.inverted);
   }
-  // The monitor also guards against NaN/Inf and runaway energy; it runs every step.
+  // Every step: the cheap NaN/Inf guard. Probe steps: the monitor (an assembly for the energies,
+  // and the costly spectral and condition estimates when asked), which also stops runaway energy.
+  fem::check_finite(state_, "step " + std::to_string(steps_taken_));
+  if (!probe || !(setup_.probe_energy || setup_.probe_condition || setup_.probe_lambda_max)) return m;
   const fem::StabilityRecord record = monitor_.record(*system_, state_, report, integrator_.get());
-  if (probe && setup_.probe_energy) {
+  if (setup_.probe_energy) {
     m.kinetic_energy = record.energies.kinetic;
     m.elastic_energy = record.energies.elastic;
     m.potential_energy = record.energies.gravitational + record.energies.external_work_potential;
     m.energy_drift = record.energy_drift;
   }
-  if (probe && record.reciprocal_condition && *record.reciprocal_condition > 0.0)
+  if (record.reciprocal_condition && *record.reciprocal_condition > 0.0)
     m.condition_estimate = 1.0 / *record.reciprocal_condition;
-  if (probe && record.spectral) {
+  if (record.spectral) {
     m.lambda_max = record.spectral->largest_eigenvalue;
     m.critical_dt = record.spectral->critical_time_step;
   }

@@ -17,9 +17,9 @@
 // "Split from node m" is the pulling triangulation: a cone from m over every boundary triangle
 // of the piece that does not contain m. It needs every face of the piece whose plane holds m to
 // be a fan from m (else a cone tet would be flat), which the lower-id quad rule gives for the
-// tet vertices chosen (subdivision_pattern.h); CanonicalBuilder::tet throws on a flat tet. Faces inside the tet (crack polygons,
-// the bipyramid's quad) are split by fixed local rules, the same for both sides of the crack so
-// the two crack surfaces coincide.
+// tet vertices chosen (subdivision_pattern.h); CanonicalBuilder::tet throws on a flat tet. Faces
+// inside the tet (crack polygons, the bipyramid's quad) are split by fixed local rules, the same
+// for both sides of the crack so the two crack surfaces coincide.
 //
 // Sub-tets are oriented on a reference geometry of the class (a planar cut realising the
 // canonical state): a sub-tet's orientation is combinatorial, the same for every geometry in
@@ -51,11 +51,12 @@ PatternNode F(int f) { return PatternNode::face_point(f); }
 // A planar cut realising one canonical state on the unit corner tet.
 struct ReferenceCut {
   std::array<double, kTetEdgeCount> edge_parameter{};  // from the edge's lower local vertex
-  std::array<Vec3, kTetFaceCount> face_point{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+  std::array<Vec3, kTetFaceCount> face_point{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(),
+                                             Vec3::Zero()};
 };
 
-const std::array<Vec3, kTetVertexCount> kReferenceVertices{
-    Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
+const std::array<Vec3, kTetVertexCount> kReferenceVertices{Vec3(0, 0, 0), Vec3(1, 0, 0),
+                                                           Vec3(0, 1, 0), Vec3(0, 0, 1)};
 
 ReferenceCut half_way_cut() {
   ReferenceCut cut;
@@ -104,7 +105,8 @@ class CanonicalBuilder {
   }
 
   void tet(PatternNode p, PatternNode q, PatternNode r, PatternNode s) {
-    const double volume = fem::signed_tet_volume(position(p), position(q), position(r), position(s));
+    const double volume =
+        fem::signed_tet_volume(position(p), position(q), position(r), position(s));
     if (std::abs(volume) < 1e-9)
       throw std::logic_error("canonical_pattern: degenerate template tet (" + to_string(p) + " " +
                              to_string(q) + " " + to_string(r) + " " + to_string(s) + ")");
@@ -130,7 +132,8 @@ class CanonicalBuilder {
  private:
   Vec3 position(const PatternNode& node) const {
     switch (node.kind) {
-      case PatternNodeKind::vertex: return kReferenceVertices[static_cast<std::size_t>(node.a)];
+      case PatternNodeKind::vertex:
+        return kReferenceVertices[static_cast<std::size_t>(node.a)];
       case PatternNodeKind::edge_point: {
         const int e = node.edge();
         const auto& ends = fem::kLocalEdgeVertices[static_cast<std::size_t>(e)];
@@ -138,7 +141,8 @@ class CanonicalBuilder {
         const Vec3& to = kReferenceVertices[static_cast<std::size_t>(ends[1])];
         return from + reference_.edge_parameter[static_cast<std::size_t>(e)] * (to - from);
       }
-      case PatternNodeKind::face_point: return reference_.face_point[static_cast<std::size_t>(node.a)];
+      case PatternNodeKind::face_point:
+        return reference_.face_point[static_cast<std::size_t>(node.a)];
     }
     throw std::logic_error("canonical_pattern: unknown node kind");
   }
@@ -173,7 +177,8 @@ SubdivisionPattern pattern_a(const std::array<int, 4>& rank) {
 
 SubdivisionPattern pattern_b(const std::array<int, 4>& rank) {
   CanonicalBuilder b(half_way_cut(), rank);
-  for (const auto& [p, q, r, s] : {std::array<int, 4>{0, 1, 2, 3}, std::array<int, 4>{2, 3, 0, 1}}) {
+  for (const auto& [p, q, r, s] :
+       {std::array<int, 4>{0, 1, 2, 3}, std::array<int, 4>{2, 3, 0, 1}}) {
     // Side {p, q}; the cut edges join p and q to r and s.
     const PatternNode pr = X(p, r), ps = X(p, s), qr = X(q, r), qs = X(q, s);
     std::vector<Triangle> prism{{V(p), pr, ps}, {V(q), qr, qs}};
@@ -194,9 +199,9 @@ SubdivisionPattern pattern_c(const std::array<int, 4>& rank) {
   b.tet(V(0), X(0, 1), p, q);
   b.tet(V(1), X(1, 0), p, q);
   // The quad p v3 v2 q, split by the diagonal through the lower of v2, v3.
-  const std::vector<Triangle> quad =
-      b.lower(2, 3) == 2 ? std::vector<Triangle>{{p, V(3), V(2)}, {p, V(2), q}}
-                         : std::vector<Triangle>{{q, p, V(3)}, {q, V(3), V(2)}};
+  const std::vector<Triangle> quad = b.lower(2, 3) == 2
+                                         ? std::vector<Triangle>{{p, V(3), V(2)}, {p, V(2), q}}
+                                         : std::vector<Triangle>{{q, p, V(3)}, {q, V(3), V(2)}};
   b.cone(V(0), quad);
   b.cone(V(1), quad);
   return b.take();
@@ -209,9 +214,8 @@ SubdivisionPattern pattern_d(const std::array<int, 4>& rank) {
   b.cone(V(0), {{X(0, 1), p, q}, {X(0, 1), q, X(0, 2)}});
   b.tet(V(0), V(3), p, q);
   const PatternNode x1 = X(1, 0), x2 = X(2, 0);
-  std::vector<Triangle> rest{{V(1), V(2), V(3)}, {p, x1, V(1)}, {p, V(1), V(3)},
-                             {q, V(3), V(2)},    {q, V(2), x2}, {x1, p, q},
-                             {x1, q, x2},        {p, q, V(3)}};
+  std::vector<Triangle> rest{{V(1), V(2), V(3)}, {p, x1, V(1)}, {p, V(1), V(3)}, {q, V(3), V(2)},
+                             {q, V(2), x2},      {x1, p, q},    {x1, q, x2},     {p, q, V(3)}};
   rest = joined(rest, b.face_quad(1, x1, 2, x2));  // on f3
   b.cone(V(b.lower(1, 2)), rest);
   return b.take();
@@ -235,16 +239,16 @@ SubdivisionPattern pattern_e(const std::array<int, 4>& rank) {
   };
   {
     const PatternNode x01 = X(0, 1), x03 = X(0, 3), x21 = X(2, 1);
-    std::vector<Triangle> side{{V(0), x01, x03}, {p, x21, V(2)}, {q, V(0), x03}, {q, V(2), V(0)},
-                               {p, q, V(2)}};
+    std::vector<Triangle> side{
+        {V(0), x01, x03}, {p, x21, V(2)}, {q, V(0), x03}, {q, V(2), V(0)}, {p, q, V(2)}};
     side = joined(side, b.face_quad(0, x01, 2, x21));  // on f3
     side = joined(side, crack(x03, x01, x21));
     b.cone(side02_takes_v0 ? (fan_from_12 ? x21 : V(0)) : x01, side);
   }
   {
     const PatternNode x10 = X(1, 0), x30 = X(3, 0), x12 = X(1, 2);
-    std::vector<Triangle> side{{V(1), x12, x10}, {p, V(1), x12}, {p, V(3), V(1)}, {q, x30, V(3)},
-                               {p, q, V(3)}};
+    std::vector<Triangle> side{
+        {V(1), x12, x10}, {p, V(1), x12}, {p, V(3), V(1)}, {q, x30, V(3)}, {p, q, V(3)}};
     side = joined(side, b.face_quad(1, x10, 3, x30));  // on f2
     side = joined(side, crack(x30, x10, x12));
     b.cone(side13_takes_v1 ? V(1) : x10, side);
@@ -279,7 +283,8 @@ SubdivisionPattern canonical_pattern(PatternFamily family, const CutState& canon
   const CutPhase phase = phase_of(canonical_state);
   if (family == PatternFamily::mes && (phase == CutPhase::start || phase == CutPhase::cutting))
     throw std::invalid_argument("canonical_pattern: MES patterns exist for end states only, not " +
-                                std::string(to_string(phase)) + " state " + to_string(canonical_state));
+                                std::string(to_string(phase)) + " state " +
+                                to_string(canonical_state));
   if (canonical_state != canonicalize(canonical_state).state)
     throw std::invalid_argument("canonical_pattern: " + to_string(canonical_state) +
                                 " is not a canonical representative");
@@ -287,7 +292,8 @@ SubdivisionPattern canonical_pattern(PatternFamily family, const CutState& canon
 
   // The SS patterns share the MES topology of the class the state freezes into (see README).
   switch (canonical_state.cut_edge_count()) {
-    case 0: return whole_tet();  // 0x01: the tip's notch lies in one face
+    case 0:
+      return whole_tet();  // 0x01: the tip's notch lies in one face
     case 1:
       expect_canonical(canonical_state, 0b000001, {0, 0, 1, 1});
       return pattern_c(vertex_rank);
@@ -304,7 +310,8 @@ SubdivisionPattern canonical_pattern(PatternFamily family, const CutState& canon
     case 4:
       expect_canonical(canonical_state, 0b011110, {0, 0, 0, 0});
       return pattern_b(vertex_rank);
-    default: break;
+    default:
+      break;
   }
   throw std::logic_error("canonical_pattern: no template for " + to_string(canonical_state));
 }

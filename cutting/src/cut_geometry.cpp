@@ -28,8 +28,7 @@ std::optional<double> crossing_of(const fem::TetMesh& mesh, const fem::EdgeKey& 
       throw std::runtime_error("cutting: degenerate contact of the swept surface with " +
                                edge_text(edge) + " (snapping is not built)");
     if (parameter)
-      throw std::runtime_error("cutting: the swept surface crosses " + edge_text(edge) +
-                               " twice");
+      throw std::runtime_error("cutting: the swept surface crosses " + edge_text(edge) + " twice");
     parameter = contact.parameter;
   }
   return parameter;
@@ -73,6 +72,5 @@ std::array<double, 3> barycentric(const fem::Vec3& x, const fem::Vec3& a, const 
   const double wb = n.dot((a - c).cross(x - c)) / area2;
   return {wa, wb, 1.0 - wa - wb};
 }
-
 
 }  // namespace softcut::cutting::detail

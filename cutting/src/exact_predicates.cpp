@@ -62,7 +62,8 @@ int orient3d_exact(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eig
     int k = 0;
     for (int i = 0; i < 4; ++i) {
       const int col = perm[static_cast<std::size_t>(i)];
-      if (col != 0) factor[static_cast<std::size_t>(k++)] = (*rows[static_cast<std::size_t>(i)])(col - 1);
+      if (col != 0)
+        factor[static_cast<std::size_t>(k++)] = (*rows[static_cast<std::size_t>(i)])(col - 1);
     }
     double p, e;
     two_product(factor[0], factor[1], p, e);

@@ -12,7 +12,7 @@
 #include "softcut/cutting/subdivision_pattern.h"
 
 namespace softcut::cutting {
-ThroughCutResult cut_through(fem::TetMesh& mesh, SpatialGrid& grid, const SweptSurface& surface) {
+TopologyChange cut_through(fem::TetMesh& mesh, SpatialGrid& grid, const SweptSurface& surface) {
   using detail::barycentric;
   using detail::crossing_of;
   using detail::front_point_of;
@@ -47,7 +47,8 @@ ThroughCutResult cut_through(fem::TetMesh& mesh, SpatialGrid& grid, const SweptS
       if (crossing.at(fem::edge_key_of(mesh.tet(t), e)))
         state.cut_edges = static_cast<std::uint8_t>(state.cut_edges | 1u << e);
     for (int f = 0; f < 4; ++f)
-      if (front.at(fem::face_key_of(mesh.tet(t), f))) state.front_points[static_cast<std::size_t>(f)] = 1;
+      if (front.at(fem::face_key_of(mesh.tet(t), f)))
+        state.front_points[static_cast<std::size_t>(f)] = 1;
     if (state.cut_edges == 0 && state.front_point_count() == 0) continue;
     const CutDefect defect = find_defect(state);
     if (defect != CutDefect::none)
@@ -57,20 +58,23 @@ ThroughCutResult cut_through(fem::TetMesh& mesh, SpatialGrid& grid, const SweptS
     cut_tets.emplace_back(t, state);
   }
   // 4. Subdivide: one node per (edge, side), shared by all tets around the edge on that side.
-  ThroughCutResult result;
+  TopologyChange result;
   std::map<std::pair<fem::EdgeKey, fem::NodeId>, fem::NodeId> copies;
   std::map<fem::FaceKey, fem::NodeId> front_nodes;
   auto node_of = [&](const MeshPatternNode& node) -> fem::NodeId {
     if (node.kind == PatternNodeKind::vertex) return node.vertex;
     if (node.kind == PatternNodeKind::face_point) {
-      if (const auto found = front_nodes.find(node.face); found != front_nodes.end()) return found->second;
+      if (const auto found = front_nodes.find(node.face); found != front_nodes.end())
+        return found->second;
       const fem::Vec3 position = *front.at(node.face);
       const fem::NodeId id = mesh.add_node(position);
       front_nodes.emplace(node.face, id);
       const auto& [a, b, c] = node.face.nodes;
-      result.new_nodes.push_back({id, PatternNodeKind::face_point, {a, b, c},
-                                  barycentric(position, mesh.rest_position(a), mesh.rest_position(b),
-                                              mesh.rest_position(c)),
+      result.new_nodes.push_back({id,
+                                  PatternNodeKind::face_point,
+                                  {a, b, c},
+                                  barycentric(position, mesh.rest_position(a),
+                                              mesh.rest_position(b), mesh.rest_position(c)),
                                   fem::kInvalidNode});
       return id;
     }
@@ -81,9 +85,11 @@ ThroughCutResult cut_through(fem::TetMesh& mesh, SpatialGrid& grid, const SweptS
                                weight * mesh.rest_position(node.edge.nodes[1]);
     const fem::NodeId id = mesh.add_node(position);
     copies.emplace(key, id);
-    result.new_nodes.push_back({id, PatternNodeKind::edge_point,
+    result.new_nodes.push_back({id,
+                                PatternNodeKind::edge_point,
                                 {node.edge.nodes[0], node.edge.nodes[1], fem::kInvalidNode},
-                                {1 - weight, weight, 0.0}, node.vertex});
+                                {1 - weight, weight, 0.0},
+                                node.vertex});
     return id;
   };
   for (const auto& [t, state] : cut_tets) {

@@ -40,10 +40,12 @@ int PatternNode::edge() const {
 
 PatternNode permuted(const PatternNode& node, const TetPermutation& permutation) {
   switch (node.kind) {
-    case PatternNodeKind::vertex: return PatternNode::vertex(permutation.vertex(node.a));
+    case PatternNodeKind::vertex:
+      return PatternNode::vertex(permutation.vertex(node.a));
     case PatternNodeKind::edge_point:
       return PatternNode::edge_point(permutation.vertex(node.a), permutation.vertex(node.b));
-    case PatternNodeKind::face_point: return PatternNode::face_point(permutation.face(node.a));
+    case PatternNodeKind::face_point:
+      return PatternNode::face_point(permutation.face(node.a));
   }
   throw std::logic_error("permuted: unknown pattern node kind");
 }

@@ -67,7 +67,8 @@ CutStepReport ProgressiveCutter::step(const BladePose& from, const BladePose& to
     }
   }
   std::vector<Change> changes;
-  for (int key : record_keys) changes.push_back({key, fem::kInvalidTet, records_.at(key).nodes, records_.at(key).state, -1});
+  for (int key : record_keys)
+    changes.push_back({key, fem::kInvalidTet, records_.at(key).nodes, records_.at(key).state, -1});
   for (fem::TetId t : ordinary) changes.push_back({-1, t, mesh_.tet(t), catalog.start(), -1});
 
   // 2. Cut data on the originals' edges and faces, once per key (exact decisions).
@@ -98,17 +99,20 @@ CutStepReport ProgressiveCutter::step(const BladePose& from, const BladePose& to
         state.cut_edges = static_cast<std::uint8_t>(state.cut_edges | 1u << e);
     }
     for (int f = 0; f < 4; ++f)
-      if (fronts.count(fem::face_key_of(change.nodes, f))) state.front_points[static_cast<std::size_t>(f)] = 1;
+      if (fronts.count(fem::face_key_of(change.nodes, f)))
+        state.front_points[static_cast<std::size_t>(f)] = 1;
     state.tool_inside = state.front_point_count() > 0;
     const auto id = catalog.observe(state);
     if (!id)
-      throw std::runtime_error("ProgressiveCutter::step: " + tet_text(change.nodes) + " would be in " +
-                               to_string(state) + ", which has no pattern (" +
-                               std::string(to_string(find_defect(StateCatalog::normalise_observation(state)))) + ")");
+      throw std::runtime_error(
+          "ProgressiveCutter::step: " + tet_text(change.nodes) + " would be in " +
+          to_string(state) + ", which has no pattern (" +
+          std::string(to_string(find_defect(StateCatalog::normalise_observation(state)))) + ")");
     change.to = *id;
     if (machine_.plan_step(change.from, change.to).kind == StepKind::unreachable)
-      throw std::runtime_error("ProgressiveCutter::step: " + tet_text(change.nodes) + " cannot go from " +
-                               to_string(catalog.at(change.from).state) + " to " + to_string(state));
+      throw std::runtime_error("ProgressiveCutter::step: " + tet_text(change.nodes) +
+                               " cannot go from " + to_string(catalog.at(change.from).state) +
+                               " to " + to_string(state));
     if (change.record < 0 && change.to == catalog.start()) continue;  // untouched
     effective.push_back(change);
   }
@@ -120,15 +124,24 @@ CutStepReport ProgressiveCutter::step(const BladePose& from, const BladePose& to
   for (const auto& [face, x] : fronts) {
     if (const auto found = front_nodes_.find(face); found != front_nodes_.end()) {
       mesh_.set_rest_position(found->second, x);
-      report.moved_nodes.push_back(found->second);
+      const auto& [a, b, c] = face.nodes;
+      report.change.moved_nodes.push_back(
+          {found->second,
+           PatternNodeKind::face_point,
+           {a, b, c},
+           detail::barycentric(x, mesh_.rest_position(a), mesh_.rest_position(b), mesh_.rest_position(c)),
+           fem::kInvalidNode});
       front_nodes.emplace(face, found->second);
     } else {
       const fem::NodeId id = mesh_.add_node(x);
       const auto& [a, b, c] = face.nodes;
-      report.new_nodes.push_back({id, PatternNodeKind::face_point, {a, b, c},
-                                  detail::barycentric(x, mesh_.rest_position(a), mesh_.rest_position(b),
-                                                      mesh_.rest_position(c)),
-                                  fem::kInvalidNode});
+      report.change.new_nodes.push_back(
+          {id,
+           PatternNodeKind::face_point,
+           {a, b, c},
+           detail::barycentric(x, mesh_.rest_position(a), mesh_.rest_position(b),
+                               mesh_.rest_position(c)),
+           fem::kInvalidNode});
       front_nodes.emplace(face, id);
     }
   }
@@ -145,7 +158,9 @@ CutStepReport ProgressiveCutter::withdraw() {
     CutState frozen = catalog.at(record.state).state;
     frozen.tool_inside = false;
     const auto id = catalog.observe(frozen);
-    if (!id) throw std::logic_error("ProgressiveCutter::withdraw: no frozen state for " + to_string(frozen));
+    if (!id)
+      throw std::logic_error("ProgressiveCutter::withdraw: no frozen state for " +
+                             to_string(frozen));
     changes.push_back({key, fem::kInvalidTet, record.nodes, record.state, *id});
   }
   CutStepReport report;
@@ -156,9 +171,12 @@ CutStepReport ProgressiveCutter::withdraw() {
 
 fem::NodeId ProgressiveCutter::node_for(const MeshPatternNode& node, CutStepReport& report) {
   switch (node.kind) {
-    case PatternNodeKind::vertex: return node.vertex;
-    case PatternNodeKind::face_point: return front_nodes_.at(node.face);
-    case PatternNodeKind::edge_point: break;
+    case PatternNodeKind::vertex:
+      return node.vertex;
+    case PatternNodeKind::face_point:
+      return front_nodes_.at(node.face);
+    case PatternNodeKind::edge_point:
+      break;
   }
   const auto key = std::pair{node.edge, node.vertex};
   if (const auto found = edge_copies_.find(key); found != edge_copies_.end()) return found->second;
@@ -166,9 +184,11 @@ fem::NodeId ProgressiveCutter::node_for(const MeshPatternNode& node, CutStepRepo
   const fem::NodeId id = mesh_.add_node((1 - t) * mesh_.rest_position(node.edge.nodes[0]) +
                                         t * mesh_.rest_position(node.edge.nodes[1]));
   edge_copies_.emplace(key, id);
-  report.new_nodes.push_back({id, PatternNodeKind::edge_point,
-                              {node.edge.nodes[0], node.edge.nodes[1], fem::kInvalidNode},
-                              {1 - t, t, 0.0}, node.vertex});
+  report.change.new_nodes.push_back({id,
+                                     PatternNodeKind::edge_point,
+                                     {node.edge.nodes[0], node.edge.nodes[1], fem::kInvalidNode},
+                                     {1 - t, t, 0.0},
+                                     node.vertex});
   return id;
 }
 
@@ -200,8 +220,9 @@ void ProgressiveCutter::apply(const std::vector<Change>& changes, CutStepReport&
     const CutState& target = catalog.at(change.to).state;
     const SubdivisionPattern next = pattern(family, target, change.nodes);
 
-    std::vector<fem::TetId> old_pieces =
-        change.record >= 0 ? records_.at(change.record).pieces : std::vector<fem::TetId>{change.ordinary};
+    std::vector<fem::TetId> old_pieces = change.record >= 0
+                                             ? records_.at(change.record).pieces
+                                             : std::vector<fem::TetId>{change.ordinary};
     // A state change that keeps the sub-tets (e.g. freezing a cutting state into its partial
     // class) is no deletion: the pieces stay.
     const bool same_pieces =
@@ -216,15 +237,16 @@ void ProgressiveCutter::apply(const std::vector<Change>& changes, CutStepReport&
         grid_.remove(t);
         mesh_.remove_tet(t);
         record_of_piece_.erase(t);
-        report.removed_tets.push_back(t);
+        report.change.removed_tets.push_back(t);
         ++counters.tets_removed;
       }
       for (const auto& sub_tet : next.tets) {
         fem::TetNodes ids{};
-        for (std::size_t k = 0; k < 4; ++k) ids[k] = node_for(mesh_node(sub_tet[k], change.nodes), report);
+        for (std::size_t k = 0; k < 4; ++k)
+          ids[k] = node_for(mesh_node(sub_tet[k], change.nodes), report);
         const fem::TetId added = mesh_.add_tet(ids);
         grid_.insert(added, SpatialGrid::tet_box(ids, mesh_.rest_positions()));
-        report.added_tets.push_back(added);
+        report.change.added_tets.push_back(added);
         pieces.push_back(added);
         ++counters.tets_added;
       }

@@ -22,10 +22,13 @@ SegmentTriangleContact coplanar_contact(const Vec3& p, const Vec3& q, const Vec3
     if (orient3d(a, b, c, off) == 0) off = a + Vec3::UnitZ();
     if (orient3d(a, b, c, off) == 0) return {};  // a flat triangle has no interior to cross
   }
-  auto in_plane = [&](const Vec3& x, const Vec3& y, const Vec3& z) { return orient3d(x, y, z, off); };
+  auto in_plane = [&](const Vec3& x, const Vec3& y, const Vec3& z) {
+    return orient3d(x, y, z, off);
+  };
   // Triangle edge (u, v) with opposite corner w separates if p and q lie strictly beyond it.
-  for (const auto& [u, v, w] : {std::array<const Vec3*, 3>{&a, &b, &c}, std::array<const Vec3*, 3>{&b, &c, &a},
-                                std::array<const Vec3*, 3>{&c, &a, &b}}) {
+  for (const auto& [u, v, w] :
+       {std::array<const Vec3*, 3>{&a, &b, &c}, std::array<const Vec3*, 3>{&b, &c, &a},
+        std::array<const Vec3*, 3>{&c, &a, &b}}) {
     const int inside = in_plane(*u, *v, *w);
     if (in_plane(*u, *v, p) == -inside && in_plane(*u, *v, q) == -inside) return {};
   }
@@ -61,7 +64,8 @@ SegmentTriangleContact segment_triangle_contact(const Vec3& p, const Vec3& q,
     return {ContactKind::degenerate, 0.0};
   }
   if (some_positive && some_negative) return {};
-  if (!all_positive && !all_negative) return {ContactKind::degenerate, 0.0};  // through an edge or corner
+  if (!all_positive && !all_negative)
+    return {ContactKind::degenerate, 0.0};  // through an edge or corner
 
   // Transversal: the parameter from the signed distances to the plane (a rounded construction,
   // clamped into the open interval the predicates certified).

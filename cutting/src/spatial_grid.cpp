@@ -29,11 +29,13 @@ SpatialGrid SpatialGrid::over_mesh(const fem::TetMesh& mesh, std::span<const fem
     }
   });
   SpatialGrid grid(edges > 0 && length > 0 ? length / static_cast<double>(edges) : 1.0);
-  mesh.for_each_tet([&](fem::TetId id, const fem::TetNodes& tet) { grid.insert(id, tet_box(tet, positions)); });
+  mesh.for_each_tet(
+      [&](fem::TetId id, const fem::TetNodes& tet) { grid.insert(id, tet_box(tet, positions)); });
   return grid;
 }
 
-Eigen::AlignedBox3d SpatialGrid::tet_box(const fem::TetNodes& tet, std::span<const fem::Vec3> positions) {
+Eigen::AlignedBox3d SpatialGrid::tet_box(const fem::TetNodes& tet,
+                                         std::span<const fem::Vec3> positions) {
   Eigen::AlignedBox3d box;
   box.setEmpty();
   for (fem::NodeId n : tet) box.extend(positions[static_cast<std::size_t>(n)]);
@@ -68,14 +70,16 @@ void SpatialGrid::insert(fem::TetId tet, const Eigen::AlignedBox3d& box) {
     throw std::invalid_argument("SpatialGrid::insert: tet " + std::to_string(tet) +
                                 " has an empty or non-finite box");
   if (!boxes_.emplace(tet, box).second)
-    throw std::invalid_argument("SpatialGrid::insert: tet " + std::to_string(tet) + " is already in the grid");
+    throw std::invalid_argument("SpatialGrid::insert: tet " + std::to_string(tet) +
+                                " is already in the grid");
   for_each_cell(box, [&](CellKey cell) { cells_[cell].push_back(tet); });
 }
 
 void SpatialGrid::remove(fem::TetId tet) {
   const auto found = boxes_.find(tet);
   if (found == boxes_.end())
-    throw std::invalid_argument("SpatialGrid::remove: tet " + std::to_string(tet) + " is not in the grid");
+    throw std::invalid_argument("SpatialGrid::remove: tet " + std::to_string(tet) +
+                                " is not in the grid");
   for_each_cell(found->second, [&](CellKey cell) {
     auto bucket = cells_.find(cell);
     auto& tets = bucket->second;
@@ -91,7 +95,8 @@ std::vector<fem::TetId> SpatialGrid::query(const Eigen::AlignedBox3d& box) const
   const auto low = cell_of(box.min());
   const auto high = cell_of(box.max());
   double cells_in_box = 1;
-  for (std::size_t axis = 0; axis < 3; ++axis) cells_in_box *= static_cast<double>(high[axis] - low[axis] + 1);
+  for (std::size_t axis = 0; axis < 3; ++axis)
+    cells_in_box *= static_cast<double>(high[axis] - low[axis] + 1);
   auto collect = [&](const std::vector<fem::TetId>& tets) {
     for (fem::TetId tet : tets)
       if (boxes_.at(tet).intersects(box)) found.push_back(tet);

@@ -73,8 +73,6 @@ SubdivisionPattern ss_pattern(const CutState& state, const fem::TetNodes& tet) {
   return pattern(PatternFamily::ss, state, tet);
 }
 
-std::string to_string(PatternFamily family) {
-  return family == PatternFamily::mes ? "mes" : "ss";
-}
+std::string to_string(PatternFamily family) { return family == PatternFamily::mes ? "mes" : "ss"; }
 
 }  // namespace softcut::cutting

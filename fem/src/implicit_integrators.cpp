@@ -27,6 +27,9 @@ class LinearizedBackwardEuler final : public Integrator {
 
   std::string_view name() const override { return "backward-euler"; }
   const LinearSolver* linear_solver() const override { return solver_.get(); }
+  const SparseMatrix* last_system_matrix() const override {
+    return solver_->counters().numeric_factorizations > 0 ? &matrix_ : nullptr;
+  }
 
   StepReport step(const FemSystem& system, FemState& state, double dt) override {
     check_time_step(name(), dt);
@@ -93,6 +96,9 @@ class NewtonIntegrator final : public Integrator {
 
   std::string_view name() const override { return dynamic_ ? "backward-euler-newton" : "quasi-static"; }
   const LinearSolver* linear_solver() const override { return solver_.get(); }
+  const SparseMatrix* last_system_matrix() const override {
+    return solver_->counters().numeric_factorizations > 0 ? &matrix_ : nullptr;
+  }
 
   StepReport step(const FemSystem& system, FemState& state, double dt) override {
     check_time_step(name(), dt);

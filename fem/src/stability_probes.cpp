@@ -55,6 +55,46 @@ SpectralEstimate estimate_largest_eigenvalue(const FemSystem& system, const Eige
   return estimate;
 }
 
+ConditionEstimate estimate_condition_number(const SparseMatrix& matrix, int max_iterations,
+                                            double relative_tolerance) {
+  if (matrix.rows() == 0) throw std::invalid_argument("estimate_condition_number: empty matrix");
+  auto factor = make_linear_solver("cholmod");
+  factor->setup(matrix);
+  // u <- op(u) / |op(u)| with the Rayleigh quotient u.A u / u.u; op = A or A^-1.
+  const auto extremal = [&](bool inverse, int& iterations, bool& converged) {
+    Eigen::VectorXd u(matrix.rows());
+    for (Eigen::Index i = 0; i < u.size(); ++i) u(i) = std::sin(1.0 + 12.9898 * static_cast<double>(i));
+    u.normalize();
+    double previous = 0.0, quotient = 0.0;
+    Eigen::VectorXd next;
+    converged = false;
+    for (iterations = 1; iterations <= max_iterations; ++iterations) {
+      if (inverse) {
+        factor->solve(u, next);
+      } else {
+        next = matrix * u;
+      }
+      quotient = u.dot(next);  // u.A u or u.A^-1 u, |u| = 1
+      if (iterations > 1 && std::abs(quotient - previous) <= relative_tolerance * std::abs(quotient)) {
+        converged = true;
+        break;
+      }
+      previous = quotient;
+      u = next / next.norm();
+    }
+    return inverse ? 1.0 / quotient : quotient;
+  };
+  ConditionEstimate estimate;
+  int largest_iterations = 0, smallest_iterations = 0;
+  bool largest_converged = false, smallest_converged = false;
+  estimate.largest_eigenvalue = extremal(false, largest_iterations, largest_converged);
+  estimate.smallest_eigenvalue = extremal(true, smallest_iterations, smallest_converged);
+  estimate.condition_number = estimate.largest_eigenvalue / estimate.smallest_eigenvalue;
+  estimate.iterations = std::max(largest_iterations, smallest_iterations);
+  estimate.converged = largest_converged && smallest_converged;
+  return estimate;
+}
+
 StabilityMonitor::StabilityMonitor(const StabilityProbeOptions& options) : options_(options) {
   if (!(options.energy_growth_limit > 0.0))
     throw std::invalid_argument("StabilityMonitor: energy_growth_limit must be > 0");
@@ -97,6 +137,9 @@ StabilityRecord StabilityMonitor::record(const FemSystem& system, const FemState
   if (options_.condition_estimate && integrator != nullptr && integrator->linear_solver() != nullptr)
     record.reciprocal_condition = integrator->linear_solver()->reciprocal_condition_estimate();
   if (options_.spectral_estimate) record.spectral = estimate_largest_eigenvalue(system, state.positions);
+  if (options_.eigenvalue_condition_estimate && integrator != nullptr &&
+      integrator->last_system_matrix() != nullptr)
+    record.condition = estimate_condition_number(*integrator->last_system_matrix());
   return record;
 }
 

@@ -45,6 +45,9 @@ class ArkodeIntegrator final : public Integrator {
 
   std::string_view name() const override { return "sundials-arkode"; }
   const LinearSolver* linear_solver() const override { return solver_.get(); }
+  const SparseMatrix* last_system_matrix() const override {
+    return solver_->counters().numeric_factorizations > 0 ? &matrix_ : nullptr;
+  }
 
   StepReport step(const FemSystem& system, FemState& state, double dt) override {
     check_time_step(name(), dt);

@@ -31,7 +31,5 @@ softcut_add_test(cutting_progressive_tests
 
 # ---- cutting: cuts of the real meshes in ../shared/data ----
 softcut_add_test(cutting_real_mesh_tests
-  SOURCES
-    gmsh_v1.cpp
-    real_mesh_cut_test.cpp
-  LIBS softcut::cutting)
+  SOURCES real_mesh_cut_test.cpp
+  LIBS softcut::cutting softcut::scenes)

@@ -17,7 +17,10 @@ __extension__ typedef __int128 Int;
 // The exact sign for integer coordinates (|x| < 2^30: differences < 2^31, the determinant's
 // terms < 2^95, so __int128 holds it exactly).
 int integer_orient3d(const std::array<std::array<long long, 3>, 4>& p) {
-  auto d = [&](int i, int k) { return static_cast<Int>(p[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)]) - p[0][static_cast<std::size_t>(k)]; };
+  auto d = [&](int i, int k) {
+    return static_cast<Int>(p[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)]) -
+           p[0][static_cast<std::size_t>(k)];
+  };
   const Int det = d(1, 0) * (d(2, 1) * d(3, 2) - d(2, 2) * d(3, 1)) -
                   d(1, 1) * (d(2, 0) * d(3, 2) - d(2, 2) * d(3, 0)) +
                   d(1, 2) * (d(2, 0) * d(3, 1) - d(2, 1) * d(3, 0));
@@ -50,7 +53,8 @@ TEST(ExactPredicates, Orient3dMatchesExactIntegerArithmetic) {
     const double scale = std::ldexp(1.0, -7);
     std::array<Vec3, 4> v;
     for (std::size_t i = 0; i < 4; ++i)
-      v[i] = scale * Vec3(static_cast<double>(p[i][0]), static_cast<double>(p[i][1]), static_cast<double>(p[i][2]));
+      v[i] = scale * Vec3(static_cast<double>(p[i][0]), static_cast<double>(p[i][1]),
+                          static_cast<double>(p[i][2]));
     const int expected = integer_orient3d(p);
     ASSERT_EQ(orient3d(v[0], v[1], v[2], v[3]), expected) << "sample " << sample;
     ASSERT_EQ(orient3d_exact(v[0], v[1], v[2], v[3]), expected) << "sample " << sample;
@@ -71,7 +75,8 @@ TEST(ExactPredicates, Orient3dFollowsTheVolumeConventionAndSymmetries) {
   EXPECT_EQ(orient3d(a, b, c, Vec3(0.3, 0.3, 0)), 0);
   // 0.1 + 0.2 is not 0.3 in floating point, but all three points are exact doubles: the point
   // (0.1, 0.2, 0) lies in the plane z = 0 exactly, whatever rounding the filter sees.
-  EXPECT_EQ(orient3d(Vec3(0.1, 0.7, 0), Vec3(0.3, 0.11, 0), Vec3(0.9, 0.5, 0), Vec3(0.1, 0.2, 0)), 0);
+  EXPECT_EQ(orient3d(Vec3(0.1, 0.7, 0), Vec3(0.3, 0.11, 0), Vec3(0.9, 0.5, 0), Vec3(0.1, 0.2, 0)),
+            0);
   EXPECT_EQ(orient3d(a, b, c, Vec3(0.3, 0.3, 1e-300)), 1);
 }
 

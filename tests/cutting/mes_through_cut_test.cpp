@@ -32,7 +32,7 @@ TEST(MesThroughCut, PlanarSweepSplitsABoxMeshIntoTwoValidPiecesKeepingVolume) {
   const std::size_t tets_before = mesh.num_tets(), nodes_before = mesh.num_nodes();
   SpatialGrid grid = SpatialGrid::over_mesh(mesh, mesh.rest_positions());
 
-  const ThroughCutResult result = cut_through(mesh, grid, tilted_plane_sweep(-0.45, 1.5, -0.5, 1.6));
+  const TopologyChange result = cut_through(mesh, grid, tilted_plane_sweep(-0.45, 1.5, -0.5, 1.6));
 
   const auto violations = mesh.validate();
   EXPECT_TRUE(violations.empty()) << violations.size() << " violations, first: "
@@ -41,7 +41,8 @@ TEST(MesThroughCut, PlanarSweepSplitsABoxMeshIntoTwoValidPiecesKeepingVolume) {
   // The sub-tets tile the cut tets exactly up to rounding of a few hundred determinants of O(1)
   // coordinates (~1e-16 each): 1e-12 relative is the requirement and far above that.
   EXPECT_NEAR(mesh.total_volume(), volume, 1e-12 * volume);
-  mesh.for_each_tet([&](fem::TetId t, const fem::TetNodes&) { EXPECT_GT(mesh.signed_volume(t), 0.0) << t; });
+  mesh.for_each_tet(
+      [&](fem::TetId t, const fem::TetNodes&) { EXPECT_GT(mesh.signed_volume(t), 0.0) << t; });
   // Every cut tet is in a complete class: A gives 4 sub-tets, B 6; each edge point two nodes.
   EXPECT_FALSE(result.removed_tets.empty());
   EXPECT_GE(result.added_tets.size(), 4 * result.removed_tets.size());
@@ -59,8 +60,10 @@ TEST(MesThroughCut, PlanarSweepSplitsABoxMeshIntoTwoValidPiecesKeepingVolume) {
   for (const auto& [edge, nodes] : copies) {
     ASSERT_EQ(nodes.size(), 2u);
     EXPECT_EQ(mesh.rest_position(nodes[0]), mesh.rest_position(nodes[1]));
-    const int side0 = components.label_of_tet[static_cast<std::size_t>(mesh.tets_of_node(nodes[0]).front())];
-    const int side1 = components.label_of_tet[static_cast<std::size_t>(mesh.tets_of_node(nodes[1]).front())];
+    const int side0 =
+        components.label_of_tet[static_cast<std::size_t>(mesh.tets_of_node(nodes[0]).front())];
+    const int side1 =
+        components.label_of_tet[static_cast<std::size_t>(mesh.tets_of_node(nodes[1]).front())];
     EXPECT_NE(side0, side1);
   }
 }
@@ -74,7 +77,7 @@ TEST(MesThroughCut, ABladeStoppingInsideLeavesAPartialCutInOnePiece) {
   fem::TetMesh mesh = fem::make_box_mesh(spec);
   const double volume = mesh.total_volume();
   SpatialGrid grid = SpatialGrid::over_mesh(mesh, mesh.rest_positions());
-  const ThroughCutResult result = cut_through(mesh, grid, tilted_plane_sweep(-0.45, 0.5, -0.5, 1.6));
+  const TopologyChange result = cut_through(mesh, grid, tilted_plane_sweep(-0.45, 0.5, -0.5, 1.6));
   const auto violations = mesh.validate();
   EXPECT_TRUE(violations.empty()) << violations.size() << " violations, first: "
                                   << (violations.empty() ? "" : violations.front().message);
@@ -105,17 +108,16 @@ TEST(MesThroughCut, ADegenerateContactIsRefused) {
     cut_through(mesh, grid, through_vertices);
     ADD_FAILURE() << "a sweep through mesh vertices was accepted";
   } catch (const std::runtime_error& error) {
-    EXPECT_NE(std::string(error.what()).find("degenerate contact"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("degenerate contact"), std::string::npos)
+        << error.what();
   }
   EXPECT_TRUE(mesh.validate().empty());
 }
 
-
-
 // Random planar sweeps across a few meshes, stopping at random depths: every accepted step
 // leaves a valid mesh with the volume kept, in two pieces when the blade went all the way
-// through and one when the front stopped inside. A step refused for a degenerate contact must leave the mesh as it
-// was. A failure prints its seed for replay.
+// through and one when the front stopped inside. A step refused for a degenerate contact must leave
+// the mesh as it was. A failure prints its seed for replay.
 TEST(MesThroughCut, RandomPlanarSweepsKeepTheMeshValid) {
   std::vector<std::pair<std::string, fem::TetMesh>> meshes;
   {
@@ -138,10 +140,12 @@ TEST(MesThroughCut, RandomPlanarSweepsKeepTheMeshValid) {
     }();
     // A random plane through the box; a blade along one in-plane direction, longer than the
     // box's diagonal, swept along the other from outside to a random stop.
-    const fem::Vec3 centre = bounds.min() + fem::Vec3(uniform(random), uniform(random), uniform(random))
-                                                .cwiseProduct(bounds.sizes());
+    const fem::Vec3 centre =
+        bounds.min() +
+        fem::Vec3(uniform(random), uniform(random), uniform(random)).cwiseProduct(bounds.sizes());
     std::normal_distribution<double> gaussian;
-    const fem::Vec3 normal = fem::Vec3(gaussian(random), gaussian(random), gaussian(random)).normalized();
+    const fem::Vec3 normal =
+        fem::Vec3(gaussian(random), gaussian(random), gaussian(random)).normalized();
     const fem::Vec3 along = normal.unitOrthogonal();
     const fem::Vec3 across = normal.cross(along);
     const double reach = bounds.sizes().norm();
@@ -154,18 +158,22 @@ TEST(MesThroughCut, RandomPlanarSweepsKeepTheMeshValid) {
     const double volume = mesh.total_volume();
     const std::size_t tets = mesh.num_tets();
     try {
-      const ThroughCutResult result = cut_through(mesh, grid, surface);
+      const TopologyChange result = cut_through(mesh, grid, surface);
       ++accepted;
+      const auto problems = fem::check_topology_change(mesh, to_fem_change(result, mesh));
+      ASSERT_TRUE(problems.empty()) << "seed " << seed << " on " << name << ": " << problems.front();
       const auto violations = mesh.validate();
-      ASSERT_TRUE(violations.empty()) << "seed " << seed << " on " << name << ": "
-                                      << violations.front().message;
+      ASSERT_TRUE(violations.empty())
+          << "seed " << seed << " on " << name << ": " << violations.front().message;
       ASSERT_NEAR(mesh.total_volume(), volume, 1e-12 * volume) << "seed " << seed << " on " << name;
       // On a convex mesh a planar crack separates it exactly when its front lies outside: no
       // front point was made.
-      const bool front_inside = std::any_of(result.new_nodes.begin(), result.new_nodes.end(),
-                                            [](const CutNode& n) { return n.kind == PatternNodeKind::face_point; });
+      const bool front_inside =
+          std::any_of(result.new_nodes.begin(), result.new_nodes.end(),
+                      [](const CutNode& n) { return n.kind == PatternNodeKind::face_point; });
       const int expected_pieces = result.removed_tets.empty() || front_inside ? 1 : 2;
-      ASSERT_EQ(mesh.connected_components().count, expected_pieces) << "seed " << seed << " on " << name;
+      ASSERT_EQ(mesh.connected_components().count, expected_pieces)
+          << "seed " << seed << " on " << name;
       if (stop > reach) {
         EXPECT_FALSE(front_inside) << "seed " << seed;
       }

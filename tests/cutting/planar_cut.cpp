@@ -89,7 +89,8 @@ CutState labelled_state(const fem::TetNodes& tet, const PlanarCutData& data, boo
     if (data.edge_parameter.count(fem::edge_key_of(tet, e)))
       state.cut_edges = static_cast<std::uint8_t>(state.cut_edges | 1u << e);
   for (int f = 0; f < 4; ++f)
-    if (data.face_point.count(fem::face_key_of(tet, f))) state.front_points[static_cast<std::size_t>(f)] = 1;
+    if (data.face_point.count(fem::face_key_of(tet, f)))
+      state.front_points[static_cast<std::size_t>(f)] = 1;
   state.tool_inside = tool_inside && state.front_point_count() > 0;
   return state;
 }
@@ -119,18 +120,22 @@ SubdividedMesh subdivide(const fem::TetMesh& mesh, const std::vector<fem::TetId>
   std::map<fem::FaceKey, fem::NodeId> face_nodes;
   auto resolve = [&](const MeshPatternNode& node) -> fem::NodeId {
     switch (node.kind) {
-      case PatternNodeKind::vertex: return node.vertex;
+      case PatternNodeKind::vertex:
+        return node.vertex;
       case PatternNodeKind::edge_point: {
         const auto key = std::pair{node.edge, node.vertex};
-        if (const auto found = edge_copies.find(key); found != edge_copies.end()) return found->second;
+        if (const auto found = edge_copies.find(key); found != edge_copies.end())
+          return found->second;
         const Vec3& from = mesh.rest_position(node.edge.nodes[0]);
         const Vec3& to = mesh.rest_position(node.edge.nodes[1]);
-        const fem::NodeId id = result.mesh.add_node(from + data.edge_parameter.at(node.edge) * (to - from));
+        const fem::NodeId id =
+            result.mesh.add_node(from + data.edge_parameter.at(node.edge) * (to - from));
         edge_copies.emplace(key, id);
         return id;
       }
       case PatternNodeKind::face_point: {
-        if (const auto found = face_nodes.find(node.face); found != face_nodes.end()) return found->second;
+        if (const auto found = face_nodes.find(node.face); found != face_nodes.end())
+          return found->second;
         const fem::NodeId id = result.mesh.add_node(data.face_point.at(node.face));
         face_nodes.emplace(node.face, id);
         return id;
@@ -149,7 +154,8 @@ SubdividedMesh subdivide(const fem::TetMesh& mesh, const std::vector<fem::TetId>
     const auto [family, tool_inside] = treatments[i];
     const CutState state = labelled_state(nodes, data, tool_inside);
     result.states.push_back(state);
-    if (phase_of(state) == CutPhase::start) {  // the plane missed it or crossed it ahead of the front
+    if (phase_of(state) ==
+        CutPhase::start) {  // the plane missed it or crossed it ahead of the front
       result.mesh.add_tet(nodes);
       result.sub_tet_counts.push_back(1);
       continue;

@@ -55,9 +55,9 @@ CutState labelled_state(const fem::TetNodes& tet, const PlanarCutData& data, boo
 bool plane_crosses(const fem::TetMesh& mesh, fem::TetId tet, const HalfPlaneCut& cut);
 
 struct SubdividedMesh {
-  fem::TetMesh mesh;                 // all nodes of the input, then the new pattern nodes
-  std::vector<CutState> states;      // per input tet in `tets` order
-  std::vector<int> sub_tet_counts;   // per input tet in `tets` order
+  fem::TetMesh mesh;                // all nodes of the input, then the new pattern nodes
+  std::vector<CutState> states;     // per input tet in `tets` order
+  std::vector<int> sub_tet_counts;  // per input tet in `tets` order
 };
 
 // A copy of `mesh` in which each tet of `tets` is replaced by its pattern of `family` for its

@@ -19,8 +19,8 @@ BladePose tilted_blade(double y) {
 
 void expect_valid(const fem::TetMesh& mesh, double volume, const std::string& context) {
   const auto violations = mesh.validate();
-  ASSERT_TRUE(violations.empty()) << context << ": " << violations.size() << " violations, first: "
-                                  << violations.front().message;
+  ASSERT_TRUE(violations.empty()) << context << ": " << violations.size()
+                                  << " violations, first: " << violations.front().message;
   // Sums of a few thousand sub-tet volumes of O(1e-3): rounding ~1e-15 relative; 1e-12 as in
   // the issue.
   ASSERT_NEAR(mesh.total_volume(), volume, 1e-12 * volume) << context;
@@ -49,7 +49,8 @@ TEST(ProgressiveCutter, SmallStepsCutProgressivelyAndEndInTwoPieces) {
     expect_valid(mesh, volume, "step " + std::to_string(k));
     if (k > 1 && k < steps - 3) {
       EXPECT_FALSE(cutter.penetrated().empty()) << "step " << k;
-      EXPECT_EQ(mesh.connected_components().count, 1) << "step " << k;  // still joined ahead of the blade
+      EXPECT_EQ(mesh.connected_components().count, 1)
+          << "step " << k;  // still joined ahead of the blade
     }
   }
   EXPECT_TRUE(cutter.penetrated().empty());  // the blade has left the box
@@ -82,7 +83,7 @@ TEST(ProgressiveCutter, TinyStepsAreMostlyUpdates) {
   std::size_t moved = 0;
   for (int k = 0; k < steps; ++k) {
     const double y0 = -0.45 + 1.95 * k / steps, y1 = -0.45 + 1.95 * (k + 1) / steps;
-    moved += cutter.step(tilted_blade(y0), tilted_blade(y1)).moved_nodes.size();
+    moved += cutter.step(tilted_blade(y0), tilted_blade(y1)).change.moved_nodes.size();
   }
   expect_valid(mesh, volume, "after the sweep");
   EXPECT_EQ(mesh.connected_components().count, 2);
@@ -144,7 +145,9 @@ TEST(ProgressiveCutter, ACrossingSecondCutCutsTheFirstCutsSubTets) {
   const std::size_t tets_after_first = mesh.num_tets();
   // The second blade lies in the plane y = 0.41 + 0.07 x - 0.04 z and sweeps along x.
   auto second = [](double x) {
-    auto on_plane = [](double x_at, double z) { return Vec3(x_at, 0.41 + 0.07 * x_at - 0.04 * z, z); };
+    auto on_plane = [](double x_at, double z) {
+      return Vec3(x_at, 0.41 + 0.07 * x_at - 0.04 * z, z);
+    };
     return BladePose{{on_plane(x, -0.55), on_plane(x, 1.63)}};
   };
   for (int k = 0; k < 6; ++k) {
@@ -154,6 +157,33 @@ TEST(ProgressiveCutter, ACrossingSecondCutCutsTheFirstCutsSubTets) {
   EXPECT_TRUE(cutter.penetrated().empty());
   EXPECT_GT(mesh.num_tets(), tets_after_first);
   EXPECT_EQ(mesh.connected_components().count, 4);
+}
+
+// A step the cutter cannot represent is refused before any edit: here a blade shorter than the
+// box, whose tip path would be a second front arc inside the tets it ends in.
+TEST(ProgressiveCutter, ARefusedStepLeavesMeshAndCutterAsTheyWere) {
+  fem::TetMesh mesh = box_4();
+  const double volume = mesh.total_volume();
+  ProgressiveCutter cutter(mesh, ShortcutMode::on);
+  cutter.step(tilted_blade(-0.45), tilted_blade(0.3));
+  const std::size_t tets = mesh.num_tets(), nodes = mesh.num_nodes();
+  const auto penetrated = cutter.penetrated();
+  auto on_plane = [](double y, double z) { return Vec3(0.37 + 0.1 * y + 0.05 * z, y, z); };
+  const BladePose short_from{{on_plane(0.3, -0.5), on_plane(0.3, 0.61)}};
+  const BladePose short_to{{on_plane(0.55, -0.5), on_plane(0.55, 0.61)}};
+  try {
+    cutter.step(short_from, short_to);
+    ADD_FAILURE() << "a blade tip inside the box was accepted";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("tet ("), std::string::npos) << error.what();
+  }
+  EXPECT_EQ(mesh.num_tets(), tets);
+  EXPECT_EQ(mesh.num_nodes(), nodes);
+  EXPECT_EQ(cutter.penetrated(), penetrated);
+  // The full-length blade carries on from where it was.
+  cutter.step(tilted_blade(0.3), tilted_blade(1.5));
+  expect_valid(mesh, volume, "after the refused step");
+  EXPECT_EQ(mesh.connected_components().count, 2);
 }
 
 // Random planes, step counts and stops over a box and a beam; the mesh stays valid after every
@@ -170,10 +200,12 @@ TEST(ProgressiveCutter, RandomProgressiveSweepsKeepTheMeshValid) {
     Eigen::AlignedBox3d bounds;
     bounds.setEmpty();
     for (const fem::Vec3& x : mesh.rest_positions()) bounds.extend(x);
-    const fem::Vec3 centre = bounds.min() + fem::Vec3(uniform(random), uniform(random), uniform(random))
-                                                .cwiseProduct(bounds.sizes());
+    const fem::Vec3 centre =
+        bounds.min() +
+        fem::Vec3(uniform(random), uniform(random), uniform(random)).cwiseProduct(bounds.sizes());
     std::normal_distribution<double> gaussian;
-    const fem::Vec3 normal = fem::Vec3(gaussian(random), gaussian(random), gaussian(random)).normalized();
+    const fem::Vec3 normal =
+        fem::Vec3(gaussian(random), gaussian(random), gaussian(random)).normalized();
     const fem::Vec3 along = normal.unitOrthogonal(), across = normal.cross(along);
     const double reach = bounds.sizes().norm();
     const bool goes_through = uniform(random) < 0.5;
@@ -187,8 +219,11 @@ TEST(ProgressiveCutter, RandomProgressiveSweepsKeepTheMeshValid) {
       for (int k = 0; k < steps; ++k) {
         const double s0 = -1.2 * reach + (stop + 1.2 * reach) * k / steps;
         const double s1 = -1.2 * reach + (stop + 1.2 * reach) * (k + 1) / steps;
-        cutter.step(pose(s0), pose(s1));
+        const CutStepReport report = cutter.step(pose(s0), pose(s1));
         expect_valid(mesh, volume, "seed " + std::to_string(seed) + " step " + std::to_string(k));
+        // What the FEM receives keeps its contract (node ids, parents, weights, tet lists).
+        const auto problems = fem::check_topology_change(mesh, to_fem_change(report.change, mesh));
+        ASSERT_TRUE(problems.empty()) << "seed " << seed << " step " << k << ": " << problems.front();
       }
       const bool was_inside = !cutter.penetrated().empty();
       cutter.withdraw();

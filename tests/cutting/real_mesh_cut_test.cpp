@@ -2,13 +2,14 @@
 // middle of each, in one step (cut_through) and in several (ProgressiveCutter).
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <numeric>
 #include <string>
 
-#include "gmsh_v1.h"
 #include "softcut/cutting/exact_predicates.h"
 #include "softcut/cutting/mes_through_cut.h"
 #include "softcut/cutting/progressive_cutter.h"
+#include "softcut/scenes/mesh_reader.h"
 #include "test_data.h"
 
 namespace softcut::cutting {
@@ -43,26 +44,31 @@ int expected_pieces(const fem::TetMesh& mesh, const SweptSurface& strip) {
   std::vector<int> parent(mesh.num_nodes());
   std::iota(parent.begin(), parent.end(), 0);
   auto root = [&](int x) {
-    while (parent[static_cast<std::size_t>(x)] != x) x = parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
+    while (parent[static_cast<std::size_t>(x)] != x)
+      x = parent[static_cast<std::size_t>(x)] =
+          parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
     return x;
   };
   mesh.for_each_tet([&](fem::TetId, const fem::TetNodes& tet) {
     for (int e = 0; e < 6; ++e) {
       const fem::EdgeKey edge = fem::edge_key_of(tet, e);
-      if (side[static_cast<std::size_t>(edge.nodes[0])] == side[static_cast<std::size_t>(edge.nodes[1])])
+      if (side[static_cast<std::size_t>(edge.nodes[0])] ==
+          side[static_cast<std::size_t>(edge.nodes[1])])
         parent[static_cast<std::size_t>(root(edge.nodes[0]))] = root(edge.nodes[1]);
     }
   });
   int pieces = 0;
   for (std::size_t n = 0; n < mesh.num_nodes(); ++n)
-    if (root(static_cast<int>(n)) == static_cast<int>(n) && !mesh.tets_of_node(static_cast<fem::NodeId>(n)).empty()) ++pieces;
+    if (root(static_cast<int>(n)) == static_cast<int>(n) &&
+        !mesh.tets_of_node(static_cast<fem::NodeId>(n)).empty())
+      ++pieces;
   return pieces;
 }
 
 void expect_valid(const fem::TetMesh& mesh, double volume, const std::string& context) {
   const auto violations = mesh.validate();
-  ASSERT_TRUE(violations.empty()) << context << ": " << violations.size() << " violations, first: "
-                                  << violations.front().message;
+  ASSERT_TRUE(violations.empty()) << context << ": " << violations.size()
+                                  << " violations, first: " << violations.front().message;
   // The tolerance; rounding of ~1e4 sub-tet volumes stays near 1e-14 relative.
   ASSERT_NEAR(mesh.total_volume(), volume, 1e-12 * volume) << context;
 }
@@ -71,14 +77,14 @@ class RealMeshCut : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(RealMeshCut, OneStepThroughCutLeavesTheExpectedPieces) {
   SOFTCUT_EXTERNAL_FILE_OR_RETURN(path, GetParam());
-  fem::TetMesh mesh = testing::read_gmsh_v1_tets(path);
+  fem::TetMesh mesh = scenes::read_mesh(path).mesh;
   ASSERT_TRUE(mesh.validate().empty());
   const double volume = mesh.total_volume();
   const PlanarBlade blade = blade_through_middle(mesh);
   const SweptSurface strip = sweep(blade.at(-blade.reach), blade.at(blade.reach));
   const int pieces = expected_pieces(mesh, strip);
   SpatialGrid grid = SpatialGrid::over_mesh(mesh, mesh.rest_positions());
-  const ThroughCutResult result = cut_through(mesh, grid, strip);
+  const TopologyChange result = cut_through(mesh, grid, strip);
   EXPECT_FALSE(result.removed_tets.empty());
   expect_valid(mesh, volume, GetParam());
   RecordProperty("pieces", pieces);
@@ -89,12 +95,13 @@ TEST_P(RealMeshCut, OneStepThroughCutLeavesTheExpectedPieces) {
 
 TEST_P(RealMeshCut, ProgressiveCutMatchesTheOneStepCut) {
   SOFTCUT_EXTERNAL_FILE_OR_RETURN(path, GetParam());
-  fem::TetMesh mesh = testing::read_gmsh_v1_tets(path);
+  fem::TetMesh mesh = scenes::read_mesh(path).mesh;
   const double volume = mesh.total_volume();
   const PlanarBlade blade = blade_through_middle(mesh);
   const int pieces = expected_pieces(mesh, sweep(blade.at(-blade.reach), blade.at(blade.reach)));
   ProgressiveCutter cutter(mesh, ShortcutMode::on);
-  const int steps = 7;
+  // Steps shorter than the tets, so that some tets stay under temporary subdivision for a while.
+  const int steps = 25;
   for (int k = 0; k < steps; ++k) {
     cutter.step(blade.at(-blade.reach + 2 * blade.reach * k / steps),
                 blade.at(-blade.reach + 2 * blade.reach * (k + 1) / steps));
@@ -105,9 +112,15 @@ TEST_P(RealMeshCut, ProgressiveCutMatchesTheOneStepCut) {
   EXPECT_GT(cutter.totals().temporary_deletions + cutter.totals().temporary_updates, 0);
 }
 
-INSTANTIATE_TEST_SUITE_P(SofaLivers, RealMeshCut,
-                         ::testing::Values("sofa/liver.msh", "sofa/liver2.msh"),
-                         [](const auto& info) { return info.index == 0 ? std::string("liver") : std::string("liver2"); });
+INSTANTIATE_TEST_SUITE_P(SharedData, RealMeshCut,
+                         ::testing::Values("sofa/liver.msh", "sofa/liver2.msh", "ipc/bunny.msh",
+                                           "ipc/bar-2523.msh"),
+                         [](const auto& info) {
+                           std::string name = info.param;
+                           for (char& c : name)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return name;
+                         });
 
 }  // namespace
 }  // namespace softcut::cutting

@@ -20,36 +20,48 @@ TEST(SegmentTriangle, TransversalCrossingAndItsParameter) {
 }
 
 TEST(SegmentTriangle, MissesAreExact) {
-  EXPECT_EQ(segment_triangle_contact(Vec3(0.2, 0.3, 0.5), Vec3(0.2, 0.3, 3), kTriangle).kind, ContactKind::miss);
-  EXPECT_EQ(segment_triangle_contact(Vec3(0.8, 0.8, -1), Vec3(0.8, 0.8, 1), kTriangle).kind, ContactKind::miss);
+  EXPECT_EQ(segment_triangle_contact(Vec3(0.2, 0.3, 0.5), Vec3(0.2, 0.3, 3), kTriangle).kind,
+            ContactKind::miss);
+  EXPECT_EQ(segment_triangle_contact(Vec3(0.8, 0.8, -1), Vec3(0.8, 0.8, 1), kTriangle).kind,
+            ContactKind::miss);
   // Just outside the hypotenuse x + y = 1 by one ulp.
   const double x = 0.5, y = std::nextafter(0.5, 1.0);
-  EXPECT_EQ(segment_triangle_contact(Vec3(x, y, -1), Vec3(x, y, 1), kTriangle).kind, ContactKind::miss);
+  EXPECT_EQ(segment_triangle_contact(Vec3(x, y, -1), Vec3(x, y, 1), kTriangle).kind,
+            ContactKind::miss);
 }
 
 TEST(SegmentTriangle, DegenerateContactsAreReportedNotGuessed) {
   // Through the hypotenuse exactly, through a corner, an end on the plane inside the triangle,
   // and an edge lying in the plane.
-  EXPECT_EQ(segment_triangle_contact(Vec3(0.5, 0.5, -1), Vec3(0.5, 0.5, 1), kTriangle).kind, ContactKind::degenerate);
-  EXPECT_EQ(segment_triangle_contact(Vec3(0, 0, -1), Vec3(0, 0, 1), kTriangle).kind, ContactKind::degenerate);
-  EXPECT_EQ(segment_triangle_contact(Vec3(0.2, 0.2, 0), Vec3(0.2, 0.2, 1), kTriangle).kind, ContactKind::degenerate);
-  EXPECT_EQ(segment_triangle_contact(Vec3(0.1, 0.1, 0), Vec3(0.2, 0.3, 0), kTriangle).kind, ContactKind::degenerate);
+  EXPECT_EQ(segment_triangle_contact(Vec3(0.5, 0.5, -1), Vec3(0.5, 0.5, 1), kTriangle).kind,
+            ContactKind::degenerate);
+  EXPECT_EQ(segment_triangle_contact(Vec3(0, 0, -1), Vec3(0, 0, 1), kTriangle).kind,
+            ContactKind::degenerate);
+  EXPECT_EQ(segment_triangle_contact(Vec3(0.2, 0.2, 0), Vec3(0.2, 0.2, 1), kTriangle).kind,
+            ContactKind::degenerate);
+  EXPECT_EQ(segment_triangle_contact(Vec3(0.1, 0.1, 0), Vec3(0.2, 0.3, 0), kTriangle).kind,
+            ContactKind::degenerate);
   // In the plane but apart from the triangle: a miss (separated beyond the hypotenuse, and
   // beyond the edge y = 0).
-  EXPECT_EQ(segment_triangle_contact(Vec3(0.9, 0.9, 0), Vec3(2, 0.5, 0), kTriangle).kind, ContactKind::miss);
-  EXPECT_EQ(segment_triangle_contact(Vec3(-1, -0.1, 0), Vec3(2, -0.2, 0), kTriangle).kind, ContactKind::miss);
+  EXPECT_EQ(segment_triangle_contact(Vec3(0.9, 0.9, 0), Vec3(2, 0.5, 0), kTriangle).kind,
+            ContactKind::miss);
+  EXPECT_EQ(segment_triangle_contact(Vec3(-1, -0.1, 0), Vec3(2, -0.2, 0), kTriangle).kind,
+            ContactKind::miss);
   // In the plane, crossing it, or touching a corner: degenerate.
-  EXPECT_EQ(segment_triangle_contact(Vec3(-1, 0.2, 0), Vec3(2, 0.2, 0), kTriangle).kind, ContactKind::degenerate);
-  EXPECT_EQ(segment_triangle_contact(Vec3(1, 0, 0), Vec3(2, 0, 0), kTriangle).kind, ContactKind::degenerate);
+  EXPECT_EQ(segment_triangle_contact(Vec3(-1, 0.2, 0), Vec3(2, 0.2, 0), kTriangle).kind,
+            ContactKind::degenerate);
+  EXPECT_EQ(segment_triangle_contact(Vec3(1, 0, 0), Vec3(2, 0, 0), kTriangle).kind,
+            ContactKind::degenerate);
   // An end on the plane but outside the triangle is a miss.
-  EXPECT_EQ(segment_triangle_contact(Vec3(2, 2, 0), Vec3(2, 2, 1), kTriangle).kind, ContactKind::miss);
+  EXPECT_EQ(segment_triangle_contact(Vec3(2, 2, 0), Vec3(2, 2, 1), kTriangle).kind,
+            ContactKind::miss);
 }
 
 // A segment crossing the shared diagonal of two strip triangles is degenerate for both; a
 // segment crossing just beside it crosses exactly one of them.
 TEST(SegmentTriangle, StripTrianglesShareTheirDiagonalConsistently) {
-  const SweptSurface strip = sweep(BladePose{{Vec3(0, 0, 0), Vec3(1, 0, 0)}},
-                                   BladePose{{Vec3(0, 1, 0), Vec3(1, 1, 0)}});
+  const SweptSurface strip =
+      sweep(BladePose{{Vec3(0, 0, 0), Vec3(1, 0, 0)}}, BladePose{{Vec3(0, 1, 0), Vec3(1, 1, 0)}});
   ASSERT_EQ(strip.triangles.size(), 2u);
   std::mt19937 random(3);
   std::uniform_real_distribution<double> uniform(0.01, 0.99);
@@ -64,7 +76,8 @@ TEST(SegmentTriangle, StripTrianglesShareTheirDiagonalConsistently) {
     EXPECT_EQ(crossings + degenerate / 2, 1) << at.transpose();
   }
   for (const auto& t : strip.triangles)
-    EXPECT_EQ(segment_triangle_contact(Vec3(0.5, 0.5, -1), Vec3(0.5, 0.5, 1), t).kind, ContactKind::degenerate);
+    EXPECT_EQ(segment_triangle_contact(Vec3(0.5, 0.5, -1), Vec3(0.5, 0.5, 1), t).kind,
+              ContactKind::degenerate);
 }
 
 TEST(Blade, SweepBuildsAConsistentlyOrientedStripAndRejectsBadPoses) {
@@ -76,12 +89,16 @@ TEST(Blade, SweepBuildsAConsistentlyOrientedStripAndRejectsBadPoses) {
   std::map<std::pair<std::array<double, 3>, std::array<double, 3>>, int> directed;
   auto key = [](const Vec3& v) { return std::array<double, 3>{v.x(), v.y(), v.z()}; };
   for (const auto& t : strip.triangles)
-    for (int k = 0; k < 3; ++k) ++directed[{key(t[static_cast<std::size_t>(k)]), key(t[static_cast<std::size_t>((k + 1) % 3)])}];
+    for (int k = 0; k < 3; ++k)
+      ++directed[{key(t[static_cast<std::size_t>(k)]),
+                  key(t[static_cast<std::size_t>((k + 1) % 3)])}];
   for (const auto& [edge, count] : directed) EXPECT_EQ(count, 1);
   EXPECT_TRUE(strip.bounds.contains(Vec3(2, 1, 0.5)));
-  EXPECT_THROW(sweep(BladePose{{Vec3(0, 0, 0)}}, BladePose{{Vec3(0, 1, 0)}}), std::invalid_argument);
+  EXPECT_THROW(sweep(BladePose{{Vec3(0, 0, 0)}}, BladePose{{Vec3(0, 1, 0)}}),
+               std::invalid_argument);
   EXPECT_THROW(sweep(from, BladePose{{Vec3(0, 1, 0), Vec3(1, 1, 0)}}), std::invalid_argument);
-  EXPECT_THROW(sweep(from, BladePose{{Vec3(0, 1, 0), Vec3(1, 1, 0), Vec3(NAN, 0, 0)}}), std::invalid_argument);
+  EXPECT_THROW(sweep(from, BladePose{{Vec3(0, 1, 0), Vec3(1, 1, 0), Vec3(NAN, 0, 0)}}),
+               std::invalid_argument);
 }
 
 }  // namespace

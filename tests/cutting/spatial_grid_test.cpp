@@ -28,10 +28,12 @@ TEST(SpatialGrid, QueriesEqualABruteForceScanBeforeAndAfterLocalEdits) {
   std::uniform_real_distribution<double> uniform(-0.2, 1.2), extent(0.0, 0.4);
   for (int sample = 0; sample < 500; ++sample) {
     const Eigen::Vector3d low(uniform(random), uniform(random), uniform(random));
-    const Eigen::AlignedBox3d box(low, low + Eigen::Vector3d(extent(random), extent(random), extent(random)));
+    const Eigen::AlignedBox3d box(
+        low, low + Eigen::Vector3d(extent(random), extent(random), extent(random)));
     ASSERT_EQ(grid.query(box), brute_force(mesh, box)) << "sample " << sample;
     if (sample % 50 == 49) {  // remove a tet from both, as a cut does
-      const fem::TetId victim = mesh.live_tets()[static_cast<std::size_t>(sample) % mesh.num_tets()];
+      const fem::TetId victim =
+          mesh.live_tets()[static_cast<std::size_t>(sample) % mesh.num_tets()];
       grid.remove(victim);
       mesh.remove_tet(victim);
     }

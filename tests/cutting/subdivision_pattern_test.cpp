@@ -43,9 +43,12 @@ std::vector<fem::TetNodes> all_id_orders() {
 
 bool node_on_face(const PatternNode& node, int face) {
   switch (node.kind) {
-    case PatternNodeKind::vertex: return node.a != face;
-    case PatternNodeKind::edge_point: return node.a != face && node.b != face;
-    case PatternNodeKind::face_point: return node.a == face;
+    case PatternNodeKind::vertex:
+      return node.a != face;
+    case PatternNodeKind::edge_point:
+      return node.a != face && node.b != face;
+    case PatternNodeKind::face_point:
+      return node.a == face;
   }
   return false;
 }
@@ -63,10 +66,14 @@ TEST(SubdivisionPattern, TetAndNodeCountsPerClassForEveryStateAndIdOrder) {
         if (family == PatternFamily::mes && !end) continue;
         const SubdivisionPattern p = pattern(family, labelled.state, ids);
         const ExpectedCounts expected = kExpectedCounts.at(c.code);
-        ASSERT_GE(static_cast<int>(p.tets.size()), expected.fewest_tets) << c.code << " " << to_string(labelled.state);
-        ASSERT_LE(static_cast<int>(p.tets.size()), expected.most_tets) << c.code << " " << to_string(labelled.state);
-        ASSERT_EQ(p.new_node_count(), expected.new_nodes) << c.code << " " << to_string(labelled.state);
-        fewest[c.code] = std::min(fewest.count(c.code) ? fewest[c.code] : 1000, static_cast<int>(p.tets.size()));
+        ASSERT_GE(static_cast<int>(p.tets.size()), expected.fewest_tets)
+            << c.code << " " << to_string(labelled.state);
+        ASSERT_LE(static_cast<int>(p.tets.size()), expected.most_tets)
+            << c.code << " " << to_string(labelled.state);
+        ASSERT_EQ(p.new_node_count(), expected.new_nodes)
+            << c.code << " " << to_string(labelled.state);
+        fewest[c.code] =
+            std::min(fewest.count(c.code) ? fewest[c.code] : 1000, static_cast<int>(p.tets.size()));
         most[c.code] = std::max(most[c.code], static_cast<int>(p.tets.size()));
         for (const PatternNode& n : p.nodes()) {
           // Edge points only on cut edges, face points only on faces with front points.
@@ -74,7 +81,8 @@ TEST(SubdivisionPattern, TetAndNodeCountsPerClassForEveryStateAndIdOrder) {
             EXPECT_TRUE(labelled.state.edge_is_cut(n.edge())) << to_string(n);
           }
           if (n.kind == PatternNodeKind::face_point) {
-            EXPECT_GT(labelled.state.front_points[static_cast<std::size_t>(n.a)], 0) << to_string(n);
+            EXPECT_GT(labelled.state.front_points[static_cast<std::size_t>(n.a)], 0)
+                << to_string(n);
           }
         }
         for (const auto& t : p.tets) {
@@ -82,7 +90,9 @@ TEST(SubdivisionPattern, TetAndNodeCountsPerClassForEveryStateAndIdOrder) {
           EXPECT_EQ(distinct.size(), 4u);
           // No sub-tet lies flat in a face of the tet.
           for (int f = 0; f < kTetFaceCount; ++f)
-            EXPECT_LT(std::count_if(t.begin(), t.end(), [f](const PatternNode& n) { return node_on_face(n, f); }), 4);
+            EXPECT_LT(std::count_if(t.begin(), t.end(),
+                                    [f](const PatternNode& n) { return node_on_face(n, f); }),
+                      4);
         }
         seen.insert(c.code);
       }
@@ -99,14 +109,15 @@ TEST(SubdivisionPattern, TetAndNodeCountsPerClassForEveryStateAndIdOrder) {
 // global (mesh) nodes, depend only on that face's cut data and ids. Two tets sharing the face
 // with the same cut data therefore split it identically.
 std::set<std::array<MeshPatternNode, 3>> triangles_on_face(const SubdivisionPattern& p,
-                                                          const fem::TetNodes& tet, int face) {
+                                                           const fem::TetNodes& tet, int face) {
   std::set<std::array<MeshPatternNode, 3>> triangles;
   for (const auto& sub_tet : p.tets)
     for (int drop = 0; drop < 4; ++drop) {
       std::vector<PatternNode> corners;
       for (int k = 0; k < 4; ++k)
         if (k != drop) corners.push_back(sub_tet[static_cast<std::size_t>(k)]);
-      if (!std::all_of(corners.begin(), corners.end(), [face](const PatternNode& n) { return node_on_face(n, face); }))
+      if (!std::all_of(corners.begin(), corners.end(),
+                       [face](const PatternNode& n) { return node_on_face(n, face); }))
         continue;
       std::array<MeshPatternNode, 3> global{};
       for (std::size_t k = 0; k < 3; ++k) global[k] = mesh_node(corners[k], tet);
@@ -121,7 +132,8 @@ TEST(SubdivisionPattern, FaceSplitDependsOnlyOnTheFaceForEveryStatePairAndIdOrde
   // Key: global face data (sorted ids, cut edges as global keys, front point present); value:
   // the triangles seen for it. Every tet of every state and id order must agree.
   std::map<std::tuple<fem::FaceKey, std::set<fem::EdgeKey>, bool>,
-           std::set<std::array<MeshPatternNode, 3>>> split_of_face;
+           std::set<std::array<MeshPatternNode, 3>>>
+      split_of_face;
   int comparisons = 0;
   for (const LabelledState& labelled : catalog.states()) {
     if (phase_of(labelled.state) == CutPhase::start) continue;
@@ -143,7 +155,8 @@ TEST(SubdivisionPattern, FaceSplitDependsOnlyOnTheFaceForEveryStatePairAndIdOrde
             ASSERT_EQ(it->second, triangles) << "face " << f << " of " << to_string(labelled.state);
           }
           const std::size_t expected = cut.empty() ? 1 : cut.size() == 2 ? 3 : 4;
-          EXPECT_EQ(triangles.size(), expected) << "face " << f << " of " << to_string(labelled.state);
+          EXPECT_EQ(triangles.size(), expected)
+              << "face " << f << " of " << to_string(labelled.state);
         }
       }
   }
@@ -158,7 +171,8 @@ fem::TetMesh mesh_with_shuffled_ids(std::mt19937& random, std::vector<fem::Vec3>
   std::shuffle(order.begin(), order.end(), random);
   fem::TetMesh mesh;
   std::vector<fem::NodeId> id_of(positions.size());
-  for (int k : order) id_of[static_cast<std::size_t>(k)] = mesh.add_node(positions[static_cast<std::size_t>(k)]);
+  for (int k : order)
+    id_of[static_cast<std::size_t>(k)] = mesh.add_node(positions[static_cast<std::size_t>(k)]);
   for (const auto& t : tets_by_position) {
     fem::TetNodes nodes{};
     for (std::size_t k = 0; k < 4; ++k) nodes[k] = id_of[static_cast<std::size_t>(t[k])];
@@ -186,7 +200,8 @@ void expect_valid_subdivision(const fem::TetMesh& original, const SubdividedMesh
   cut.mesh.for_each_tet([&](fem::TetId t, const fem::TetNodes&) {
     EXPECT_GT(cut.mesh.signed_volume(t), 0.0) << context << " sub-tet " << t;
   });
-  EXPECT_NEAR(cut.mesh.total_volume(), original.total_volume(), 1e-12 * original.total_volume()) << context;
+  EXPECT_NEAR(cut.mesh.total_volume(), original.total_volume(), 1e-12 * original.total_volume())
+      << context;
 }
 
 TEST(SubdivisionPattern, SingleTetPlanarCutsGiveValidConformingSubdivisions) {
@@ -195,18 +210,18 @@ TEST(SubdivisionPattern, SingleTetPlanarCutsGiveValidConformingSubdivisions) {
   std::map<std::string, int> seen;  // class code -> samples
   int samples = 0;
   for (int trial = 0; trial < 6000 && samples < 3000; ++trial) {
-    const fem::TetMesh mesh = mesh_with_shuffled_ids(
-        random,
-        {jittered(random, {0, 0, 0}, 0.2), jittered(random, {1, 0, 0}, 0.2),
-         jittered(random, {0, 1, 0}, 0.2), jittered(random, {0, 0, 1}, 0.2)},
-        {{0, 1, 2, 3}});
+    const fem::TetMesh mesh =
+        mesh_with_shuffled_ids(random,
+                               {jittered(random, {0, 0, 0}, 0.2), jittered(random, {1, 0, 0}, 0.2),
+                                jittered(random, {0, 1, 0}, 0.2), jittered(random, {0, 0, 1}, 0.2)},
+                               {{0, 1, 2, 3}});
     const HalfPlaneCut cut = testing::random_half_plane(random, mesh, 0, 0.4);
     const PlanarCutData data = testing::planar_cut_data(mesh, {0}, cut, 0.03);
     if (!data.well_separated || data.edge_parameter.empty()) continue;
     ++samples;
-    for (const auto& [family, tool_inside] : {std::pair{PatternFamily::mes, false},
-                                              std::pair{PatternFamily::ss, false},
-                                              std::pair{PatternFamily::ss, true}}) {
+    for (const auto& [family, tool_inside] :
+         {std::pair{PatternFamily::mes, false}, std::pair{PatternFamily::ss, false},
+          std::pair{PatternFamily::ss, true}}) {
       const SubdividedMesh result = testing::subdivide(mesh, {0}, data, family, tool_inside);
       const CutState& state = result.states.front();
       const std::string code = catalog.class_of(*catalog.find(state)).code;
@@ -221,6 +236,7 @@ TEST(SubdivisionPattern, SingleTetPlanarCutsGiveValidConformingSubdivisions) {
       EXPECT_EQ(result.mesh.connected_components().count, pieces) << context;
     }
   }
+  RecordProperty("samples", samples);
   EXPECT_GE(samples, 2000);
   // Every end class and every SS cutting state with a pattern, each many times.
   for (const auto& [code, counts] : kExpectedCounts) {
@@ -256,8 +272,8 @@ TEST(SubdivisionPattern, FaceSharingPairPlanarCutsConform) {
           std::count(shared.nodes.begin(), shared.nodes.end(), edge.nodes[1]))
         shared_is_cut = true;
 
-    for (const auto& [family, tool_inside] : {std::pair{PatternFamily::mes, false},
-                                              std::pair{PatternFamily::ss, true}}) {
+    for (const auto& [family, tool_inside] :
+         {std::pair{PatternFamily::mes, false}, std::pair{PatternFamily::ss, true}}) {
       const SubdividedMesh result = testing::subdivide(mesh, both, data, family, tool_inside);
       std::string context = to_string(family) + " trial " + std::to_string(trial);
       for (const CutState& s : result.states) {
@@ -277,6 +293,7 @@ TEST(SubdivisionPattern, FaceSharingPairPlanarCutsConform) {
       expect_valid_subdivision(mesh, result, "mixed trial " + std::to_string(trial));
     }
   }
+  RecordProperty("samples", samples);
   EXPECT_GE(samples, 3000);
   for (const std::string code : {"0xA3", "0xB3", "0xC3", "0xD3", "0xE3", "0xC1", "0xD1", "0xE1"})
     EXPECT_GE(seen_sharing[code], 20) << code;

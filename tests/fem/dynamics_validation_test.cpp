@@ -151,8 +151,8 @@ TEST(Extremes, CornersOfTheParameterRangeStayFiniteAndBounded) {
 //  - mass dominated (h^2 E / (rho l^2) ~ 1e-4 here): A ~ M, so rcond is the ratio of the smallest
 //    to the largest lumped mass (to ~1%);
 //  - as E h^2 grows past rho l^2 the stiffness takes over and the estimate falls;
-//  - stiffness dominated, cond grows like lambda / mu ~ 1 / (1 - 2 nu): 10x from nu = 0.49 to
-//    0.499 (the diagonal-based estimate gives ~8.5; accepted within [5, 20]).
+//  - stiffness dominated, the factor's diagonal follows that of A, which grows with lambda + 2 mu:
+//    ~10x from nu = 0.49 to 0.499 (measured 8.5; accepted within [5, 20]).
 TEST(Extremes, ConditionEstimateGrowsAsTheoryPredicts) {
   std::optional<double> mass_dominated, stiffness_dominated;
   expect_bounded({0.3, 1e2, 1e-3}, &mass_dominated);
@@ -173,6 +173,31 @@ TEST(Extremes, ConditionEstimateGrowsAsTheoryPredicts) {
               *mass_dominated, mass_ratio, *stiffness_dominated, ratio);
   EXPECT_GT(ratio, 5.0);
   EXPECT_LT(ratio, 20.0);
+
+  // The eigenvalue estimate (power and inverse iteration on A) resolves the two ends. With h^2 K
+  // dominating, lambda_max(A) ~ h^2 (lambda + 2 mu) / (rho l^2) (the dilatational mode), so it
+  // grows by (lambda + 2 mu) ratio = 501 / 51 = 9.8 from nu = 0.49 to 0.499 (accepted within
+  // 10%). lambda_min (the first bending mode) should not depend on lambda, but linear tets lock
+  // volumetrically and it grows too (measured 2.4x), so cond grows by ~4x, not 9.8x: the checks
+  // are the lambda_max ratio and growth of cond by more than 2.
+  std::vector<ConditionEstimate> estimates;
+  for (double nu : {0.49, 0.499}) {
+    const TetMesh mesh = small_beam();
+    FemSystemOptions options;
+    options.material = {.youngs_modulus = 1e9, .poisson_ratio = nu, .density = 1000};
+    const auto system = testing::make_clamped_system(mesh, options);
+    auto integrator = make_integrator("backward-euler");
+    FemState state = make_rest_state(mesh);
+    integrator->step(*system, state, 1e-1);
+    estimates.push_back(estimate_condition_number(*integrator->last_system_matrix()));
+    ASSERT_TRUE(estimates.back().converged);
+  }
+  const double largest_ratio = estimates[1].largest_eigenvalue / estimates[0].largest_eigenvalue;
+  const double condition_ratio = estimates[1].condition_number / estimates[0].condition_number;
+  std::printf("eigenvalue condition numbers: nu 0.49 %g, nu 0.499 %g (ratio %g); lambda_max ratio %g\n",
+              estimates[0].condition_number, estimates[1].condition_number, condition_ratio, largest_ratio);
+  EXPECT_NEAR(largest_ratio, 501.0 / 51.0, 0.1 * 501.0 / 51.0);
+  EXPECT_GT(condition_ratio, 2.0);
 }
 
 // Every integrator and linear solver on the same damped beam under gravity (alpha = 1/s,

@@ -194,12 +194,34 @@ TEST(StabilityProbes, PowerIterationFindsTheLargestEigenvalueOfMInverseK) {
   EXPECT_NEAR(estimate.critical_time_step, 2.0 / std::sqrt(exact), 1e-4 * 2.0 / std::sqrt(exact));
 }
 
+// Extremal eigenvalues of the backward Euler matrix against a dense eigensolver: the Rayleigh
+// quotients stop at a 1e-10 relative change, so 1e-6 is safe.
+TEST(StabilityProbes, ConditionEstimateMatchesTheDenseSpectrum) {
+  const TetMesh mesh = tiny_beam();
+  const auto system = testing::make_clamped_system(mesh, beam_options());
+  auto integrator = make_integrator("backward-euler");
+  EXPECT_EQ(integrator->last_system_matrix(), nullptr);
+  FemState state = make_rest_state(mesh);
+  integrator->step(*system, state, 1e-2);
+  ASSERT_NE(integrator->last_system_matrix(), nullptr);
+  const SparseMatrix& matrix = *integrator->last_system_matrix();
+  const ConditionEstimate estimate = estimate_condition_number(matrix, 20000, 1e-10);
+  const Eigen::VectorXd eigenvalues =
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Eigen::MatrixXd(matrix)).eigenvalues();
+  EXPECT_TRUE(estimate.converged);
+  EXPECT_NEAR(estimate.largest_eigenvalue, eigenvalues.maxCoeff(), 1e-6 * eigenvalues.maxCoeff());
+  EXPECT_NEAR(estimate.smallest_eigenvalue, eigenvalues.minCoeff(), 1e-6 * eigenvalues.minCoeff());
+  EXPECT_GT(estimate.condition_number, 1.0);
+  EXPECT_EQ(make_integrator("central-difference")->last_system_matrix(), nullptr);
+}
+
 TEST(StabilityProbes, MonitorRecordsEnergiesSolverStatsAndCondition) {
   const TetMesh mesh = tiny_beam();
   const auto system = testing::make_clamped_system(mesh, beam_options());
   auto integrator = make_integrator("backward-euler");
   FemState state = make_rest_state(mesh);
-  StabilityMonitor monitor(StabilityProbeOptions{.condition_estimate = true, .spectral_estimate = true});
+  StabilityMonitor monitor(StabilityProbeOptions{
+      .condition_estimate = true, .spectral_estimate = true, .eigenvalue_condition_estimate = true});
   const StabilityRecord initial = monitor.record(*system, state);
   EXPECT_EQ(initial.energy_drift, 0.0);
   EXPECT_FALSE(initial.reciprocal_condition.has_value());  // no solve yet
@@ -211,6 +233,8 @@ TEST(StabilityProbes, MonitorRecordsEnergiesSolverStatsAndCondition) {
   EXPECT_EQ(after.linear_iterations, 1);
   ASSERT_TRUE(after.reciprocal_condition.has_value());
   EXPECT_GT(*after.reciprocal_condition, 0.0);
+  ASSERT_TRUE(after.condition.has_value());
+  EXPECT_GT(after.condition->condition_number, 1.0);
   ASSERT_TRUE(after.spectral.has_value());
   EXPECT_GT(after.spectral->critical_time_step, 0.0);
   EXPECT_EQ(after.inverted_tets, 0);

@@ -16,31 +16,13 @@
 #include <vector>
 
 #include "softcut/cutting/blade.h"
-#include "softcut/cutting/pattern_node.h"
+#include "softcut/cutting/topology_change.h"
 #include "softcut/cutting/spatial_grid.h"
 #include "softcut/fem/tet_mesh.h"
 
 namespace softcut::cutting {
 
-// A node created by the cut, at sum_k weights[k] * position(parents[k]):
-//   edge point copy: parents = the edge's two nodes (third kInvalidNode, weight 0), `side` the
-//                    end whose side the copy is on;
-//   face point:      parents = the face's three nodes (barycentric weights), side kInvalidNode.
-struct CutNode {
-  fem::NodeId node = fem::kInvalidNode;
-  PatternNodeKind kind = PatternNodeKind::edge_point;
-  std::array<fem::NodeId, 3> parents{fem::kInvalidNode, fem::kInvalidNode, fem::kInvalidNode};
-  std::array<double, 3> weights{0.0, 0.0, 0.0};
-  fem::NodeId side = fem::kInvalidNode;
-};
-
-struct ThroughCutResult {
-  std::vector<fem::TetId> removed_tets;
-  std::vector<fem::TetId> added_tets;
-  std::vector<CutNode> new_nodes;
-};
-
 // Cuts `mesh` (and keeps `grid`, built over its rest positions, in step) along `surface`.
-ThroughCutResult cut_through(fem::TetMesh& mesh, SpatialGrid& grid, const SweptSurface& surface);
+TopologyChange cut_through(fem::TetMesh& mesh, SpatialGrid& grid, const SweptSurface& surface);
 
 }  // namespace softcut::cutting

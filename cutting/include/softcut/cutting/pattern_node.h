@@ -24,7 +24,8 @@ enum class PatternNodeKind : std::uint8_t { vertex, edge_point, face_point };
 
 struct PatternNode {
   PatternNodeKind kind = PatternNodeKind::vertex;
-  int a = 0;   // vertex: the local vertex; edge point: the end whose side the copy is on; face: the local face
+  int a = 0;   // vertex: the local vertex; edge point: the end whose side the copy is on; face: the
+               // local face
   int b = -1;  // edge point: the other end of the edge; otherwise -1
 
   static PatternNode vertex(int local_vertex);
@@ -49,8 +50,9 @@ std::string to_string(const PatternNode& node);
 // its per-edge and per-face cut storage. Unused fields keep their defaults.
 struct MeshPatternNode {
   PatternNodeKind kind = PatternNodeKind::vertex;
-  fem::NodeId vertex = fem::kInvalidNode;  // vertex: the node; edge point: the end whose side it is on
-  fem::EdgeKey edge{{fem::kInvalidNode, fem::kInvalidNode}};  // edge point only
+  fem::NodeId vertex =
+      fem::kInvalidNode;  // vertex: the node; edge point: the end whose side it is on
+  fem::EdgeKey edge{{fem::kInvalidNode, fem::kInvalidNode}};                     // edge point only
   fem::FaceKey face{{fem::kInvalidNode, fem::kInvalidNode, fem::kInvalidNode}};  // face point only
 
   friend bool operator==(const MeshPatternNode&, const MeshPatternNode&) = default;

@@ -25,6 +25,7 @@
 #include "softcut/cutting/mes_through_cut.h"
 #include "softcut/cutting/spatial_grid.h"
 #include "softcut/cutting/state_machine.h"
+#include "softcut/cutting/topology_change.h"
 #include "softcut/fem/tet_mesh.h"
 
 namespace softcut::cutting {
@@ -42,11 +43,8 @@ struct CutterCounters {
 };
 
 struct CutStepReport {
-  std::vector<fem::TetId> removed_tets;
-  std::vector<fem::TetId> added_tets;
-  std::vector<CutNode> new_nodes;
-  std::vector<fem::NodeId> moved_nodes;  // temporary front nodes moved this step
-  CutterCounters counters;               // of this step
+  TopologyChange change;
+  CutterCounters counters;  // of this step
 };
 
 enum class ShortcutMode { off, on };
@@ -77,7 +75,7 @@ class ProgressiveCutter {
   };
   // One original tet's new state, decided before any edit.
   struct Change {
-    int record = -1;                        // key into records_, or -1 for an ordinary tet
+    int record = -1;                         // key into records_, or -1 for an ordinary tet
     fem::TetId ordinary = fem::kInvalidTet;  // the ordinary tet, if record == -1
     fem::TetNodes nodes{};
     StateId from = -1;

@@ -36,7 +36,8 @@ class SpatialGrid {
   // Tets whose box overlaps `box`, each once, in increasing id order.
   std::vector<fem::TetId> query(const Eigen::AlignedBox3d& box) const;
 
-  static Eigen::AlignedBox3d tet_box(const fem::TetNodes& tet, std::span<const fem::Vec3> positions);
+  static Eigen::AlignedBox3d tet_box(const fem::TetNodes& tet,
+                                     std::span<const fem::Vec3> positions);
 
  private:
   using CellKey = std::int64_t;

@@ -61,6 +61,9 @@ class Integrator {
   virtual StepReport step(const FemSystem& system, FemState& state, double dt) = 0;
   // The linear solver, for its counters (nullptr for explicit integrators).
   virtual const LinearSolver* linear_solver() const { return nullptr; }
+  // The SPD system matrix of the last linear solve (Dirichlet rows imposed), for condition
+  // probes; nullptr for explicit integrators or before the first step.
+  virtual const SparseMatrix* last_system_matrix() const { return nullptr; }
 };
 
 using IntegratorFactory = std::function<std::unique_ptr<Integrator>(const IntegratorOptions&)>;

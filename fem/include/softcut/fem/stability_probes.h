@@ -36,6 +36,22 @@ struct SpectralEstimate {
 SpectralEstimate estimate_largest_eigenvalue(const FemSystem& system, const Eigen::VectorXd& positions,
                                              int max_iterations = 500, double relative_tolerance = 1e-6);
 
+// Extremal eigenvalues and condition number of an SPD matrix.
+struct ConditionEstimate {
+  double largest_eigenvalue = 0.0;
+  double smallest_eigenvalue = 0.0;
+  double condition_number = 0.0;  // largest / smallest
+  int iterations = 0;             // of the slower of the two iterations
+  bool converged = false;
+};
+
+// Power iteration on A for lambda_max and inverse iteration (CHOLMOD factor of A) for
+// lambda_min, each until the Rayleigh quotient changes by less than `relative_tolerance`. The
+// quotients converge from inside the spectrum, so the condition number is a lower bound that
+// tightens with the iterations. Throws LinearSolverError if A is not positive definite.
+ConditionEstimate estimate_condition_number(const SparseMatrix& matrix, int max_iterations = 300,
+                                            double relative_tolerance = 1e-6);
+
 // Which probes StabilityMonitor::record evaluates (DESIGN.md: no probe nobody asked for).
 struct StabilityProbeOptions {
   bool energies = true;
@@ -44,6 +60,9 @@ struct StabilityProbeOptions {
   bool condition_estimate = false;
   // Power iteration for lambda_max(M^-1 K) at the current positions (costly: many K products).
   bool spectral_estimate = false;
+  // Extremal eigenvalues of the integrator's last system matrix (estimate_condition_number:
+  // a CHOLMOD factorisation and a few hundred solves; implicit integrators only).
+  bool eigenvalue_condition_estimate = false;
   // The monitor reports divergence (throws SimulationDiverged) when the total energy exceeds its
   // initial value by more than this many times the energy scale (see StabilityRecord). Infinity
   // turns the check off; a dissipative or conservative integrator never comes near 1.
@@ -62,6 +81,7 @@ struct StabilityRecord {
   double linear_residual = 0.0;
   std::optional<double> reciprocal_condition;
   std::optional<SpectralEstimate> spectral;
+  std::optional<ConditionEstimate> condition;
 };
 
 // Records probes step after step and stops a diverging run: record() throws SimulationDiverged

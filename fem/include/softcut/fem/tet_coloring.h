@@ -1,9 +1,9 @@
 #pragma once
-// A colouring of the live tets such that no two tets of one colour share a node, so the tets of a
-// colour can be scattered into global arrays by several threads at once without races. Assembly
-// visits colours in order and tets in increasing id within a colour, on any number of threads, so
-// every global entry receives its additions in the same order: threaded and serial results are
-// bitwise equal.
+// A colouring of the live tets such that no two tets of one colour share a node: the tets of a
+// colour can be scattered into global arrays by several workers at once without races. The CPU
+// assembler does not need it (it threads by row ownership, see corotational_assembler.h, which
+// needs no barrier between colours); it is kept for schemes that process race-free batches,
+// e.g. vectorised or GPU scatters.
 
 #include <vector>
 
