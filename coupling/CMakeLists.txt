@@ -3,5 +3,6 @@
 softcut_library(coupling
   SOURCES
     src/simulation.cpp
+    src/blade_trajectory.cpp
   PUBLIC_DEPENDS softcut::fem softcut::cutting
 )

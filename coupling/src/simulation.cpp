@@ -23,7 +23,20 @@ fem::StabilityProbeOptions probe_options(const SimulationSetup& setup) {
   return options;
 }
 
+cutting::ShortcutMode shortcut_mode_of(const std::string& variant) {
+  if (variant == "progressive-ss") return cutting::ShortcutMode::off;
+  if (variant == "progressive-ss-shortcut") return cutting::ShortcutMode::on;
+  std::string known;
+  for (const std::string& name : cutter_variants()) known += (known.empty() ? "" : ", ") + name;
+  throw std::invalid_argument("cutter variant '" + variant + "' is not available yet; available: " + known);
+}
+
 }  // namespace
+
+const std::vector<std::string>& cutter_variants() {
+  static const std::vector<std::string> names = {"progressive-ss", "progressive-ss-shortcut"};
+  return names;
+}
 
 const std::vector<std::string>& StepMetrics::columns() {
   static const std::vector<std::string> names = {
@@ -53,6 +66,42 @@ Simulation::Simulation(fem::TetMesh mesh, const SimulationSetup& setup)
   build_fem();
   state_ = fem::make_rest_state(*mesh_);
   system_->constraints().apply_positions(*mesh_, 0.0, state_.positions);
+  if (setup.cutter) {
+    if (setup.cutter->snap_threshold != 0.0)
+      throw std::invalid_argument("cutter snapping is not available yet (snap threshold must be 0)");
+    cutter_ = std::make_unique<cutting::ProgressiveCutter>(*mesh_, shortcut_mode_of(setup.cutter->variant));
+    trajectory_.emplace(setup.cutter->blade_edge, setup.cutter->keyframes);
+  }
+}
+
+void Simulation::cut(StepMetrics& metrics) {
+  if (!cutter_ || blade_withdrawn_) return;
+  const double t0 = state_.time, t1 = state_.time + setup_.dt;
+  cutting::CutterCounters counters;
+  const auto cut_start = std::chrono::steady_clock::now();
+  double update_ms = 0.0;
+  const auto apply = [&](auto&& cutter_call) {
+    const UpdateReport update = apply_topology_change([&](fem::TetMesh& mesh) {
+      const cutting::CutStepReport report = cutter_call();
+      counters += report.counters;
+      return cutting::to_fem_change(report.change, mesh);
+    });
+    update_ms += update.update_ms;
+  };
+  // A blade exactly through a vertex, edge or face is refused by the cutter (mesh untouched) and
+  // stops the run; snapping, which the cutter will take care of, is the cure, not a nudge here.
+  if (const auto interval = trajectory_->active_interval(t0, t1))
+    apply([&] { return cutter_->step(trajectory_->pose(interval->first), trajectory_->pose(interval->second)); });
+  if (t1 >= trajectory_->end_time()) {
+    apply([&] { return cutter_->withdraw(); });
+    blade_withdrawn_ = true;
+  }
+  metrics.cut_ms = milliseconds_since(cut_start) - update_ms;
+  metrics.update_ms = update_ms;
+  metrics.tets_added = counters.tets_added;
+  metrics.tets_removed = counters.tets_removed;
+  metrics.temporary_deletions = counters.temporary_deletions;
+  metrics.temporary_updates = counters.temporary_updates;
 }
 
 void Simulation::build_fem() {
@@ -74,6 +123,7 @@ Simulation::UpdateReport Simulation::apply_topology_change(
     const std::function<fem::TopologyChange(fem::TetMesh&)>& edit) {
   const auto start = std::chrono::steady_clock::now();
   const fem::TopologyChange change = edit(*mesh_);
+  if (change.empty()) return UpdateReport{};
   if (const auto problems = fem::check_topology_change(*mesh_, change); !problems.empty()) {
     std::string message = "the cutter's TopologyChange breaks its contract (" + std::to_string(problems.size()) +
                           " problems); first: " + problems.front();
@@ -106,6 +156,11 @@ StepMetrics Simulation::initial_metrics() { return measure(fem::StepReport{}, tr
 
 StepMetrics Simulation::step(bool force_probes) {
   const auto start = std::chrono::steady_clock::now();
+  // Cut first. A refused cut leaves the mesh untouched (the cutter's guarantee) and throws; a
+  // cut the FEM cannot take (a degenerate new tet) throws with the mesh edited and the state
+  // carried over, so the run must stop there.
+  StepMetrics cut_metrics;
+  cut(cut_metrics);
   // The probes may reject a state the integrator produced (runaway energy): keep the last good
   // state to return to, so that a failed step never leaves a bad state behind.
   const fem::FemState last_good = state_;
@@ -113,8 +168,9 @@ StepMetrics Simulation::step(bool force_probes) {
   StepMetrics metrics;
   double solve_ms = 0.0;
   try {
+    const auto solve_start = std::chrono::steady_clock::now();
     const fem::StepReport report = integrator_->step(*system_, state_, setup_.dt);
-    solve_ms = milliseconds_since(start);
+    solve_ms = milliseconds_since(solve_start);
     ++steps_taken_;
     const bool probe = force_probes || steps_taken_ % setup_.probe_every == 0;
     metrics = measure(report, probe);
@@ -124,12 +180,12 @@ StepMetrics Simulation::step(bool force_probes) {
     throw;
   }
   metrics.solve_ms = solve_ms;
-  metrics.cut_ms = 0.0;
-  metrics.update_ms = 0.0;
-  metrics.tets_added = 0.0;
-  metrics.tets_removed = 0.0;
-  metrics.temporary_deletions = 0.0;
-  metrics.temporary_updates = 0.0;
+  metrics.cut_ms = cut_metrics.cut_ms;
+  metrics.update_ms = cut_metrics.update_ms;
+  metrics.tets_added = cut_metrics.tets_added;
+  metrics.tets_removed = cut_metrics.tets_removed;
+  metrics.temporary_deletions = cut_metrics.temporary_deletions;
+  metrics.temporary_updates = cut_metrics.temporary_updates;
   metrics.step_ms = milliseconds_since(start);
   return metrics;
 }

@@ -118,11 +118,6 @@ int run_run(std::span<const std::string> args) {
     throw UsageError{"run: usage: softcut run SCENE [--out DIR] [--set key.path=value]... [--quiet]"};
   const std::filesystem::path scene_file = positional[0];
   const scenes::Scene scene = scenes::load_scene(scene_file, overrides);
-  if (scene.cutter)
-    throw std::runtime_error(scene_file.string() +
-                             ": this scene declares a cutter, and softcut run cannot cut yet (the cut step of the "
-                             "co-simulation is not built); run a scene without \"cutter\", or check it with "
-                             "softcut validate");
   if (out_dir.empty())
     out_dir = (std::filesystem::path("out") / (scene.name.empty() ? scene_file.stem().string() : scene.name)).string();
 

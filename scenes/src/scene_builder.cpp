@@ -1,6 +1,7 @@
 #include "softcut/scenes/scene_builder.h"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 #include <utility>
 
@@ -123,6 +124,30 @@ std::unique_ptr<coupling::Simulation> build_simulation(const Scene& scene) {
     setup.probe_condition = scene.probes->condition;
     setup.probe_lambda_max = scene.probes->lambda_max;
     setup.probe_every = scene.probes->every;
+  }
+  if (scene.cutter) {
+    const CutterSpec& spec = *scene.cutter;
+    const std::string variant(to_string(spec.variant));
+    const auto& available = coupling::cutter_variants();
+    if (std::find(available.begin(), available.end(), variant) == available.end()) {
+      std::string names;
+      for (const std::string& name : available) names += (names.empty() ? "'" : ", '") + name + "'";
+      throw InputError(source_of(scene), "cutter.variant",
+                       "the '" + variant + "' cutter is not built yet; the variants that run today are " + names +
+                           " (e.g. --set cutter.variant=progressive-ss-shortcut)");
+    }
+    if (spec.snap_threshold != 0.0)
+      throw InputError(source_of(scene), "cutter.snap_threshold",
+                       "snapping is not built yet; use 0 (e.g. --set cutter.snap_threshold=0)");
+    coupling::CutterSetup cutter;
+    cutter.variant = variant;
+    cutter.snap_threshold = spec.snap_threshold;
+    cutter.blade_edge = spec.blade_points;
+    for (const BladeKeyframe& k : spec.trajectory)
+      cutter.keyframes.push_back(coupling::BladeKeyframe{
+          k.time, k.position,
+          Eigen::Quaterniond(Eigen::AngleAxisd(k.rotation_degrees * M_PI / 180.0, k.rotation_axis))});
+    setup.cutter = std::move(cutter);
   }
   return std::make_unique<coupling::Simulation>(std::move(loaded.mesh), setup);
 }

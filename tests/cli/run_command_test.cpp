@@ -146,4 +146,25 @@ TEST_F(RunCommand, BadScenesAndUsageAreExitTwo) {
       << empty_selection.output;
 }
 
+TEST_F(RunCommand, BeamCutEndsInTwoValidPieces) {
+  const auto result = run_shell("\"$SOFTCUT\" run " + scene("beam-cut.json") + " --out " + out() +
+                                " --set time.duration=1.1 --set output.frames_every=1000 --quiet");
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const auto summary = nlohmann::json::parse(read_text(out_ / "summary.json"));
+  EXPECT_EQ(summary["status"], "completed");
+  EXPECT_GT(summary["tets"].get<int>(), 480) << "the cut subdivided tets";
+  // The last frame, read back by softcut info: a valid mesh in two pieces.
+  const auto info = run_shell("\"$SOFTCUT\" info " + shell_quoted(out_ / "frames" / "000001.vtu") + " --json");
+  ASSERT_EQ(info.exit_code, 0) << info.output;
+  const auto json = nlohmann::json::parse(info.output);
+  EXPECT_EQ(json["components"], 2);
+  EXPECT_EQ(json["valid"], true);
+}
+
+TEST_F(RunCommand, AVariantThatIsNotBuiltIsBadInputNamingIt) {
+  const auto result = run_shell("\"$SOFTCUT\" run " + scene("kidney-hybrid-cut.json") + " --out " + out());
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_NE(result.output.find("kidney-hybrid-cut.json:cutter.variant:"), std::string::npos) << result.output;
+}
+
 }  // namespace

@@ -137,5 +137,91 @@ TEST(Simulation, AFailedStepRestoresTheLastGoodState) {
   EXPECT_TRUE(simulation.state().velocities.allFinite());
 }
 
+// The beam clamped at x = 0 is cut through at x = 5 by a blade that descends through it: the
+// mesh stays valid with its volume, splits into two pieces, and the free piece falls while the
+// clamped one stays up.
+TEST(Simulation, ACutThroughTheBeamFreesAPieceThatFalls) {
+  const fem::TetMesh reference_mesh = fem::make_beam_mesh(1);
+  SimulationSetup setup = beam_setup(reference_mesh);
+  setup.system.material.youngs_modulus = 5e8;  // stiff: the clamped half barely sags
+  CutterSetup cutter;
+  cutter.variant = "progressive-ss-shortcut";
+  cutter.blade_edge = {fem::Vec3(5.03, -0.5, 0), fem::Vec3(5.03, 1.5, 0)};
+  cutter.keyframes = {BladeKeyframe{0.0, fem::Vec3(0, 0, 1.5), Eigen::Quaterniond::Identity()},
+                      BladeKeyframe{0.1, fem::Vec3(0, 0, -0.5), Eigen::Quaterniond::Identity()}};
+  setup.cutter = cutter;
+  Simulation simulation(fem::make_beam_mesh(1), setup);
+  const double volume = simulation.mesh().total_volume();
+  double added = 0;
+  for (int i = 0; i < 30; ++i) {
+    const StepMetrics m = simulation.step();
+    added += m.tets_added;
+    const auto violations = simulation.mesh().validate();
+    ASSERT_TRUE(violations.empty()) << "step " << i << ": " << violations.front().message;
+  }
+  EXPECT_GT(added, 0);
+  // Cutting conserves volume: sub-tets fill their parents exactly (rounding only).
+  EXPECT_NEAR(simulation.mesh().total_volume(), volume, 1e-12 * volume);
+  const fem::TetMesh::Components pieces = simulation.mesh().connected_components();
+  ASSERT_EQ(pieces.count, 2);
+  // Mean height of each piece's nodes: the free piece (beyond the cut) fell under gravity.
+  double z_sum[2] = {0, 0}, x_sum[2] = {0, 0};
+  int n[2] = {0, 0};
+  const std::vector<fem::Vec3> x = simulation.positions();
+  simulation.mesh().for_each_tet([&](fem::TetId tet, const fem::TetNodes& nodes) {
+    const int piece = pieces.label_of_tet[static_cast<std::size_t>(tet)];
+    for (fem::NodeId node : nodes) {
+      z_sum[piece] += x[static_cast<std::size_t>(node)].z() - simulation.mesh().rest_position(node).z();
+      x_sum[piece] += simulation.mesh().rest_position(node).x();
+      ++n[piece];
+    }
+  });
+  const int free_piece = x_sum[0] / n[0] > x_sum[1] / n[1] ? 0 : 1;
+  const double free_drop = -z_sum[free_piece] / n[free_piece];
+  const double clamped_drop = -z_sum[1 - free_piece] / n[1 - free_piece];
+  // After 0.3 s of free fall a body drops g t^2 / 2 = 0.44 m; the clamped stiff half barely moves.
+  EXPECT_GT(free_drop, 0.2);
+  EXPECT_LT(clamped_drop, 0.05);
+}
+
+TEST(Simulation, UnavailableCutterVariantsAreRefused) {
+  const fem::TetMesh reference_mesh = fem::make_beam_mesh(1);
+  SimulationSetup setup = beam_setup(reference_mesh);
+  CutterSetup cutter;
+  cutter.variant = "hybrid";
+  cutter.blade_edge = {fem::Vec3(5, -1, 0), fem::Vec3(5, 2, 0)};
+  cutter.keyframes = {BladeKeyframe{0.0, fem::Vec3(0, 0, 2), Eigen::Quaterniond::Identity()},
+                      BladeKeyframe{1.0, fem::Vec3(0, 0, -1), Eigen::Quaterniond::Identity()}};
+  setup.cutter = cutter;
+  try {
+    Simulation simulation(fem::make_beam_mesh(1), setup);
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("'hybrid' is not available yet"), std::string::npos) << error.what();
+  }
+}
+
+TEST(BladeTrajectory, InterpolatesPositionAndRotation) {
+  const BladeTrajectory trajectory(
+      {fem::Vec3(0, 0, 0), fem::Vec3(1, 0, 0)},
+      {BladeKeyframe{1.0, fem::Vec3(0, 0, 0), Eigen::Quaterniond::Identity()},
+       BladeKeyframe{3.0, fem::Vec3(2, 0, 0), Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, fem::Vec3::UnitZ()))}});
+  const cutting::BladePose middle = trajectory.pose(2.0);
+  // Halfway: translated by 1, turned 45 degrees about z.
+  EXPECT_TRUE(middle.points[0].isApprox(fem::Vec3(1, 0, 0), 1e-14));
+  EXPECT_TRUE(middle.points[1].isApprox(fem::Vec3(1 + std::sqrt(0.5), std::sqrt(0.5), 0), 1e-14));
+  EXPECT_TRUE(trajectory.pose(-5.0).points[1].isApprox(fem::Vec3(1, 0, 0), 1e-14)) << "clamped before the start";
+  EXPECT_FALSE(trajectory.active_interval(0.0, 0.5).has_value());
+  EXPECT_FALSE(trajectory.active_interval(3.0, 4.0).has_value());
+  const auto active = trajectory.active_interval(0.5, 1.5);
+  ASSERT_TRUE(active.has_value());
+  EXPECT_EQ(active->first, 1.0);
+  EXPECT_EQ(active->second, 1.5);
+  EXPECT_THROW(BladeTrajectory({fem::Vec3(0, 0, 0), fem::Vec3(0, 0, 0)}, {BladeKeyframe{0}, BladeKeyframe{1}}),
+               std::invalid_argument);
+  EXPECT_THROW(BladeTrajectory({fem::Vec3(0, 0, 0), fem::Vec3(1, 0, 0)}, {BladeKeyframe{1}, BladeKeyframe{1}}),
+               std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace softcut::coupling

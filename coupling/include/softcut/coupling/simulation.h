@@ -3,11 +3,12 @@
 // move the tool, cut, update the FEM locally, integrate, probe. It owns the mesh, the FEM system
 // and state, the integrator and the stability monitor.
 //
-// What exists so far: the FEM part (integrate + probe + per-step metrics) and the reaction to a
-// mesh edit (a TopologyChange): new nodes get positions and velocities from their parents, the
-// Dirichlet sets grow to new nodes whose parents all belong to one set, and the FEM system is
-// REBUILT from scratch. The local update (only the altered region) and the cutter's own step join
-// here in the co-simulation issue; the rebuild stays as its reference ("verification mode").
+// A step is: move the blade over [t, t + dt] and cut (progressive cutter, in the rest shape for
+// now), bring the FEM up to date with the TopologyChange, integrate, probe. On a mesh edit new
+// nodes get positions and velocities from their parents, the Dirichlet sets grow to new nodes
+// whose parents all belong to one set, and the FEM system is REBUILT from scratch; the local
+// update (only the altered region) replaces the rebuild in the co-simulation issue, and the
+// rebuild stays as its reference ("verification mode").
 
 #include <chrono>
 #include <memory>
@@ -15,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "softcut/cutting/progressive_cutter.h"
 #include "softcut/fem/fem_state.h"
 #include "softcut/fem/fem_system.h"
 #include "softcut/fem/integrator.h"
@@ -22,6 +24,7 @@
 #include "softcut/fem/stability_probes.h"
 #include "softcut/fem/tet_mesh.h"
 #include "softcut/fem/topology_change.h"
+#include "softcut/coupling/blade_trajectory.h"
 
 #include <functional>
 
@@ -32,6 +35,17 @@ struct ConstraintSet {
   std::vector<fem::NodeId> nodes;
   std::optional<fem::Vec3> velocity;
 };
+
+// The cutter of a simulation: a variant by name (cutter_variants()) and the keyframed blade.
+struct CutterSetup {
+  std::string variant = "progressive-ss-shortcut";
+  double snap_threshold = 0.0;
+  std::vector<Eigen::Vector3d> blade_edge;
+  std::vector<BladeKeyframe> keyframes;
+};
+
+// The cutter variants Simulation can run today, by name (the scene's cutter.variant).
+const std::vector<std::string>& cutter_variants();
 
 struct SimulationSetup {
   fem::FemSystemOptions system;
@@ -46,6 +60,7 @@ struct SimulationSetup {
   bool probe_condition = false;
   bool probe_lambda_max = false;
   int probe_every = 1;
+  std::optional<CutterSetup> cutter;
 };
 
 // What one step did and measured. Values a step did not measure are NaN (written as empty CSV
@@ -124,12 +139,18 @@ class Simulation {
 
  private:
   StepMetrics measure(const fem::StepReport& report, bool probe);
+  // The cut phase of a step over [t, t + dt]: moves the blade, cuts, updates the FEM.
+  void cut(StepMetrics& metrics);
   void build_fem();
 
   std::unique_ptr<fem::TetMesh> mesh_;  // stable address: the system keeps a reference
   SimulationSetup setup_;
   std::unique_ptr<fem::FemSystem> system_;
   std::unique_ptr<fem::Integrator> integrator_;
+  // The cutter edits *mesh_ in place; the trajectory poses its blade.
+  std::unique_ptr<cutting::ProgressiveCutter> cutter_;
+  std::optional<BladeTrajectory> trajectory_;
+  bool blade_withdrawn_ = false;
   fem::StabilityMonitor monitor_;
   fem::FemState state_;
   long long steps_taken_ = 0;
