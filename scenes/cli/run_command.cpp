@@ -16,6 +16,7 @@
 #include "softcut/fem/linear_solver.h"
 #include "softcut/fem/mesh_quality.h"
 #include "softcut/fem/stability_probes.h"
+#include "softcut/scenes/mesh_picture.h"
 #include "softcut/scenes/run_output.h"
 #include "softcut/scenes/scene.h"
 #include "softcut/scenes/scene_builder.h"
@@ -124,10 +125,19 @@ int run_run(std::span<const std::string> args) {
   std::unique_ptr<coupling::Simulation> simulation = scenes::build_simulation(scene);
   scenes::RunOutput output(out_dir);
   scenes::MetricsTable metrics(coupling::StepMetrics::columns());
+  scenes::PictureOptions picture;
+  picture.view_rotation_x = scene.output.picture_view[0];
+  picture.view_rotation_z = scene.output.picture_view[1];
+  const auto write_picture = [&](const std::filesystem::path& file) {
+    picture.title = (scene.name.empty() ? scene_file.stem().string() : scene.name) + ", t = " +
+                    std::to_string(simulation->state().time).substr(0, 6) + " s";
+    scenes::write_mesh_picture(file, simulation->mesh(), simulation->positions(), picture);
+  };
   const auto write_frame = [&] {
     const std::vector<fem::Vec3> x = simulation->positions();
-    output.write_frame(simulation->state().time, simulation->mesh(), x, frame_fields(*simulation, x));
+    const auto frame = output.write_frame(simulation->state().time, simulation->mesh(), x, frame_fields(*simulation, x));
     output.write_metrics(metrics);
+    if (scene.output.pictures == scenes::Pictures::frames) write_picture(std::filesystem::path(frame).replace_extension(".png"));
   };
   const auto summary = [&](const std::string& status, const std::string& message) {
     nlohmann::json s;
@@ -187,6 +197,7 @@ int run_run(std::span<const std::string> args) {
   }
   if (!last_written) write_frame();
   output.write_metrics(metrics);
+  if (scene.output.pictures == scenes::Pictures::final) write_picture(output.folder() / "final.png");
   summary("completed", "");
   if (!quiet)
     std::cout << "wrote " << output.folder().string() << ": " << output.num_frames() << " frames (scene.pvd), "

@@ -5,8 +5,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <Eigen/Geometry>
+
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <regex>
@@ -32,6 +36,7 @@ class WorkFolder {
     std::filesystem::create_directories(path_);
   }
   ~WorkFolder() {
+    if (std::getenv("SOFTCUT_KEEP_PICTURE_DATA") != nullptr) return;  // for debugging a picture
     std::error_code ignored;
     std::filesystem::remove_all(path_, ignored);
   }
@@ -110,6 +115,7 @@ void write_mesh_picture(const std::filesystem::path& file, const fem::TetMesh& m
   surface.precision(9);
   inside.precision(9);
   std::size_t surface_faces = 0, inside_faces = 0;
+  Eigen::AlignedBox3d drawn;  // of the drawn corners, for equal axis ranges
   mesh.for_each_tet([&](fem::TetId tet, const fem::TetNodes& nodes) {
     if (!kept(tet)) return;
     for (int f = 0; f < 4; ++f) {
@@ -120,6 +126,7 @@ void write_mesh_picture(const std::filesystem::path& file, const fem::TetMesh& m
       (on_body_boundary ? surface_faces : inside_faces) += 1;
       for (int corner : fem::kLocalFaceVertices[static_cast<std::size_t>(f)]) {
         const fem::Vec3& p = positions[nodes[static_cast<std::size_t>(corner)]];
+        drawn.extend(p);
         out << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
       }
       out << '\n';
@@ -140,8 +147,16 @@ void write_mesh_picture(const std::filesystem::path& file, const fem::TetMesh& m
     std::ofstream script(script_file);
     script << "set terminal pngcairo size " << options.width << ',' << options.height << " enhanced\n"
            << "set output " << gnuplot_string(atomic.temporary().string()) << "\n"
-           << "set view " << options.view_rotation_x << ',' << options.view_rotation_z << ',' << options.zoom << "\n"
-           << "set view equal xyz\n"
+           << "set view " << options.view_rotation_x << ',' << options.view_rotation_z << ',' << options.zoom << "\n";
+    // Equal ranges on the three axes (a cube around what is drawn) keep the proportions; gnuplot's
+    // own "set view equal xyz" draws nothing when the extents differ a lot (a piece cut off and
+    // fallen far below the body).
+    const fem::Vec3 centre = drawn.isEmpty() ? anchor : drawn.center();
+    const double half = drawn.isEmpty() ? 1.0 : std::max(0.5 * drawn.sizes().maxCoeff(), 1e-12);
+    const char* axes[3] = {"x", "y", "z"};
+    for (int k = 0; k < 3; ++k)
+      script << "set " << axes[k] << "range [" << centre[k] - half << ':' << centre[k] + half << "]\n";
+    script << "set xyplane 0\n"
            << "unset border\nunset tics\nunset key\nunset colorbox\n"
            << "set pm3d depthorder border lc rgb '#402020' lw 0.2\n"
            << "set pm3d lighting primary 0.5 specular 0.15 spec2 0.3\n"

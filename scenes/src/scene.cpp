@@ -24,6 +24,9 @@ constexpr std::array<std::pair<std::string_view, CutterVariant>, 6> kCutterVaria
      {"element-deletion", CutterVariant::element_deletion},
      {"nearest-node", CutterVariant::nearest_node}}};
 
+constexpr std::array<std::pair<std::string_view, Pictures>, 3> kPictures = {
+    {{"none", Pictures::none}, {"final", Pictures::final}, {"frames", Pictures::frames}}};
+
 constexpr long long kMaxSteps = 100'000'000;
 
 Vec3 vec3(JsonObject& object, std::string_view key) {
@@ -233,6 +236,8 @@ Scene read_scene(const nlohmann::json& document, const std::string& source,
   if (auto output = root.optional_object("output")) {
     scene.output.frames = output->boolean_or("frames", true);
     scene.output.frames_every = static_cast<int>(output->integer_or("frames_every", 1, 1, 1'000'000));
+    scene.output.pictures = output->enumeration_or<Pictures>("pictures", Pictures::none, kPictures);
+    if (output->has("picture_view")) scene.output.picture_view = output->numbers<2>("picture_view", NumberRange::closed(-360, 360));
     output->finish();
   }
   root.finish();

@@ -61,7 +61,7 @@ TEST(Scene, ASceneUsingEveryKeyReadsThemAll) {
                "trajectory": [{"time": 0, "position": [0, -1, 0]},
                               {"time": 0.5, "position": [0, 1, 0], "rotation": {"axis": [0, 0, 2], "degrees": 30}}]},
     "probes": {"energy": true, "quality": true, "inverted": true, "condition": true, "lambda_max": true, "every": 5},
-    "output": {"frames": false, "frames_every": 3}
+    "output": {"frames": false, "frames_every": 3, "pictures": "frames", "picture_view": [10, 20]}
   })");
   EXPECT_EQ(scene.name, "all");
   ASSERT_TRUE(std::holds_alternative<MeshFromFile>(scene.mesh.source));
@@ -95,6 +95,8 @@ TEST(Scene, ASceneUsingEveryKeyReadsThemAll) {
   EXPECT_EQ(scene.probes->every, 5);
   EXPECT_FALSE(scene.output.frames);
   EXPECT_EQ(scene.output.frames_every, 3);
+  EXPECT_EQ(scene.output.pictures, Pictures::frames);
+  EXPECT_EQ(scene.output.picture_view[1], 20.0);
 }
 
 TEST(Scene, OverridesUseTheDocumentedKeyNames) {
@@ -148,6 +150,7 @@ TEST(Scene, BadScenesNameThePathAndTheAllowedValues) {
   bad("probes.energies=true", {"probes.energies:", "unknown key", "did you mean 'energy'?"});
   bad("output.frames_every=0", {"output.frames_every:", "an integer in [1, 1000000]"});
   bad("extra=1", {"scene.json:extra:", "unknown key 'extra'"});
+  bad("output.pictures=all", {"output.pictures:", "'none', 'final' or 'frames'"});
 }
 
 TEST(Scene, BadCuttersNameThePath) {

@@ -8,7 +8,9 @@
 // (the organ surface, and faces a cut has separated) are drawn in `surface_color`, faces the
 // cut-away exposes in `inside_color`.
 //
-// The picture is written through AtomicFile. Throws std::runtime_error naming the file if gnuplot
+// The picture is written through AtomicFile. With SOFTCUT_KEEP_PICTURE_DATA set in the
+// environment, gnuplot's script and data stay in the temp folder (softcut-picture-*), for
+// debugging a picture. Throws std::runtime_error naming the file if gnuplot
 // cannot be run or fails, std::invalid_argument for inconsistent arguments.
 
 #include <filesystem>

@@ -35,7 +35,10 @@
 //   probes                     {"energy", "quality", "inverted", "condition", "lambda_max":
 //                               booleans, default false; "every": steps >= 1}
 //   output                     {"frames_every": steps >= 1 (default 1), "frames": bool
-//                               (default true)}
+//                               (default true; false writes the first and last frame only),
+//                               "pictures": "none" | "final" | "frames" (PNG by gnuplot: of the
+//                               last state, or of every frame; default "none"),
+//                               "picture_view": [rot_x, rot_z] degrees (gnuplot's set view)}
 //
 // SELECT, a set of nodes chosen on the rest shape, is one of
 //   {"box": {"min"*: [..], "max"*: [..]}}
@@ -143,9 +146,12 @@ struct ProbeSpec {
   bool lambda_max = false;
   int every = 1;
 };
+enum class Pictures { none, final, frames };
 struct OutputSpec {
   bool frames = true;
   int frames_every = 1;
+  Pictures pictures = Pictures::none;
+  std::array<double, 2> picture_view{55.0, 25.0};
 };
 
 struct Scene {
