@@ -5,3 +5,11 @@ find_package(benchmark REQUIRED)
 #                   --benchmark_report_aggregates_only=true
 add_executable(fem_benchmarks fem_benchmark.cpp)
 target_link_libraries(fem_benchmarks PRIVATE softcut::fem benchmark::benchmark softcut_compile_options)
+
+# ---- cutting ----
+# One cutter step against mesh size (1k .. 100k tets) at a fixed hand-speed blade, per variant
+# (issue 6). Run: ./benchmarks/cutting_benchmarks --benchmark_repetitions=3
+#                   --benchmark_report_aggregates_only=true
+add_executable(cutting_benchmarks cutting_benchmark.cpp)
+target_link_libraries(cutting_benchmarks PRIVATE softcut::cutting benchmark::benchmark
+                      softcut_compile_options)

@@ -1,5 +1,6 @@
 // FEM benchmarks (issue 3): element kernel ns/tet, global assembly ms, and one backward Euler
-// step per linear solver, on make_beam_mesh(n) cantilevers: n = 4, 8, 12 give 3840, 30720 and
+// step per linear solver; and (issue 4) the local update after a cut step against a rebuild
+// (see the last section). Issue 3's are on make_beam_mesh(n) cantilevers: n = 4, 8, 12 give 3840, 30720 and
 // 103680 tets (the issue's ~3.4k / 25k / 100k). Setup as in the issue: E = 1e4 Pa, nu = 0.45,
 // rho = 1000 kg/m^3, dt = 0.01 s, the x = 0 end fixed, gravity, PCG tolerance 1e-6.
 //
@@ -10,6 +11,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <memory>
 #include <random>
 #include <string>
@@ -17,6 +19,7 @@
 #include "softcut/fem/corotational_assembler.h"
 #include "softcut/fem/corotational_tet.h"
 #include "softcut/fem/fem_state.h"
+#include "softcut/fem/fem_system.h"
 #include "softcut/fem/integrator.h"
 #include "softcut/fem/mesh_generators.h"
 
@@ -112,6 +115,109 @@ BENCHMARK_CAPTURE(backward_euler_step, pcg_ic, std::string("pcg-ic"))
     ->Arg(4)->Arg(8)->Arg(12)->ArgName("n")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(backward_euler_step, pcg_factor, std::string("pcg-factor"))
     ->Arg(4)->Arg(8)->Arg(12)->ArgName("n")->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// ---- Local update after a cut vs a rebuild (issue 4) ----
+// Box meshes of about 10k, 50k and 200k tets (cells^2 x (cells + 1) cubes of 6 tets). The "cut
+// step" is a local edit of the size a blade step makes: 16 conforming edge bisections near the
+// centre, appended into one TopologyChange (new nodes, removed and added tets). The local update
+// is FemSystem::apply_topology_change; the rebuild is a new FemSystem on the edited mesh (what
+// coupling::Simulation did before). Neither includes the solver's re-analysis, which both need
+// when the pattern changes. Compare the two rows at the same cells for the ratio.
+TetMesh cut_benchmark_mesh(int cells) {
+  BoxMeshSpec spec;
+  spec.cells = {cells, cells, cells + 1};
+  return make_box_mesh(spec);
+}
+
+FemSystemOptions cut_benchmark_options() {
+  FemSystemOptions options;
+  options.material = kMaterial;
+  options.loads.gravity = Vec3(0, 0, -9.81);
+  options.num_threads = 2;
+  return options;
+}
+
+// Splits, one after another, `count` edges of tets nearest the box centre (each at its middle,
+// in every tet around it) and returns the combined change.
+TopologyChange bisect_edges_near_centre(TetMesh& mesh, int count) {
+  TopologyChange total;
+  total.first_new_node = static_cast<NodeId>(mesh.num_nodes());
+  std::mt19937 rng(3);
+  for (int k = 0; k < count; ++k) {
+    const Vec3 target = Vec3(0.5, 0.5, 0.5) + 0.05 * Vec3(std::uniform_real_distribution<double>(-1, 1)(rng),
+                                                          std::uniform_real_distribution<double>(-1, 1)(rng),
+                                                          std::uniform_real_distribution<double>(-1, 1)(rng));
+    TetId nearest = kInvalidTet;
+    double best = 1e300;
+    mesh.for_each_tet([&](TetId tet, const TetNodes& nodes) {
+      const double distance = (mesh.rest_position(nodes[0]) - target).squaredNorm();
+      if (distance < best) {
+        best = distance;
+        nearest = tet;
+      }
+    });
+    const EdgeKey edge = edge_key_of(mesh.tet(nearest), k % 6);
+    TopologyChange change;
+    change.first_new_node = static_cast<NodeId>(mesh.num_nodes());
+    const NodeId a = edge.nodes[0], b = edge.nodes[1];
+    const NodeId middle = mesh.add_node(0.5 * (mesh.rest_position(a) + mesh.rest_position(b)));
+    change.new_nodes.push_back(NodePlacement::on_edge(middle, a, b, 0.5));
+    std::vector<TetNodes> around;
+    for (TetId split : mesh.tets_of_edge(edge)) {
+      around.push_back(mesh.tet(split));
+      mesh.remove_tet(split);
+      change.removed_tets.push_back(split);
+    }
+    for (TetNodes nodes : around) {
+      TetNodes toward_a = nodes, toward_b = nodes;
+      std::replace(toward_a.begin(), toward_a.end(), b, middle);
+      std::replace(toward_b.begin(), toward_b.end(), a, middle);
+      change.added_tets.push_back(mesh.add_tet(toward_a));
+      change.added_tets.push_back(mesh.add_tet(toward_b));
+    }
+    total.append(change);
+  }
+  return total;
+}
+
+// Argument `earlier_cuts`: 0 times the first cut a system sees (its spare buffers are still
+// to be faulted in), 1 a later cut (after one untimed cut, as in a running simulation).
+void BM_LocalUpdateAfterCutStep(benchmark::State& state) {
+  const TetMesh original = cut_benchmark_mesh(static_cast<int>(state.range(0)));
+  TopologyUpdateReport report;
+  for (auto _ : state) {
+    state.PauseTiming();
+    auto mesh = std::make_unique<TetMesh>(original);
+    auto system = std::make_unique<FemSystem>(*mesh, cut_benchmark_options());
+    if (state.range(1) > 0) system->apply_topology_change(bisect_edges_near_centre(*mesh, 16));
+    const TopologyChange change = bisect_edges_near_centre(*mesh, 16);
+    state.ResumeTiming();
+    report = system->apply_topology_change(change);
+    benchmark::DoNotOptimize(report);
+    state.PauseTiming();
+    system.reset();
+    mesh.reset();
+    state.ResumeTiming();
+  }
+  state.counters["tets"] = static_cast<double>(original.num_tets());
+  state.counters["tets_recomputed"] = static_cast<double>(report.tets_recomputed);
+  state.counters["tets_reindexed"] = static_cast<double>(report.tets_reindexed);
+  state.counters["rows_patched"] = report.rows_patched;
+}
+BENCHMARK(BM_LocalUpdateAfterCutStep)->ArgsProduct({{12, 20, 32}, {0, 1}})->ArgNames({"cells", "earlier_cuts"})
+    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
+
+void BM_RebuildAfterCutStep(benchmark::State& state) {
+  TetMesh mesh = cut_benchmark_mesh(static_cast<int>(state.range(0)));
+  bisect_edges_near_centre(mesh, 16);
+  for (auto _ : state) {
+    FemSystem system(mesh, cut_benchmark_options());
+    benchmark::DoNotOptimize(system.external_forces().data());
+  }
+  state.counters["tets"] = static_cast<double>(mesh.num_tets());
+}
+BENCHMARK(BM_RebuildAfterCutStep)->Arg(12)->Arg(20)->Arg(32)->ArgName("cells")
+    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
 
 }  // namespace
 }  // namespace softcut::fem

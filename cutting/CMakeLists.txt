@@ -15,9 +15,13 @@ softcut_library(cutting
     src/blade.cpp
     src/segment_triangle.cpp
     src/spatial_grid.cpp
+    src/tracking_grid.cpp
     src/cut_geometry.cpp
     src/mes_through_cut.cpp
     src/progressive_cutter.cpp
+    src/element_deletion.cpp
+    src/cutter_variant.cpp
+    src/node_positions.cpp
     src/topology_change.cpp
   PUBLIC_DEPENDS softcut::fem
 )

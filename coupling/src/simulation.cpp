@@ -1,5 +1,8 @@
 #include "softcut/coupling/simulation.h"
 
+#include "softcut/cutting/node_positions.h"
+
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -23,18 +26,14 @@ fem::StabilityProbeOptions probe_options(const SimulationSetup& setup) {
   return options;
 }
 
-cutting::ShortcutMode shortcut_mode_of(const std::string& variant) {
-  if (variant == "progressive-ss") return cutting::ShortcutMode::off;
-  if (variant == "progressive-ss-shortcut") return cutting::ShortcutMode::on;
-  std::string known;
-  for (const std::string& name : cutter_variants()) known += (known.empty() ? "" : ", ") + name;
-  throw std::invalid_argument("cutter variant '" + variant + "' is not available yet; available: " + known);
-}
-
 }  // namespace
 
 const std::vector<std::string>& cutter_variants() {
-  static const std::vector<std::string> names = {"progressive-ss", "progressive-ss-shortcut"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> list;
+    for (cutting::CutterVariant variant : cutting::all_cutter_variants()) list.emplace_back(cutting::to_string(variant));
+    return list;
+  }();
   return names;
 }
 
@@ -69,7 +68,15 @@ Simulation::Simulation(fem::TetMesh mesh, const SimulationSetup& setup)
   if (setup.cutter) {
     if (setup.cutter->snap_threshold != 0.0)
       throw std::invalid_argument("cutter snapping is not available yet (snap threshold must be 0)");
-    cutter_ = std::make_unique<cutting::ProgressiveCutter>(*mesh_, shortcut_mode_of(setup.cutter->variant));
+    const auto known = std::find(cutter_variants().begin(), cutter_variants().end(), setup.cutter->variant);
+    if (known == cutter_variants().end()) {
+      std::string names;
+      for (const std::string& name : cutter_variants()) names += (names.empty() ? "" : ", ") + name;
+      throw std::invalid_argument("cutter variant '" + setup.cutter->variant + "' is not available yet; available: " + names);
+    }
+    cutter_ = std::make_unique<cutting::Cutter>(
+        cutting::parse_cutter_variant(setup.cutter->variant), *mesh_,
+        setup.cutter->cut_current_shape ? cutting::node_positions(state_.positions) : std::vector<fem::Vec3>{});
     trajectory_.emplace(setup.cutter->blade_edge, setup.cutter->keyframes);
   }
 }
@@ -91,7 +98,11 @@ void Simulation::cut(StepMetrics& metrics) {
   // A blade exactly through a vertex, edge or face is refused by the cutter (mesh untouched) and
   // stops the run; snapping, which the cutter will take care of, is the cure, not a nudge here.
   if (const auto interval = trajectory_->active_interval(t0, t1))
-    apply([&] { return cutter_->step(trajectory_->pose(interval->first), trajectory_->pose(interval->second)); });
+    apply([&] {
+      return cutter_->step(trajectory_->pose(interval->first), trajectory_->pose(interval->second),
+                           setup_.cutter->cut_current_shape ? cutting::node_positions(state_.positions)
+                                                            : std::vector<fem::Vec3>{});
+    });
   if (t1 >= trajectory_->end_time()) {
     apply([&] { return cutter_->withdraw(); });
     blade_withdrawn_ = true;
@@ -129,6 +140,8 @@ Simulation::UpdateReport Simulation::apply_topology_change(
                           " problems); first: " + problems.front();
     throw std::logic_error(message);
   }
+  fem::TopologyUpdateReport local;
+  if (setup_.fem_update == FemUpdate::local) local = system_->apply_topology_change(change);
   fem::carry_node_vector(change, state_.positions);
   fem::carry_node_vector(change, state_.velocities);
   // A new node joins a Dirichlet set when all its parents are in it (a point on an edge or face
@@ -138,16 +151,24 @@ Simulation::UpdateReport Simulation::apply_topology_change(
     for (const fem::NodePlacement& p : change.new_nodes) {
       bool all_parents = p.num_parents > 0;
       for (int i = 0; i < p.num_parents; ++i) all_parents = all_parents && members.contains(p.parents[static_cast<std::size_t>(i)]);
-      if (all_parents) set.nodes.push_back(p.node);
+      if (!all_parents) continue;
+      set.nodes.push_back(p.node);
+      if (setup_.fem_update == FemUpdate::local) system_->constraints().constrain_like(*mesh_, p.node, p.parents[0]);
     }
   }
-  build_fem();
+  if (setup_.fem_update == FemUpdate::local)
+    integrator_->notify_topology_change(local.pattern_changed);
+  else
+    build_fem();
   // Constrained nodes sit exactly where their motion puts them, new ones included.
   system_->constraints().apply_positions(*mesh_, state_.time, state_.positions);
   UpdateReport report;
   report.new_nodes = change.new_nodes.size();
   report.tets_added = change.added_tets.size();
   report.tets_removed = change.removed_tets.size();
+  report.tets_recomputed = local.tets_recomputed;
+  report.rows_patched = local.rows_patched;
+  report.pattern_changed = local.pattern_changed;
   report.update_ms = milliseconds_since(start);
   return report;
 }

@@ -11,10 +11,10 @@ std::string edge_text(const fem::EdgeKey& edge) {
 }
 
 // The parameter of the swept surface's single crossing of `edge`, or nullopt if it misses.
-std::optional<double> crossing_of(const fem::TetMesh& mesh, const fem::EdgeKey& edge,
+std::optional<double> crossing_of(std::span<const fem::Vec3> positions, const fem::EdgeKey& edge,
                                   const SweptSurface& surface) {
-  const fem::Vec3& p = mesh.rest_position(edge.nodes[0]);
-  const fem::Vec3& q = mesh.rest_position(edge.nodes[1]);
+  const fem::Vec3& p = positions[static_cast<std::size_t>(edge.nodes[0])];
+  const fem::Vec3& q = positions[static_cast<std::size_t>(edge.nodes[1])];
   Eigen::AlignedBox3d edge_box(p.cwiseMin(q), p.cwiseMax(q));
   std::optional<double> parameter;
   for (const auto& triangle : surface.triangles) {
@@ -40,15 +40,15 @@ std::string face_text(const fem::FaceKey& face) {
 }
 
 // Where the final cutting edge pierces `face` (at most once), or nullopt.
-std::optional<fem::Vec3> front_point_of(const fem::TetMesh& mesh, const fem::FaceKey& face,
-                                        const SweptSurface& surface) {
-  const std::array<Vec3, 3> triangle{mesh.rest_position(face.nodes[0]),
-                                     mesh.rest_position(face.nodes[1]),
-                                     mesh.rest_position(face.nodes[2])};
+std::optional<FrontPoint> front_point_of(std::span<const fem::Vec3> positions,
+                                         const fem::FaceKey& face, const SweptSurface& surface) {
+  const std::array<Vec3, 3> triangle{positions[static_cast<std::size_t>(face.nodes[0])],
+                                     positions[static_cast<std::size_t>(face.nodes[1])],
+                                     positions[static_cast<std::size_t>(face.nodes[2])]};
   Eigen::AlignedBox3d face_box;
   face_box.setEmpty();
   for (const Vec3& corner : triangle) face_box.extend(corner);
-  std::optional<fem::Vec3> point;
+  std::optional<FrontPoint> point;
   for (const auto& [p, q] : surface.front) {
     if (!Eigen::AlignedBox3d(p.cwiseMin(q), p.cwiseMax(q)).intersects(face_box)) continue;
     const SegmentTriangleContact contact = segment_triangle_contact(p, q, triangle);
@@ -58,9 +58,33 @@ std::optional<fem::Vec3> front_point_of(const fem::TetMesh& mesh, const fem::Fac
                                face_text(face) + " (snapping is not built)");
     if (point)
       throw std::runtime_error("cutting: the cutting edge pierces " + face_text(face) + " twice");
-    point = p + contact.parameter * (q - p);
+    const fem::Vec3 x = p + contact.parameter * (q - p);
+    point = FrontPoint{x, barycentric(x, triangle[0], triangle[1], triangle[2])};
   }
   return point;
+}
+
+fem::Vec3 interpolate(std::span<const fem::Vec3> positions, std::span<const fem::NodeId> nodes,
+                      std::span<const double> weights) {
+  fem::Vec3 x = fem::Vec3::Zero();
+  for (std::size_t k = 0; k < weights.size(); ++k)
+    if (weights[k] != 0.0) x += weights[k] * positions[static_cast<std::size_t>(nodes[k])];
+  return x;
+}
+
+std::vector<fem::Vec3> current_positions_or_rest(const fem::TetMesh& mesh,
+                                                 std::span<const fem::Vec3> positions,
+                                                 const char* where) {
+  if (positions.empty()) return {mesh.rest_positions().begin(), mesh.rest_positions().end()};
+  if (positions.size() != mesh.num_nodes())
+    throw std::invalid_argument(std::string(where) + ": " + std::to_string(positions.size()) +
+                                " current positions for " + std::to_string(mesh.num_nodes()) +
+                                " nodes");
+  for (std::size_t n = 0; n < positions.size(); ++n)
+    if (!positions[n].allFinite())
+      throw std::invalid_argument(std::string(where) + ": current position of node " +
+                                  std::to_string(n) + " is not finite");
+  return {positions.begin(), positions.end()};
 }
 
 // Barycentric weights of x (in the triangle's plane up to rounding) in the triangle abc.

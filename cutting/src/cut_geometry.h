@@ -4,7 +4,9 @@
 
 #include <array>
 #include <optional>
+#include <span>
 #include <string>
+#include <vector>
 
 #include "softcut/cutting/blade.h"
 #include "softcut/fem/tet_mesh.h"
@@ -14,15 +16,36 @@ namespace softcut::cutting::detail {
 std::string edge_text(const fem::EdgeKey& edge);
 std::string face_text(const fem::FaceKey& face);
 
+// Every decision below is taken at `positions` (one per node: the current, deformed shape, or
+// the rest shape); the results are edge parameters and barycentric weights, which place the new
+// nodes in the rest shape over the parents' rest positions (fem/topology_change.h).
+
 // The parameter (from edge.nodes[0]) of the swept surface's single crossing of `edge`, or
 // nullopt if it misses. Throws std::runtime_error for a degenerate contact or a second crossing.
-std::optional<double> crossing_of(const fem::TetMesh& mesh, const fem::EdgeKey& edge,
+std::optional<double> crossing_of(std::span<const fem::Vec3> positions, const fem::EdgeKey& edge,
                                   const SweptSurface& surface);
 
-// Where the final cutting edge pierces `face`, or nullopt. Throws std::runtime_error for a
+// Where the final cutting edge pierces a face: the point at `positions` and its barycentric
+// weights over face.nodes.
+struct FrontPoint {
+  fem::Vec3 position;
+  std::array<double, 3> weights;
+};
+// The final cutting edge's piercing of `face`, or nullopt. Throws std::runtime_error for a
 // degenerate contact or a second piercing.
-std::optional<fem::Vec3> front_point_of(const fem::TetMesh& mesh, const fem::FaceKey& face,
-                                        const SweptSurface& surface);
+std::optional<FrontPoint> front_point_of(std::span<const fem::Vec3> positions,
+                                         const fem::FaceKey& face, const SweptSurface& surface);
+
+// sum_k weights[k] * positions[nodes[k]] over the first `count` nodes.
+fem::Vec3 interpolate(std::span<const fem::Vec3> positions, std::span<const fem::NodeId> nodes,
+                      std::span<const double> weights);
+
+// `positions` if it is non-empty (then it must hold one entry per node of `mesh`: otherwise
+// std::invalid_argument naming `where`), else the rest positions; copied, so that the cutter can
+// append the positions of the nodes it creates.
+std::vector<fem::Vec3> current_positions_or_rest(const fem::TetMesh& mesh,
+                                                 std::span<const fem::Vec3> positions,
+                                                 const char* where);
 
 // Barycentric weights of x (in the triangle's plane up to rounding) in the triangle abc.
 std::array<double, 3> barycentric(const fem::Vec3& x, const fem::Vec3& a, const fem::Vec3& b,

@@ -13,9 +13,16 @@
 
 namespace softcut::cutting {
 TopologyChange cut_through(fem::TetMesh& mesh, SpatialGrid& grid, const SweptSurface& surface) {
-  using detail::barycentric;
+  return cut_through(mesh, grid, surface, {});
+}
+
+TopologyChange cut_through(fem::TetMesh& mesh, SpatialGrid& grid, const SweptSurface& surface,
+                           std::span<const fem::Vec3> current_positions) {
   using detail::crossing_of;
   using detail::front_point_of;
+  // Current positions, extended below by those of the new nodes.
+  std::vector<fem::Vec3> current =
+      detail::current_positions_or_rest(mesh, current_positions, "cut_through");
   // 1. Candidate tets from the grid, one query per swept triangle.
   std::set<fem::TetId> candidates;
   for (const auto& triangle : surface.triangles) {
@@ -29,14 +36,14 @@ TopologyChange cut_through(fem::TetMesh& mesh, SpatialGrid& grid, const SweptSur
   for (fem::TetId t : candidates)
     for (int e = 0; e < 6; ++e) {
       const fem::EdgeKey edge = fem::edge_key_of(mesh.tet(t), e);
-      if (!crossing.count(edge)) crossing.emplace(edge, crossing_of(mesh, edge, surface));
+      if (!crossing.count(edge)) crossing.emplace(edge, crossing_of(current, edge, surface));
     }
   // Front points per face, likewise once per face key.
-  std::map<fem::FaceKey, std::optional<fem::Vec3>> front;
+  std::map<fem::FaceKey, std::optional<detail::FrontPoint>> front;
   for (fem::TetId t : candidates)
     for (int f = 0; f < 4; ++f) {
       const fem::FaceKey face = fem::face_key_of(mesh.tet(t), f);
-      if (!front.count(face)) front.emplace(face, front_point_of(mesh, face, surface));
+      if (!front.count(face)) front.emplace(face, front_point_of(current, face, surface));
     }
   // 3. Every tet holding a cut edge or a front point is cut, into a valid end state (all checked
   // before any change).
@@ -66,16 +73,14 @@ TopologyChange cut_through(fem::TetMesh& mesh, SpatialGrid& grid, const SweptSur
     if (node.kind == PatternNodeKind::face_point) {
       if (const auto found = front_nodes.find(node.face); found != front_nodes.end())
         return found->second;
-      const fem::Vec3 position = *front.at(node.face);
-      const fem::NodeId id = mesh.add_node(position);
+      const detail::FrontPoint& point = *front.at(node.face);
+      const fem::NodeId id = mesh.add_node(
+          detail::interpolate(mesh.rest_positions(), node.face.nodes, point.weights));
+      current.push_back(point.position);
       front_nodes.emplace(node.face, id);
       const auto& [a, b, c] = node.face.nodes;
-      result.new_nodes.push_back({id,
-                                  PatternNodeKind::face_point,
-                                  {a, b, c},
-                                  barycentric(position, mesh.rest_position(a),
-                                              mesh.rest_position(b), mesh.rest_position(c)),
-                                  fem::kInvalidNode});
+      result.new_nodes.push_back(
+          {id, PatternNodeKind::face_point, {a, b, c}, point.weights, fem::kInvalidNode});
       return id;
     }
     const auto key = std::pair{node.edge, node.vertex};
@@ -84,6 +89,8 @@ TopologyChange cut_through(fem::TetMesh& mesh, SpatialGrid& grid, const SweptSur
     const fem::Vec3 position = (1 - weight) * mesh.rest_position(node.edge.nodes[0]) +
                                weight * mesh.rest_position(node.edge.nodes[1]);
     const fem::NodeId id = mesh.add_node(position);
+    current.push_back((1 - weight) * current[static_cast<std::size_t>(node.edge.nodes[0])] +
+                      weight * current[static_cast<std::size_t>(node.edge.nodes[1])]);
     copies.emplace(key, id);
     result.new_nodes.push_back({id,
                                 PatternNodeKind::edge_point,
@@ -102,7 +109,7 @@ TopologyChange cut_through(fem::TetMesh& mesh, SpatialGrid& grid, const SweptSur
       fem::TetNodes ids{};
       for (std::size_t k = 0; k < 4; ++k) ids[k] = node_of(mesh_node(sub_tet[k], tet));
       const fem::TetId added = mesh.add_tet(ids);
-      grid.insert(added, SpatialGrid::tet_box(ids, mesh.rest_positions()));
+      grid.insert(added, SpatialGrid::tet_box(ids, current));
       result.added_tets.push_back(added);
     }
   }

@@ -29,14 +29,20 @@ CutterCounters& CutterCounters::operator+=(const CutterCounters& other) {
   temporary_updates += other.temporary_updates;
   transitions += other.transitions;
   shortcuts += other.shortcuts;
+  frozen_fronts += other.frozen_fronts;
   seconds += other.seconds;
   return *this;
 }
 
-ProgressiveCutter::ProgressiveCutter(fem::TetMesh& mesh, ShortcutMode shortcuts)
+ProgressiveCutter::ProgressiveCutter(fem::TetMesh& mesh, ShortcutMode shortcuts,
+                                     std::span<const fem::Vec3> current_positions,
+                                     CoreFronts core_fronts)
     : mesh_(mesh),
-      grid_(SpatialGrid::over_mesh(mesh, mesh.rest_positions())),
+      grid_(mesh, current_positions.empty() ? mesh.rest_positions() : current_positions),
+      grid_at_rest_(current_positions.empty()),
       shortcuts_(shortcuts),
+      core_fronts_(core_fronts),
+      original_surface_(mesh.surface_node_flags()),
       machine_(cut_state_machine()) {}
 
 std::vector<fem::TetNodes> ProgressiveCutter::penetrated() const {
@@ -45,10 +51,27 @@ std::vector<fem::TetNodes> ProgressiveCutter::penetrated() const {
   return tets;
 }
 
-CutStepReport ProgressiveCutter::step(const BladePose& from, const BladePose& to) {
+CutStepReport ProgressiveCutter::step(const BladePose& from, const BladePose& to,
+                                      std::span<const fem::Vec3> current_positions) {
   const auto start_time = std::chrono::steady_clock::now();
   const SweptSurface surface = sweep(from, to);
   const StateCatalog& catalog = machine_.catalog();
+  // Rest positions change only through this cutter's own edits, which keep the grid in step:
+  // no scan while the caller stays in the rest configuration.
+  const bool at_rest = current_positions.empty();
+  if (at_rest) current_positions = mesh_.rest_positions();
+  if (current_positions.size() != mesh_.num_nodes())
+    throw std::invalid_argument("ProgressiveCutter::step: " +
+                                std::to_string(current_positions.size()) +
+                                " current positions for " + std::to_string(mesh_.num_nodes()) +
+                                " nodes");
+  for (std::size_t n = 0; n < current_positions.size(); ++n)
+    if (!current_positions[n].allFinite())
+      throw std::invalid_argument("ProgressiveCutter::step: current position of node " +
+                                  std::to_string(n) + " is not finite");
+  if (!at_rest || !grid_at_rest_) grid_.follow(mesh_, current_positions);
+  grid_at_rest_ = at_rest;
+  const std::span<const fem::Vec3> current = grid_.positions();
 
   // 1. The original tets to look at: the penetrated ones, and those the grid finds near the
   // strip (a temporary sub-tet stands for its original).
@@ -73,19 +96,19 @@ CutStepReport ProgressiveCutter::step(const BladePose& from, const BladePose& to
 
   // 2. Cut data on the originals' edges and faces, once per key (exact decisions).
   std::map<fem::EdgeKey, double> new_edges;
-  std::map<fem::FaceKey, fem::Vec3> fronts;
+  std::map<fem::FaceKey, detail::FrontPoint> fronts;
   std::set<fem::EdgeKey> edges_seen;
   std::set<fem::FaceKey> faces_seen;
   for (const Change& change : changes) {
     for (int e = 0; e < 6; ++e) {
       const fem::EdgeKey edge = fem::edge_key_of(change.nodes, e);
       if (edge_parameter_.count(edge) || !edges_seen.insert(edge).second) continue;
-      if (const auto t = detail::crossing_of(mesh_, edge, surface)) new_edges.emplace(edge, *t);
+      if (const auto t = detail::crossing_of(current, edge, surface)) new_edges.emplace(edge, *t);
     }
     for (int f = 0; f < 4; ++f) {
       const fem::FaceKey face = fem::face_key_of(change.nodes, f);
       if (!faces_seen.insert(face).second) continue;
-      if (const auto x = detail::front_point_of(mesh_, face, surface)) fronts.emplace(face, *x);
+      if (const auto x = detail::front_point_of(current, face, surface)) fronts.emplace(face, *x);
     }
   }
 
@@ -102,7 +125,17 @@ CutStepReport ProgressiveCutter::step(const BladePose& from, const BladePose& to
       if (fronts.count(fem::face_key_of(change.nodes, f)))
         state.front_points[static_cast<std::size_t>(f)] = 1;
     state.tool_inside = state.front_point_count() > 0;
-    const auto id = catalog.observe(state);
+    auto id = catalog.observe(state);
+    // The blade no longer meets a tet it was cutting, and crossed none of its edges this step,
+    // yet the tet's cut is not complete: the tissue moved the tet off the blade (deformed
+    // configuration). The blade has left it, so it freezes into its partial class as on
+    // withdraw() (same sub-tets, its front nodes stay as crack tips).
+    if (!id && change.record >= 0 && state.front_point_count() == 0 &&
+        state.cut_edges == catalog.at(change.from).state.cut_edges) {
+      CutState frozen = catalog.at(change.from).state;
+      frozen.tool_inside = false;
+      id = catalog.observe(frozen);
+    }
     if (!id)
       throw std::runtime_error(
           "ProgressiveCutter::step: " + tet_text(change.nodes) + " would be in " +
@@ -120,28 +153,39 @@ CutStepReport ProgressiveCutter::step(const BladePose& from, const BladePose& to
   // 4. Edit: commit the cut data, move or create the temporary front nodes, re-subdivide.
   CutStepReport report;
   for (const auto& [edge, t] : new_edges) edge_parameter_.emplace(edge, t);
+  // Faces held by a hull tet (one with a vertex on the original surface, or a node a cut made):
+  // their front nodes always follow the blade.
+  std::set<fem::FaceKey> hull_faces;
+  if (core_fronts_ == CoreFronts::frozen)
+    for (const Change& change : changes) {
+      bool hull = false;
+      for (fem::NodeId n : change.nodes)
+        hull = hull || static_cast<std::size_t>(n) >= original_surface_.size() ||
+               original_surface_[static_cast<std::size_t>(n)];
+      if (hull)
+        for (int f = 0; f < 4; ++f) hull_faces.insert(fem::face_key_of(change.nodes, f));
+    }
   std::map<fem::FaceKey, fem::NodeId> front_nodes;
-  for (const auto& [face, x] : fronts) {
+  for (const auto& [face, point] : fronts) {
+    const fem::Vec3 rest = detail::interpolate(mesh_.rest_positions(), face.nodes, point.weights);
+    const auto& [a, b, c] = face.nodes;
+    const CutNode placed{fem::kInvalidNode, PatternNodeKind::face_point, {a, b, c}, point.weights,
+                         fem::kInvalidNode};
     if (const auto found = front_nodes_.find(face); found != front_nodes_.end()) {
-      mesh_.set_rest_position(found->second, x);
-      const auto& [a, b, c] = face.nodes;
-      report.change.moved_nodes.push_back(
-          {found->second,
-           PatternNodeKind::face_point,
-           {a, b, c},
-           detail::barycentric(x, mesh_.rest_position(a), mesh_.rest_position(b), mesh_.rest_position(c)),
-           fem::kInvalidNode});
       front_nodes.emplace(face, found->second);
+      if (core_fronts_ == CoreFronts::frozen && !hull_faces.count(face)) {
+        ++report.counters.frozen_fronts;
+        continue;
+      }
+      mesh_.set_rest_position(found->second, rest);
+      grid_.move_node(mesh_, found->second, point.position);
+      report.change.moved_nodes.push_back(placed);
+      report.change.moved_nodes.back().node = found->second;
     } else {
-      const fem::NodeId id = mesh_.add_node(x);
-      const auto& [a, b, c] = face.nodes;
-      report.change.new_nodes.push_back(
-          {id,
-           PatternNodeKind::face_point,
-           {a, b, c},
-           detail::barycentric(x, mesh_.rest_position(a), mesh_.rest_position(b),
-                               mesh_.rest_position(c)),
-           fem::kInvalidNode});
+      const fem::NodeId id = mesh_.add_node(rest);
+      grid_.add_node(point.position);
+      report.change.new_nodes.push_back(placed);
+      report.change.new_nodes.back().node = id;
       front_nodes.emplace(face, id);
     }
   }
@@ -181,8 +225,11 @@ fem::NodeId ProgressiveCutter::node_for(const MeshPatternNode& node, CutStepRepo
   const auto key = std::pair{node.edge, node.vertex};
   if (const auto found = edge_copies_.find(key); found != edge_copies_.end()) return found->second;
   const double t = edge_parameter_.at(node.edge);
-  const fem::NodeId id = mesh_.add_node((1 - t) * mesh_.rest_position(node.edge.nodes[0]) +
-                                        t * mesh_.rest_position(node.edge.nodes[1]));
+  const auto [a, b] = node.edge.nodes;
+  const fem::NodeId id = mesh_.add_node((1 - t) * mesh_.rest_position(a) + t * mesh_.rest_position(b));
+  const std::span<const fem::Vec3> current = grid_.positions();
+  grid_.add_node((1 - t) * current[static_cast<std::size_t>(a)] +
+                 t * current[static_cast<std::size_t>(b)]);
   edge_copies_.emplace(key, id);
   report.change.new_nodes.push_back({id,
                                      PatternNodeKind::edge_point,
@@ -199,13 +246,8 @@ void ProgressiveCutter::apply(const std::vector<Change>& changes, CutStepReport&
   for (const Change& change : changes) {
     const bool was_temporary = change.record >= 0 && is_cutting(catalog, change.from);
     if (change.from == change.to) {
-      if (was_temporary) {  // only the front nodes moved: refit the pieces' boxes
-        ++counters.temporary_updates;
-        for (fem::TetId t : records_.at(change.record).pieces) {
-          grid_.remove(t);
-          grid_.insert(t, SpatialGrid::tet_box(mesh_.tet(t), mesh_.rest_positions()));
-        }
-      }
+      // Only the front nodes moved (the grid refitted their tets if they moved far).
+      if (was_temporary) ++counters.temporary_updates;
       continue;
     }
     const StepPlan plan = machine_.plan_step(change.from, change.to);
@@ -245,7 +287,7 @@ void ProgressiveCutter::apply(const std::vector<Change>& changes, CutStepReport&
         for (std::size_t k = 0; k < 4; ++k)
           ids[k] = node_for(mesh_node(sub_tet[k], change.nodes), report);
         const fem::TetId added = mesh_.add_tet(ids);
-        grid_.insert(added, SpatialGrid::tet_box(ids, mesh_.rest_positions()));
+        grid_.insert(added, ids);
         report.change.added_tets.push_back(added);
         pieces.push_back(added);
         ++counters.tets_added;

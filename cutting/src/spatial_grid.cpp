@@ -14,8 +14,16 @@ SpatialGrid::SpatialGrid(double cell_size) : cell_size_(cell_size) {
 }
 
 SpatialGrid SpatialGrid::over_mesh(const fem::TetMesh& mesh, std::span<const fem::Vec3> positions) {
+  SpatialGrid grid(mean_edge_length(mesh, positions));
+  mesh.for_each_tet(
+      [&](fem::TetId id, const fem::TetNodes& tet) { grid.insert(id, tet_box(tet, positions)); });
+  return grid;
+}
+
+double SpatialGrid::mean_edge_length(const fem::TetMesh& mesh,
+                                     std::span<const fem::Vec3> positions) {
   if (positions.size() < mesh.num_nodes())
-    throw std::invalid_argument("SpatialGrid::over_mesh: " + std::to_string(positions.size()) +
+    throw std::invalid_argument("SpatialGrid: " + std::to_string(positions.size()) +
                                 " positions for " + std::to_string(mesh.num_nodes()) + " nodes");
   double length = 0;
   std::size_t edges = 0;
@@ -28,10 +36,7 @@ SpatialGrid SpatialGrid::over_mesh(const fem::TetMesh& mesh, std::span<const fem
       ++edges;
     }
   });
-  SpatialGrid grid(edges > 0 && length > 0 ? length / static_cast<double>(edges) : 1.0);
-  mesh.for_each_tet(
-      [&](fem::TetId id, const fem::TetNodes& tet) { grid.insert(id, tet_box(tet, positions)); });
-  return grid;
+  return edges > 0 && length > 0 ? length / static_cast<double>(edges) : 1.0;
 }
 
 Eigen::AlignedBox3d SpatialGrid::tet_box(const fem::TetNodes& tet,

@@ -31,7 +31,9 @@ class CholmodSolver final : public LinearSolver {
       throw std::invalid_argument("cholmod: need a square compressed matrix");
     matrix_ = &matrix;
     cholmod_sparse view = as_cholmod(matrix);
-    if (pattern_.changed(matrix) || factor_ == nullptr) {
+    // changed() also records the new pattern, so it is evaluated first.
+    if (pattern_.changed(matrix) || factor_ == nullptr || analysis_outdated_) {
+      analysis_outdated_ = false;
       if (factor_ != nullptr) cholmod_free_factor(&factor_, &common_);
       factor_ = cholmod_analyze(&view, &common_);
       if (factor_ == nullptr || common_.status < CHOLMOD_OK)
@@ -77,6 +79,12 @@ class CholmodSolver final : public LinearSolver {
     return {.converged = true, .iterations = 1, .relative_residual = residual};
   }
 
+  void notify_topology_change(bool pattern_changed) override {
+    LinearSolver::notify_topology_change(pattern_changed);
+    analysis_outdated_ = analysis_outdated_ || pattern_changed;
+    factorized_ = false;
+  }
+
   std::optional<double> reciprocal_condition_estimate() const override {
     if (!factorized_) return std::nullopt;
     return rcond_;
@@ -107,6 +115,7 @@ class CholmodSolver final : public LinearSolver {
   const SparseMatrix* matrix_ = nullptr;
   PatternMemory pattern_;
   bool factorized_ = false;
+  bool analysis_outdated_ = false;
   double rcond_ = 0.0;
 };
 

@@ -19,6 +19,13 @@ CorotationalAssembler::CorotationalAssembler(const ElasticBody& body)
   partition();
 }
 
+PatternPatch CorotationalAssembler::update_topology(std::span<const TetId> removed_tets,
+                                                   std::span<const TetId> added_tets) {
+  PatternPatch patch = pattern_.patch(body_->mesh(), removed_tets, added_tets);
+  update_partition(removed_tets, added_tets);
+  return patch;
+}
+
 void CorotationalAssembler::set_num_threads(int num_threads) {
   if (num_threads < 1 || static_cast<std::size_t>(num_threads) > kMaxAssemblyThreads)
     throw std::invalid_argument("CorotationalAssembler::set_num_threads: need 1 to 64 threads (got " +
@@ -41,6 +48,7 @@ void CorotationalAssembler::partition() {
                                                                  std::max(total_incidences, 1.0)));
     running += static_cast<double>(mesh.tets_of_node(static_cast<NodeId>(node)).size());
   }
+  owner_ = owner;
   shares_.assign(threads, ThreadShare{});
   mesh.for_each_tet([&](TetId tet, const TetNodes& nodes) {
     std::array<std::uint8_t, kMaxAssemblyThreads> masks{};
@@ -52,6 +60,57 @@ void CorotationalAssembler::partition() {
         shares_[t].owned_nodes.push_back(masks[t]);
       }
   });
+}
+
+void CorotationalAssembler::update_partition(std::span<const TetId> removed_tets,
+                                             std::span<const TetId> added_tets) {
+  const TetMesh& mesh = body_->mesh();
+  const std::size_t old_nodes = owner_.size();
+  owner_.resize(mesh.num_nodes(), 0);
+  for (std::size_t node = old_nodes; node < mesh.num_nodes(); ++node) {
+    NodeId lowest = static_cast<NodeId>(node);
+    for (TetId tet : mesh.tets_of_node(static_cast<NodeId>(node)))
+      for (NodeId other : mesh.tet(tet)) lowest = std::min(lowest, other);
+    owner_[node] = owner_[static_cast<std::size_t>(lowest)];  // itself (0) for an orphan
+  }
+  std::vector<char> removed(mesh.tet_slot_count(), 0);
+  for (TetId tet : removed_tets) removed[static_cast<std::size_t>(tet)] = 1;
+  std::vector<TetId> added(added_tets.begin(), added_tets.end());
+  std::sort(added.begin(), added.end());
+
+  std::size_t largest = 0;
+  for (std::size_t t = 0; t < shares_.size(); ++t) {
+    ThreadShare& share = shares_[t];
+    ThreadShare updated;
+    updated.tets.reserve(share.tets.size() + added.size());
+    updated.owned_nodes.reserve(share.tets.size() + added.size());
+    std::size_t next_added = 0;
+    const auto merge_added_below = [&](TetId limit) {
+      for (; next_added < added.size() && added[next_added] < limit; ++next_added) {
+        const TetNodes& nodes = mesh.tet(added[next_added]);
+        std::uint8_t mask = 0;
+        for (int a = 0; a < 4; ++a)
+          if (owner_[static_cast<std::size_t>(nodes[a])] == t) mask |= static_cast<std::uint8_t>(1u << a);
+        if (mask != 0) {
+          updated.tets.push_back(added[next_added]);
+          updated.owned_nodes.push_back(mask);
+        }
+      }
+    };
+    for (std::size_t k = 0; k < share.tets.size(); ++k) {
+      const TetId tet = share.tets[k];
+      merge_added_below(tet);
+      if (removed[static_cast<std::size_t>(tet)]) continue;
+      updated.tets.push_back(tet);
+      updated.owned_nodes.push_back(share.owned_nodes[k]);
+    }
+    merge_added_below(static_cast<TetId>(mesh.tet_slot_count()));
+    share = std::move(updated);
+    largest = std::max(largest, share.tets.size());
+  }
+  // Rebalance when one thread carries much more than its part of the work.
+  const double mean = static_cast<double>(mesh.num_tets()) / static_cast<double>(shares_.size());
+  if (shares_.size() > 1 && static_cast<double>(largest) > 1.25 * mean + 64.0) partition();
 }
 
 void CorotationalAssembler::assemble_forces(const Eigen::VectorXd& positions,
@@ -106,14 +165,15 @@ void CorotationalAssembler::assemble(const Eigen::VectorXd& positions, Stiffness
       if constexpr (with_stiffness) {
         tangent = corotational_tet_tangent(rest, tet_positions, mode);
         result = &tangent;
-        const auto& entries = pattern_.tet_entries(tet);
+        const auto& entries = pattern_.tet_local_entries(tet);
         const double* element = tangent.stiffness.data();  // column-major, matches entries
         for (int a = 0; a < 4; ++a) {
           if ((owned & (1u << a)) == 0) continue;
+          double* block = stiffness_values + pattern_.node_offset(nodes[a]);  // rows of node a
           for (int column = 0; column < 12; ++column)
             for (int row = 3 * a; row < 3 * a + 3; ++row) {
               const auto e = static_cast<std::size_t>(12 * column + row);
-              stiffness_values[entries[e]] += element[e];
+              block[entries[e]] += element[e];
             }
         }
       } else {

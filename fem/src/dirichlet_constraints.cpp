@@ -41,16 +41,43 @@ void DirichletConstraints::prescribe(const TetMesh& mesh, std::span<const NodeId
 }
 
 void DirichletConstraints::set(const TetMesh& mesh, std::span<const NodeId> nodes, int motion_index) {
-  motion_of_node_.resize(mesh.num_nodes(), kFree);
-  for (NodeId node : nodes) {
+  for (NodeId node : nodes)
     if (node < 0 || static_cast<std::size_t>(node) >= mesh.num_nodes())
       throw std::invalid_argument("DirichletConstraints: node " + std::to_string(node) +
                                   " does not exist");
-    motion_of_node_[static_cast<std::size_t>(node)] = motion_index;
+  grow_to(mesh.num_nodes());
+  // Only newly constrained nodes join the sorted list: O(k log k + n_constrained), not O(nodes).
+  std::vector<NodeId> joined;
+  for (NodeId node : nodes) {
+    int& motion = motion_of_node_[static_cast<std::size_t>(node)];
+    if (motion == kFree) joined.push_back(node);
+    motion = motion_index;
   }
-  constrained_nodes_.clear();
-  for (std::size_t node = 0; node < motion_of_node_.size(); ++node)
-    if (motion_of_node_[node] != kFree) constrained_nodes_.push_back(static_cast<NodeId>(node));
+  std::sort(joined.begin(), joined.end());
+  joined.erase(std::unique(joined.begin(), joined.end()), joined.end());
+  const auto middle = static_cast<std::ptrdiff_t>(constrained_nodes_.size());
+  constrained_nodes_.insert(constrained_nodes_.end(), joined.begin(), joined.end());
+  std::inplace_merge(constrained_nodes_.begin(), constrained_nodes_.begin() + middle, constrained_nodes_.end());
+}
+
+void DirichletConstraints::grow_to(std::size_t num_nodes) {
+  if (num_nodes > motion_of_node_.size()) motion_of_node_.resize(num_nodes, kFree);
+}
+
+void DirichletConstraints::constrain_like(const TetMesh& mesh, NodeId node, NodeId model) {
+  for (NodeId id : {node, model})
+    if (id < 0 || static_cast<std::size_t>(id) >= mesh.num_nodes())
+      throw std::invalid_argument("DirichletConstraints::constrain_like: node " + std::to_string(id) +
+                                  " does not exist");
+  const int motion = is_constrained(model) ? motion_of_node_[static_cast<std::size_t>(model)] : kFree;
+  if (motion != kFree) {
+    set(mesh, std::span<const NodeId>(&node, 1), motion);
+    return;
+  }
+  grow_to(mesh.num_nodes());
+  if (motion_of_node_[static_cast<std::size_t>(node)] == kFree) return;
+  motion_of_node_[static_cast<std::size_t>(node)] = kFree;
+  constrained_nodes_.erase(std::lower_bound(constrained_nodes_.begin(), constrained_nodes_.end(), node));
 }
 
 bool DirichletConstraints::is_constrained(NodeId node) const {

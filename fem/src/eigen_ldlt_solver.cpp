@@ -19,7 +19,8 @@ class EigenLdltSolver final : public LinearSolver {
     matrix_ = &matrix;
     factorized_ = false;
     const auto view = as_column_major(matrix);
-    if (pattern_.changed(matrix)) {
+    if (pattern_.changed(matrix) || analysis_outdated_) {
+      analysis_outdated_ = false;
       ldlt_.analyzePattern(view);
       ++counters_.symbolic_analyses;
     }
@@ -39,6 +40,12 @@ class EigenLdltSolver final : public LinearSolver {
     factorized_ = true;
   }
 
+  void notify_topology_change(bool pattern_changed) override {
+    LinearSolver::notify_topology_change(pattern_changed);
+    analysis_outdated_ = analysis_outdated_ || pattern_changed;
+    factorized_ = false;
+  }
+
   LinearSolveReport solve(const Eigen::VectorXd& rhs, Eigen::VectorXd& solution) override {
     if (!factorized_) throw LinearSolverError("eigen-ldlt: solve() without a successful setup()");
     if (!rhs.allFinite()) throw LinearSolverError("eigen-ldlt: the right-hand side is not finite");
@@ -53,6 +60,7 @@ class EigenLdltSolver final : public LinearSolver {
   const SparseMatrix* matrix_ = nullptr;
   PatternMemory pattern_;
   bool factorized_ = false;
+  bool analysis_outdated_ = false;
 };
 
 }  // namespace

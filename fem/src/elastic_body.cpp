@@ -7,6 +7,8 @@ namespace softcut::fem {
 
 ElasticBody::ElasticBody(const TetMesh& mesh, const Material& material)
     : mesh_(&mesh), material_(material), lame_(lame_parameters(material)) {
+  // A quarter of spare slots, so that the first cuts append without re-allocating every slot.
+  rest_data_.reserve(mesh.tet_slot_count() + mesh.tet_slot_count() / 4 + 64);
   rest_data_.resize(mesh.tet_slot_count());
   mesh.for_each_tet([&](TetId tet, const TetNodes&) {
     rest_data_[static_cast<std::size_t>(tet)] = compute_for(tet);
@@ -14,7 +16,9 @@ ElasticBody::ElasticBody(const TetMesh& mesh, const Material& material)
 }
 
 void ElasticBody::update_rest_data(std::span<const TetId> tets) {
-  rest_data_.resize(mesh_->tet_slot_count());
+  const std::size_t slots = mesh_->tet_slot_count();
+  if (slots > rest_data_.capacity()) rest_data_.reserve(slots + slots / 4 + 64);
+  rest_data_.resize(slots);
   for (TetId tet : tets) {
     if (!mesh_->is_live(tet))
       throw std::invalid_argument("ElasticBody::update_rest_data: tet " + std::to_string(tet) +

@@ -67,6 +67,12 @@ class SymplecticEuler final : public Integrator {
 class CentralDifference final : public Integrator {
  public:
   std::string_view name() const override { return "central-difference"; }
+  // The kept acceleration has the old size and masses: recompute it at the next step.
+  void notify_topology_change(bool) override {
+    acceleration_.resize(0);
+    cached_positions_.resize(0);
+    cached_velocities_.resize(0);
+  }
   StepReport step(const FemSystem& system, FemState& state, double dt) override {
     check_time_step(name(), dt);
     check_explicit_system(name(), system);

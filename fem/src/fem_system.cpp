@@ -1,5 +1,7 @@
 #include "softcut/fem/fem_system.h"
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -37,6 +39,61 @@ FemSystem::FemSystem(const TetMesh& mesh, const FemSystemOptions& options)
     nodal_forces_.segment<3>(3 * static_cast<Eigen::Index>(node)) += force;
   }
   external_forces_ = gravity_forces_ + nodal_forces_;
+}
+
+TopologyUpdateReport FemSystem::apply_topology_change(const TopologyChange& change) {
+  const auto start = std::chrono::steady_clock::now();
+  const TetMesh& mesh = body_.mesh();
+  if (static_cast<int>(3 * change.first_new_node) != assembler_.pattern().num_dofs())
+    throw std::invalid_argument("FemSystem::apply_topology_change: the change starts at node " +
+                                std::to_string(change.first_new_node) + " but the system has " +
+                                std::to_string(assembler_.pattern().num_dofs() / 3) + " nodes");
+  if (const auto problems = check_topology_change(mesh, change); !problems.empty())
+    throw std::invalid_argument("FemSystem::apply_topology_change: the change breaks its contract (" +
+                                std::to_string(problems.size()) + " problems), first: " + problems.front());
+  TopologyUpdateReport report;
+
+  // Tets whose rest shape is new: added ones, and live ones using a moved node.
+  std::vector<TetId> reshaped(change.added_tets.begin(), change.added_tets.end());
+  for (const NodePlacement& moved : change.moved_nodes)
+    for (TetId tet : mesh.tets_of_node(moved.node)) reshaped.push_back(tet);
+  std::sort(reshaped.begin(), reshaped.end());
+  reshaped.erase(std::unique(reshaped.begin(), reshaped.end()), reshaped.end());
+  body_.update_rest_data(reshaped);
+  report.tets_recomputed = reshaped.size();
+
+  // Nodes whose mass changes: those of removed tets (read before the pattern forgets them), of
+  // re-shaped tets, and new nodes.
+  std::vector<NodeId> touched;
+  for (TetId tet : change.removed_tets)
+    for (NodeId node : assembler_.pattern().tet_nodes(tet)) touched.push_back(node);
+  for (TetId tet : reshaped)
+    for (NodeId node : mesh.tet(tet)) touched.push_back(node);
+  for (const NodePlacement& p : change.new_nodes) touched.push_back(p.node);
+  std::sort(touched.begin(), touched.end());
+  touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+  report.nodes_touched = touched.size();
+
+  const PatternPatch patch = assembler_.update_topology(change.removed_tets, change.added_tets);
+  report.pattern_changed = patch.pattern_changed;
+  report.rows_patched = patch.rows_patched();
+  report.tets_reindexed = patch.tets_reindexed;
+  mass_.update(body_, assembler_.pattern(), patch, touched);
+
+  const Eigen::Index dofs = static_cast<Eigen::Index>(num_dofs());
+  const Eigen::Index old_dofs = gravity_forces_.size();
+  gravity_forces_.conservativeResize(dofs);
+  nodal_forces_.conservativeResize(dofs);
+  nodal_forces_.tail(dofs - old_dofs).setZero();
+  external_forces_.conservativeResize(dofs);
+  for (NodeId node : touched) {
+    const auto i = static_cast<Eigen::Index>(node);
+    gravity_forces_.segment<3>(3 * i) = mass_.lumped()(3 * i) * options_.loads.gravity;
+    external_forces_.segment<3>(3 * i) = gravity_forces_.segment<3>(3 * i) + nodal_forces_.segment<3>(3 * i);
+  }
+  constraints_.grow_to(mesh.num_nodes());
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return report;
 }
 
 Eigen::VectorXd FemSystem::free_inverse_lumped_mass() const {

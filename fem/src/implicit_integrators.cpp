@@ -1,6 +1,7 @@
 // backward-euler (linearised), backward-euler-newton and quasi-static.
 
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 
 #include "integrator_backends.h"
@@ -26,15 +27,23 @@ class LinearizedBackwardEuler final : public Integrator {
       : solver_(make_linear_solver(options.linear_solver, options.linear_solver_options)) {}
 
   std::string_view name() const override { return "backward-euler"; }
+  void notify_topology_change(bool pattern_changed) override {
+    solver_->notify_topology_change(pattern_changed);
+    pattern_id_ = 0;
+    stiffness_ = SparseMatrix();
+    matrix_ = SparseMatrix();
+    velocity_change_.resize(0);
+  }
   const LinearSolver* linear_solver() const override { return solver_.get(); }
   const SparseMatrix* last_system_matrix() const override {
-    return solver_->counters().numeric_factorizations > 0 ? &matrix_ : nullptr;
+    return solver_->counters().numeric_factorizations > 0 && matrix_.rows() > 0 ? &matrix_ : nullptr;
   }
 
   StepReport step(const FemSystem& system, FemState& state, double dt) override {
     check_time_step(name(), dt);
     const auto& pattern = system.assembler().pattern();
-    if (stiffness_.nonZeros() != pattern.num_entries()) {
+    if (pattern_id_ != pattern.pattern_id()) {
+      pattern_id_ = pattern.pattern_id();
       stiffness_ = pattern.make_matrix();
       matrix_ = pattern.make_matrix();
     }
@@ -78,6 +87,7 @@ class LinearizedBackwardEuler final : public Integrator {
  private:
   std::unique_ptr<LinearSolver> solver_;
   SparseMatrix stiffness_, matrix_;
+  std::uint64_t pattern_id_ = 0;     // pattern the matrices were made for
   Eigen::VectorXd velocity_change_;  // warm start of iterative solvers
 };
 
@@ -95,15 +105,23 @@ class NewtonIntegrator final : public Integrator {
         solver_(make_linear_solver(options.linear_solver, options.linear_solver_options)) {}
 
   std::string_view name() const override { return dynamic_ ? "backward-euler-newton" : "quasi-static"; }
+  void notify_topology_change(bool pattern_changed) override {
+    solver_->notify_topology_change(pattern_changed);
+    pattern_id_ = 0;
+    stiffness_ = SparseMatrix();
+    damping_stiffness_ = SparseMatrix();
+    matrix_ = SparseMatrix();
+  }
   const LinearSolver* linear_solver() const override { return solver_.get(); }
   const SparseMatrix* last_system_matrix() const override {
-    return solver_->counters().numeric_factorizations > 0 ? &matrix_ : nullptr;
+    return solver_->counters().numeric_factorizations > 0 && matrix_.rows() > 0 ? &matrix_ : nullptr;
   }
 
   StepReport step(const FemSystem& system, FemState& state, double dt) override {
     check_time_step(name(), dt);
     const auto& pattern = system.assembler().pattern();
-    if (stiffness_.nonZeros() != pattern.num_entries()) {
+    if (pattern_id_ != pattern.pattern_id()) {
+      pattern_id_ = pattern.pattern_id();
       stiffness_ = pattern.make_matrix();
       damping_stiffness_ = pattern.make_matrix();
       matrix_ = pattern.make_matrix();
@@ -244,6 +262,7 @@ class NewtonIntegrator final : public Integrator {
   bool dynamic_;
   std::unique_ptr<LinearSolver> solver_;
   SparseMatrix stiffness_, damping_stiffness_, matrix_;
+  std::uint64_t pattern_id_ = 0;  // pattern the matrices were made for
 };
 
 }  // namespace

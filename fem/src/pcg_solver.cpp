@@ -19,6 +19,8 @@ class Preconditioner {
   virtual void apply(const Eigen::VectorXd& residual, Eigen::VectorXd& result) const = 0;
   // How many times compute() actually built the preconditioner (-1: every call does).
   virtual int builds() const { return -1; }
+  // The system changed (a cut): anything kept across compute() calls is out of date.
+  virtual void invalidate() {}
 };
 
 class JacobiPreconditioner final : public Preconditioner {
@@ -66,7 +68,9 @@ class IncompleteCholeskyPreconditioner final : public Preconditioner {
 class ConstantFactorPreconditioner final : public Preconditioner {
  public:
   void compute(const SparseMatrix& matrix) override {
-    if (!pattern_.changed(matrix)) return;
+    // changed() also records the pattern, so it is evaluated first.
+    if (!pattern_.changed(matrix) && !outdated_) return;
+    outdated_ = false;
     try {
       factor_->setup(matrix);
     } catch (const LinearSolverError& error) {
@@ -78,8 +82,13 @@ class ConstantFactorPreconditioner final : public Preconditioner {
     factor_->solve(residual, result);
   }
   int builds() const override { return builds_; }
+  // The constant matrix itself changed (added, removed or re-shaped tets): the next compute()
+  // factorises the matrix it is given. The CHOLMOD solver inside re-analyses only if the pattern
+  // differs.
+  void invalidate() override { outdated_ = true; }
 
  private:
+  bool outdated_ = false;
   std::unique_ptr<LinearSolver> factor_ = make_cholmod_solver(LinearSolverOptions{});
   PatternMemory pattern_;
   int builds_ = 0;
@@ -100,6 +109,12 @@ class PcgSolver final : public LinearSolver {
     preconditioner_->compute(matrix);
     const int builds = preconditioner_->builds();
     counters_.numeric_factorizations = builds >= 0 ? builds : counters_.numeric_factorizations + 1;
+  }
+
+  void notify_topology_change(bool pattern_changed) override {
+    LinearSolver::notify_topology_change(pattern_changed);
+    preconditioner_->invalidate();
+    matrix_ = nullptr;
   }
 
   LinearSolveReport solve(const Eigen::VectorXd& rhs, Eigen::VectorXd& solution) override {

@@ -17,6 +17,7 @@
 #include <sundials/sundials_linearsolver.h>
 
 #include <cmath>
+#include <cstdint>
 #include <exception>
 #include <stdexcept>
 #include <string>
@@ -44,9 +45,20 @@ class ArkodeIntegrator final : public Integrator {
   ArkodeIntegrator& operator=(const ArkodeIntegrator&) = delete;
 
   std::string_view name() const override { return "sundials-arkode"; }
+  // The ODE state has the old size: the next step starts ARKODE afresh.
+  void notify_topology_change(bool pattern_changed) override {
+    solver_->notify_topology_change(pattern_changed);
+    release();
+    pattern_id_ = 0;
+    stiffness_ = SparseMatrix();
+    matrix_ = SparseMatrix();
+    warm_start_.resize(0);
+    last_positions_.resize(0);
+    last_velocities_.resize(0);
+  }
   const LinearSolver* linear_solver() const override { return solver_.get(); }
   const SparseMatrix* last_system_matrix() const override {
-    return solver_->counters().numeric_factorizations > 0 ? &matrix_ : nullptr;
+    return solver_->counters().numeric_factorizations > 0 && matrix_.rows() > 0 ? &matrix_ : nullptr;
   }
 
   StepReport step(const FemSystem& system, FemState& state, double dt) override {
@@ -183,8 +195,7 @@ class ArkodeIntegrator final : public Integrator {
     const Eigen::VectorXd positions = x;
     Eigen::VectorXd force = system.external_forces() - system.damping().mass_coefficient * system.mass().apply(v);
     if (system.damping().stiffness_coefficient > 0.0) {
-      if (stiffness_.nonZeros() != system.assembler().pattern().num_entries())
-        stiffness_ = system.assembler().pattern().make_matrix();
+      make_matrices_for(system.assembler().pattern());
       system.assembler().assemble_tangent(positions, StiffnessMode::warped, forces_, stiffness_);
       force -= system.damping().stiffness_coefficient * (stiffness_ * v);
     } else {
@@ -234,8 +245,7 @@ class ArkodeIntegrator final : public Integrator {
     Eigen::Map<Eigen::VectorXd> delta_x(N_VGetArrayPointer_Serial(solution_vector), n);
     Eigen::Map<Eigen::VectorXd> delta_v(N_VGetArrayPointer_Serial(solution_vector) + n, n);
 
-    if (stiffness_.nonZeros() != pattern.num_entries()) stiffness_ = pattern.make_matrix();
-    if (matrix_.nonZeros() != pattern.num_entries()) matrix_ = pattern.make_matrix();
+    make_matrices_for(pattern);
     system.assembler().assemble_tangent(positions, system.stiffness_mode(), forces_, stiffness_);
     // A = M + gamma D + gamma^2 K = (1 + gamma alpha) M + (gamma beta + gamma^2) K.
     const double alpha = system.damping().mass_coefficient;
@@ -262,6 +272,14 @@ class ArkodeIntegrator final : public Integrator {
     }
   }
 
+  // Matrices of `pattern`, remade when it is not the one they were made for.
+  void make_matrices_for(const StiffnessPattern& pattern) {
+    if (pattern_id_ == pattern.pattern_id()) return;
+    pattern_id_ = pattern.pattern_id();
+    stiffness_ = pattern.make_matrix();
+    matrix_ = pattern.make_matrix();
+  }
+
   IntegratorOptions options_;
   std::unique_ptr<LinearSolver> solver_;
   SUNContext context_ = nullptr;
@@ -275,6 +293,7 @@ class ArkodeIntegrator final : public Integrator {
   std::string arkode_message_;
   int last_linear_flag_ = SUNLS_SUCCESS;
   SparseMatrix stiffness_, matrix_;
+  std::uint64_t pattern_id_ = 0;  // pattern stiffness_ and matrix_ were made for
   ElasticForces forces_;
   Eigen::VectorXd warm_start_;
   Eigen::VectorXd last_positions_, last_velocities_;

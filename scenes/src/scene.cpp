@@ -27,6 +27,8 @@ constexpr std::array<std::pair<std::string_view, CutterVariant>, 6> kCutterVaria
 constexpr std::array<std::pair<std::string_view, Pictures>, 3> kPictures = {
     {{"none", Pictures::none}, {"final", Pictures::final}, {"frames", Pictures::frames}}};
 
+constexpr std::array<std::pair<std::string_view, bool>, 2> kCutShapes = {{{"rest", false}, {"current", true}}};
+
 constexpr long long kMaxSteps = 100'000'000;
 
 Vec3 vec3(JsonObject& object, std::string_view key) {
@@ -120,6 +122,7 @@ CutterSpec read_cutter(JsonObject cutter) {
   CutterSpec spec;
   spec.variant = cutter.enumeration<CutterVariant>("variant", kCutterVariants);
   spec.snap_threshold = cutter.number_or("snap_threshold", 0.0, NumberRange::half_open(0.0, 0.5));
+  spec.cut_current_shape = cutter.enumeration_or<bool>("shape", false, kCutShapes);
 
   JsonObject blade = cutter.object("blade");
   const nlohmann::json& points = blade.value("points");

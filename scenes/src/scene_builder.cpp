@@ -142,6 +142,7 @@ std::unique_ptr<coupling::Simulation> build_simulation(const Scene& scene) {
     coupling::CutterSetup cutter;
     cutter.variant = variant;
     cutter.snap_threshold = spec.snap_threshold;
+    cutter.cut_current_shape = spec.cut_current_shape;
     cutter.blade_edge = spec.blade_points;
     for (const BladeKeyframe& k : spec.trajectory)
       cutter.keyframes.push_back(coupling::BladeKeyframe{

@@ -162,9 +162,17 @@ TEST_F(RunCommand, BeamCutEndsInTwoValidPieces) {
 }
 
 TEST_F(RunCommand, AVariantThatIsNotBuiltIsBadInputNamingIt) {
-  const auto result = run_shell("\"$SOFTCUT\" run " + scene("kidney-hybrid-cut.json") + " --out " + out());
+  const auto result = run_shell("\"$SOFTCUT\" run " + scene("kidney-hybrid-cut.json") + " --out " + out() +
+                                " --set cutter.variant=mes");
   EXPECT_EQ(result.exit_code, 2);
-  EXPECT_NE(result.output.find("kidney-hybrid-cut.json:cutter.variant:"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("kidney-hybrid-cut.json:cutter.variant: the 'mes' cutter is not built yet"),
+            std::string::npos)
+      << result.output;
+  const auto snapping = run_shell("\"$SOFTCUT\" run " + scene("kidney-hybrid-cut.json") + " --out " + out() +
+                                  " --set cutter.snap_threshold=0.15");
+  EXPECT_EQ(snapping.exit_code, 2);
+  EXPECT_NE(snapping.output.find("cutter.snap_threshold: snapping is not built yet"), std::string::npos)
+      << snapping.output;
 }
 
 }  // namespace

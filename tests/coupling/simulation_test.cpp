@@ -184,11 +184,46 @@ TEST(Simulation, ACutThroughTheBeamFreesAPieceThatFalls) {
   EXPECT_LT(clamped_drop, 0.05);
 }
 
+// The local FEM update and the rebuild from scratch follow the same trajectory through a cut:
+// same mesh edits, same state to the direct solver's rounding.
+TEST(Simulation, LocalUpdateFollowsTheRebuildThroughACut) {
+  const fem::TetMesh reference_mesh = fem::make_beam_mesh(1);
+  SimulationSetup setup = beam_setup(reference_mesh);
+  setup.system.material.youngs_modulus = 5e7;
+  CutterSetup cutter;
+  cutter.variant = "progressive-ss";
+  cutter.blade_edge = {fem::Vec3(5.03, -0.5, 0), fem::Vec3(5.03, 1.5, 0)};
+  cutter.keyframes = {BladeKeyframe{0.0, fem::Vec3(0, 0, 1.37), Eigen::Quaterniond::Identity()},
+                      BladeKeyframe{0.2, fem::Vec3(0, 0, -0.41), Eigen::Quaterniond::Identity()}};
+  setup.cutter = cutter;
+  SimulationSetup rebuild_setup = setup;
+  rebuild_setup.fem_update = FemUpdate::rebuild;
+  Simulation local(fem::make_beam_mesh(1), setup);
+  Simulation rebuilt(fem::make_beam_mesh(1), rebuild_setup);
+  for (int i = 0; i < 25; ++i) {
+    const StepMetrics a = local.step();
+    const StepMetrics b = rebuilt.step();
+    ASSERT_EQ(a.tets, b.tets) << "step " << i;
+    ASSERT_EQ(a.nodes, b.nodes) << "step " << i;
+  }
+  ASSERT_GT(local.mesh().num_tets(), 60u) << "the blade cut nothing";
+  // Both solve the same systems with CHOLMOD; assembly order may differ by the rows' layout, so
+  // states agree to rounding amplified by 25 steps: 1e-9 relative to the largest displacement.
+  const Eigen::VectorXd ua = local.state().positions, ub = rebuilt.state().positions;
+  double scale = 0;
+  for (std::size_t n = 0; n < local.mesh().num_nodes(); ++n)
+    scale = std::max(scale, (ua.segment<3>(3 * static_cast<Eigen::Index>(n)) -
+                             local.mesh().rest_position(static_cast<fem::NodeId>(n))).norm());
+  EXPECT_LT((ua - ub).cwiseAbs().maxCoeff(), 1e-9 * scale);
+  EXPECT_LT((local.state().velocities - rebuilt.state().velocities).cwiseAbs().maxCoeff(),
+            1e-9 * (1.0 + rebuilt.state().velocities.cwiseAbs().maxCoeff()));
+}
+
 TEST(Simulation, UnavailableCutterVariantsAreRefused) {
   const fem::TetMesh reference_mesh = fem::make_beam_mesh(1);
   SimulationSetup setup = beam_setup(reference_mesh);
   CutterSetup cutter;
-  cutter.variant = "hybrid";
+  cutter.variant = "mes";
   cutter.blade_edge = {fem::Vec3(5, -1, 0), fem::Vec3(5, 2, 0)};
   cutter.keyframes = {BladeKeyframe{0.0, fem::Vec3(0, 0, 2), Eigen::Quaterniond::Identity()},
                       BladeKeyframe{1.0, fem::Vec3(0, 0, -1), Eigen::Quaterniond::Identity()}};
@@ -197,7 +232,7 @@ TEST(Simulation, UnavailableCutterVariantsAreRefused) {
     Simulation simulation(fem::make_beam_mesh(1), setup);
     ADD_FAILURE() << "no error";
   } catch (const std::invalid_argument& error) {
-    EXPECT_NE(std::string(error.what()).find("'hybrid' is not available yet"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("'mes' is not available yet"), std::string::npos) << error.what();
   }
 }
 

@@ -22,11 +22,13 @@ softcut_add_test(cutting_geometry_tests
     segment_triangle_test.cpp
     spatial_grid_test.cpp
     mes_through_cut_test.cpp
+    element_deletion_test.cpp
+    cutter_variant_test.cpp
   LIBS softcut::cutting)
 
 # ---- cutting: progressive cutting across steps ----
 softcut_add_test(cutting_progressive_tests
-  SOURCES progressive_cutter_test.cpp
+  SOURCES progressive_cutter_test.cpp deformed_cut_test.cpp hybrid_cut_test.cpp
   LIBS softcut::cutting)
 
 # ---- cutting: cuts of the real meshes in ../shared/data ----

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "cut_checks.h"
+
 #include <random>
 #include <string>
 
@@ -10,24 +12,8 @@
 namespace softcut::cutting {
 namespace {
 
-// The tilted blade of mes_through_cut_test.cpp: in the plane x = 0.37 + 0.1 y + 0.05 z, spanning
-// z in [-0.5, 1.6], at depth y.
-BladePose tilted_blade(double y) {
-  auto on_plane = [](double y_at, double z) { return Vec3(0.37 + 0.1 * y_at + 0.05 * z, y_at, z); };
-  return BladePose{{on_plane(y, -0.5), on_plane(y, 1.6)}};
-}
-
-void expect_valid(const fem::TetMesh& mesh, double volume, const std::string& context) {
-  const auto violations = mesh.validate();
-  ASSERT_TRUE(violations.empty()) << context << ": " << violations.size()
-                                  << " violations, first: " << violations.front().message;
-  // Sums of a few thousand sub-tet volumes of O(1e-3): rounding ~1e-15 relative; 1e-12 as in
-  // the issue.
-  ASSERT_NEAR(mesh.total_volume(), volume, 1e-12 * volume) << context;
-  mesh.for_each_tet([&](fem::TetId t, const fem::TetNodes&) {
-    ASSERT_GT(mesh.signed_volume(t), 0.0) << context << " tet " << t;
-  });
-}
+using testing::expect_valid;
+using testing::tilted_blade;
 
 fem::TetMesh box_4() {
   fem::BoxMeshSpec spec;

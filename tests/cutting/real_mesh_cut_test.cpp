@@ -6,9 +6,11 @@
 #include <numeric>
 #include <string>
 
+#include "softcut/cutting/element_deletion.h"
 #include "softcut/cutting/exact_predicates.h"
 #include "softcut/cutting/mes_through_cut.h"
 #include "softcut/cutting/progressive_cutter.h"
+#include "softcut/fem/topology_change.h"
 #include "softcut/scenes/mesh_reader.h"
 #include "test_data.h"
 
@@ -110,6 +112,73 @@ TEST_P(RealMeshCut, ProgressiveCutMatchesTheOneStepCut) {
   EXPECT_TRUE(cutter.penetrated().empty());
   EXPECT_EQ(mesh.connected_components().count, pieces) << GetParam();
   EXPECT_GT(cutter.totals().temporary_deletions + cutter.totals().temporary_updates, 0);
+}
+
+// The other variants on the same cut: the hybrid (frozen core fronts) and a cut of the sheared
+// shape with the sheared blade make the progressive cut's tets and pieces; element deletion
+// leaves a mesh valid up to the non-manifold kinds it accepts (element_deletion.h).
+TEST_P(RealMeshCut, HybridDeformedAndElementDeletionVariants) {
+  SOFTCUT_EXTERNAL_FILE_OR_RETURN(path, GetParam());
+  const fem::TetMesh original = scenes::read_mesh(path).mesh;
+  const double volume = original.total_volume();
+  const PlanarBlade blade = blade_through_middle(original);
+  const int pieces = expected_pieces(original, sweep(blade.at(-blade.reach), blade.at(blade.reach)));
+  const int steps = 25;
+  auto s_at = [&](int k) { return -blade.reach + 2 * blade.reach * k / steps; };
+  // x' = x + 0.3 y: affine, so the sheared blade cuts the sheared shape where the blade cuts
+  // the rest shape.
+  auto shear = [](const fem::Vec3& p) { return fem::Vec3(p.x() + 0.3 * p.y(), p.y(), p.z()); };
+  auto sheared_pose = [&](const BladePose& pose) {
+    BladePose out = pose;
+    for (fem::Vec3& p : out.points) p = shear(p);
+    return out;
+  };
+
+  fem::TetMesh reference = original;
+  ProgressiveCutter follow(reference, ShortcutMode::on);
+  for (int k = 0; k < steps; ++k) follow.step(blade.at(s_at(k)), blade.at(s_at(k + 1)));
+
+  fem::TetMesh hybrid = original;
+  ProgressiveCutter frozen(hybrid, ShortcutMode::on, {}, CoreFronts::frozen);
+  for (int k = 0; k < steps; ++k) {
+    const auto report = frozen.step(blade.at(s_at(k)), blade.at(s_at(k + 1)));
+    expect_valid(hybrid, volume, GetParam() + " hybrid step " + std::to_string(k));
+    ASSERT_TRUE(fem::check_topology_change(hybrid, to_fem_change(report.change, hybrid)).empty());
+  }
+  EXPECT_EQ(hybrid.num_tets(), reference.num_tets()) << GetParam();
+  EXPECT_EQ(hybrid.connected_components().count, pieces) << GetParam();
+
+  fem::TetMesh deformed = original;
+  Eigen::VectorXd current(3 * static_cast<Eigen::Index>(deformed.num_nodes()));
+  for (std::size_t n = 0; n < deformed.num_nodes(); ++n)
+    current.segment<3>(3 * static_cast<Eigen::Index>(n)) =
+        shear(deformed.rest_position(static_cast<fem::NodeId>(n)));
+  auto positions = [&] {
+    std::vector<fem::Vec3> out(static_cast<std::size_t>(current.size() / 3));
+    for (std::size_t n = 0; n < out.size(); ++n)
+      out[n] = current.segment<3>(3 * static_cast<Eigen::Index>(n));
+    return out;
+  };
+  ProgressiveCutter sheared(deformed, ShortcutMode::on, positions());
+  for (int k = 0; k < steps; ++k) {
+    const auto report = sheared.step(sheared_pose(blade.at(s_at(k))),
+                                     sheared_pose(blade.at(s_at(k + 1))), positions());
+    expect_valid(deformed, volume, GetParam() + " sheared step " + std::to_string(k));
+    const fem::TopologyChange change = to_fem_change(report.change, deformed);
+    ASSERT_TRUE(fem::check_topology_change(deformed, change).empty());
+    fem::carry_node_vector(change, current);  // as the FEM carries its positions
+  }
+  EXPECT_EQ(deformed.num_tets(), reference.num_tets()) << GetParam();
+  EXPECT_EQ(deformed.connected_components().count, pieces) << GetParam();
+
+  fem::TetMesh deleted = original;
+  ElementDeletionCutter deletion(deleted);
+  for (int k = 0; k < steps; ++k) deletion.step(blade.at(s_at(k)), blade.at(s_at(k + 1)));
+  for (const auto& violation : deleted.validate())
+    EXPECT_TRUE(is_acceptable_after_deletion(violation)) << GetParam() << ": " << violation.message;
+  EXPECT_GT(deletion.totals().tets_removed, 0);
+  EXPECT_LT(deleted.total_volume(), volume);
+  RecordProperty("deleted_tets", deletion.totals().tets_removed);
 }
 
 INSTANTIATE_TEST_SUITE_P(SharedData, RealMeshCut,

@@ -19,6 +19,11 @@ softcut_add_test(fem_validation_sweeps
 softcut_add_test(fem_real_mesh_tests
   SOURCES real_mesh_physics_test.cpp
   LIBS softcut::fem softcut::scenes)
+# The local update after a cut against a rebuild: random edits, and real cuts made by the cutter
+# on box meshes and the real meshes of ../shared/data.
+softcut_add_test(fem_topology_update_tests
+  SOURCES topology_update_test.cpp
+  LIBS softcut::fem softcut::cutting softcut::scenes)
 # ---- quality ----
 softcut_add_test(fem_quality_tests
   SOURCES tet_quality_test.cpp mesh_quality_test.cpp

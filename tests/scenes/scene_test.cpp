@@ -56,7 +56,7 @@ TEST(Scene, ASceneUsingEveryKeyReadsThemAll) {
     "time": {"dt": 0.002, "duration": 0.5},
     "integrator": {"type": "backward-euler-newton", "newton_tolerance": 1e-9, "max_newton_iterations": 12},
     "solver": {"type": "pcg-jacobi", "tolerance": 1e-6, "max_iterations": 500},
-    "cutter": {"variant": "progressive-ss-shortcut", "snap_threshold": 0.05,
+    "cutter": {"variant": "progressive-ss-shortcut", "snap_threshold": 0.05, "shape": "current",
                "blade": {"points": [[0, 0, -1], [0, 0, 0], [0.1, 0, 1]]},
                "trajectory": [{"time": 0, "position": [0, -1, 0]},
                               {"time": 0.5, "position": [0, 1, 0], "rotation": {"axis": [0, 0, 2], "degrees": 30}}]},
@@ -87,6 +87,7 @@ TEST(Scene, ASceneUsingEveryKeyReadsThemAll) {
   ASSERT_TRUE(scene.cutter.has_value());
   EXPECT_EQ(scene.cutter->variant, CutterVariant::progressive_ss_shortcut);
   EXPECT_EQ(scene.cutter->blade_points.size(), 3u);
+  EXPECT_TRUE(scene.cutter->cut_current_shape);
   ASSERT_EQ(scene.cutter->trajectory.size(), 2u);
   EXPECT_EQ(scene.cutter->trajectory[1].rotation_axis, Vec3(0, 0, 1));
   EXPECT_EQ(scene.cutter->trajectory[1].rotation_degrees, 30.0);

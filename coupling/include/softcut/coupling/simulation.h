@@ -3,12 +3,10 @@
 // move the tool, cut, update the FEM locally, integrate, probe. It owns the mesh, the FEM system
 // and state, the integrator and the stability monitor.
 //
-// A step is: move the blade over [t, t + dt] and cut (progressive cutter, in the rest shape for
-// now), bring the FEM up to date with the TopologyChange, integrate, probe. On a mesh edit new
+// A step is: move the blade over [t, t + dt] and cut (the rest or the current shape), bring the FEM up to date with the TopologyChange, integrate, probe. On a mesh edit new
 // nodes get positions and velocities from their parents, the Dirichlet sets grow to new nodes
-// whose parents all belong to one set, and the FEM system is REBUILT from scratch; the local
-// update (only the altered region) replaces the rebuild in the co-simulation issue, and the
-// rebuild stays as its reference ("verification mode").
+// whose parents all belong to one set, and the FEM updates only the altered region (or, with
+// FemUpdate::rebuild, rebuilds everything: the reference path).
 
 #include <chrono>
 #include <memory>
@@ -16,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "softcut/cutting/progressive_cutter.h"
+#include "softcut/cutting/cutter_variant.h"
 #include "softcut/fem/fem_state.h"
 #include "softcut/fem/fem_system.h"
 #include "softcut/fem/integrator.h"
@@ -42,10 +40,19 @@ struct CutterSetup {
   double snap_threshold = 0.0;
   std::vector<Eigen::Vector3d> blade_edge;
   std::vector<BladeKeyframe> keyframes;
+  // Which shape the blade cuts: the rest shape (the blade's path is a path through the material;
+  // robust), or the current, deformed shape (what a surgeon does; the cutter refuses a step when
+  // the tissue moves under the blade so much that the new sweep no longer meets the crack).
+  bool cut_current_shape = false;
 };
 
 // The cutter variants Simulation can run today, by name (the scene's cutter.variant).
 const std::vector<std::string>& cutter_variants();
+
+// How the FEM follows a mesh edit: updating only the altered region (FemSystem::
+// apply_topology_change), or rebuilding the system and integrator from scratch (the reference
+// the local update is tested against; slower, and it throws away the solver's reuse).
+enum class FemUpdate { local, rebuild };
 
 struct SimulationSetup {
   fem::FemSystemOptions system;
@@ -61,6 +68,7 @@ struct SimulationSetup {
   bool probe_lambda_max = false;
   int probe_every = 1;
   std::optional<CutterSetup> cutter;
+  FemUpdate fem_update = FemUpdate::local;
 };
 
 // What one step did and measured. Values a step did not measure are NaN (written as empty CSV
@@ -123,6 +131,9 @@ class Simulation {
     std::size_t new_nodes = 0;
     std::size_t tets_added = 0;
     std::size_t tets_removed = 0;
+    std::size_t tets_recomputed = 0;  // local update: rest data computed
+    int rows_patched = 0;             // local update: matrix rows rebuilt in the pattern
+    bool pattern_changed = false;
     double update_ms = 0.0;
   };
   // Lets `edit` change the mesh (a cutting step) and brings the FEM up to date with the
@@ -148,7 +159,7 @@ class Simulation {
   std::unique_ptr<fem::FemSystem> system_;
   std::unique_ptr<fem::Integrator> integrator_;
   // The cutter edits *mesh_ in place; the trajectory poses its blade.
-  std::unique_ptr<cutting::ProgressiveCutter> cutter_;
+  std::unique_ptr<cutting::Cutter> cutter_;
   std::optional<BladeTrajectory> trajectory_;
   bool blade_withdrawn_ = false;
   fem::StabilityMonitor monitor_;

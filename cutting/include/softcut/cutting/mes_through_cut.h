@@ -5,7 +5,11 @@
 // subdivided with the MES pattern of its end state: complete (A, B) where the blade passed
 // through, partial (C, D, E) where the cutting edge stands inside. Each edge point becomes two
 // nodes, one per side, so the pieces separate; each front point is one node, so a partial cut
-// keeps its crack front joined. Cutting happens in the rest configuration.
+// keeps its crack front joined.
+//
+// Deformed configuration: given the current node positions, every intersection and decision is
+// taken there (the blade cuts the shape the user sees); the edge parameters and barycentric
+// weights found there place the new nodes in the rest shape, over their parents' rest positions.
 //
 // What it refuses, leaving the mesh untouched (std::runtime_error naming the tet, edge or
 // face): a degenerate contact (a vertex on the swept surface, the surface through an edge, the
@@ -13,6 +17,7 @@
 // crossed twice or a face pierced twice by the cutting edge, a tet left in a state the machine
 // cannot represent (e.g. the blade's tip inside it: tip paths are not built).
 
+#include <span>
 #include <vector>
 
 #include "softcut/cutting/blade.h"
@@ -24,5 +29,12 @@ namespace softcut::cutting {
 
 // Cuts `mesh` (and keeps `grid`, built over its rest positions, in step) along `surface`.
 TopologyChange cut_through(fem::TetMesh& mesh, SpatialGrid& grid, const SweptSurface& surface);
+
+// The same cut at `current_positions` (one per node; empty = the rest positions), with `grid`
+// built over those positions: the sub-tets are inserted with boxes at the current positions of
+// their nodes (new nodes interpolated). Throws std::invalid_argument for a position count other
+// than mesh.num_nodes() or a non-finite position.
+TopologyChange cut_through(fem::TetMesh& mesh, SpatialGrid& grid, const SweptSurface& surface,
+                           std::span<const fem::Vec3> current_positions);
 
 }  // namespace softcut::cutting

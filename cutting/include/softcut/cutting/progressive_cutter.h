@@ -12,18 +12,30 @@
 // sub-tets become ordinary tets: a later cut through them is a recursive cut.
 //
 // Every tet with a cut edge or a front point is subdivided at every step, so the mesh conforms
-// (and passes validate()) after each step. Same limits as cut_through (mes_through_cut.h): rest
-// configuration, degenerate contacts refused (std::runtime_error, mesh untouched), no blade tip
-// inside a tet. An edge crossed again by a later step (blade reversal) keeps its first point.
+// (and passes validate()) after each step.
+//
+// Deformed configuration: step() may be given the current node positions (one per node of the
+// mesh as it is, i.e. including the nodes earlier steps created, which the FEM carries with the
+// TopologyChange weights). Candidates, crossings and degeneracy decisions are taken there; edge
+// parameters and barycentric weights place new and moved nodes in the rest shape. The grid
+// follows the positions by refitting only around nodes that moved far (tracking_grid.h). A tet
+// being cut that the tissue's motion took off the blade (no front point, no new cut edge)
+// freezes into its partial class, as on withdraw().
+//
+// Same limits as cut_through (mes_through_cut.h): degenerate contacts refused
+// (std::runtime_error, mesh untouched), no blade tip inside a tet. An edge crossed again by a
+// later step (blade reversal) keeps its first point.
 
 #include <chrono>
 #include <map>
+#include <span>
 #include <unordered_map>
 #include <vector>
 
 #include "softcut/cutting/blade.h"
 #include "softcut/cutting/mes_through_cut.h"
 #include "softcut/cutting/spatial_grid.h"
+#include "softcut/cutting/tracking_grid.h"
 #include "softcut/cutting/state_machine.h"
 #include "softcut/cutting/topology_change.h"
 #include "softcut/fem/tet_mesh.h"
@@ -37,6 +49,7 @@ struct CutterCounters {
   int temporary_updates = 0;    // tets being cut whose state did not change (nodes moved only)
   int transitions = 0;          // state-machine events replayed
   int shortcuts = 0;            // start -> end within one step, MES pattern applied directly
+  int frozen_fronts = 0;        // core front nodes left in place instead of following (hybrid)
   double seconds = 0.0;         // wall time spent in step() / withdraw()
 
   CutterCounters& operator+=(const CutterCounters& other);
@@ -49,18 +62,34 @@ struct CutStepReport {
 
 enum class ShortcutMode { off, on };
 
+// What the temporary front nodes do in the core (tets with no vertex on the original surface,
+// Zhang et al. 2009 Fig. 4) while a tet's state does not change:
+//   follow: they follow the blade every step, as in the hull (progressive everywhere);
+//   frozen: they stay where the blade first pierced their face until the tet's state changes
+//           (the "hybrid" variant: the core is not seen, so it costs no node motion and no
+//           rest-data update in the FEM between events; README "Hybrid").
+// A front node on a face that any hull tet holds always follows.
+enum class CoreFronts { follow, frozen };
+
 class ProgressiveCutter {
  public:
   // Cuts `mesh` in place; the mesh must outlive the cutter and be edited only through it.
-  ProgressiveCutter(fem::TetMesh& mesh, ShortcutMode shortcuts);
+  // `current_positions`: the deformed shape to build the grid over (empty = rest positions).
+  ProgressiveCutter(fem::TetMesh& mesh, ShortcutMode shortcuts,
+                    std::span<const fem::Vec3> current_positions = {},
+                    CoreFronts core_fronts = CoreFronts::follow);
 
-  // One blade step from pose `from` to pose `to`.
-  CutStepReport step(const BladePose& from, const BladePose& to);
+  // One blade step from pose `from` to pose `to`, cutting the shape at `current_positions` (one
+  // per node, mesh.num_nodes() of them; empty = the rest positions). Throws
+  // std::invalid_argument for a wrong count or a non-finite position (nothing changed).
+  CutStepReport step(const BladePose& from, const BladePose& to,
+                     std::span<const fem::Vec3> current_positions = {});
   // The tool leaves the tissue: tets still being cut freeze into partial end states (or go back
   // to uncut if no edge was cut).
   CutStepReport withdraw();
 
   const CutterCounters& totals() const { return totals_; }
+  const TrackingGrid& grid() const { return grid_; }
   // Original tets (their nodes) currently being cut.
   std::vector<fem::TetNodes> penetrated() const;
   // Live sub-tets under temporary subdivision.
@@ -87,8 +116,11 @@ class ProgressiveCutter {
   fem::NodeId node_for(const MeshPatternNode& node, CutStepReport& report);
 
   fem::TetMesh& mesh_;
-  SpatialGrid grid_;
+  TrackingGrid grid_;  // over the current positions of the last step
+  bool grid_at_rest_ = false;  // the grid was last fitted to the rest positions
   ShortcutMode shortcuts_;
+  CoreFronts core_fronts_;
+  std::vector<bool> original_surface_;  // per node at construction; later nodes count as surface
   const CutStateMachine& machine_;
   std::map<int, CutRecord> records_;
   int next_record_ = 0;

@@ -36,6 +36,10 @@ class SpatialGrid {
   // Tets whose box overlaps `box`, each once, in increasing id order.
   std::vector<fem::TetId> query(const Eigen::AlignedBox3d& box) const;
 
+  // The mean length of the live tets' edges at `positions` (1 for an empty mesh): the cell size
+  // of over_mesh. Throws std::invalid_argument for fewer positions than nodes.
+  static double mean_edge_length(const fem::TetMesh& mesh, std::span<const fem::Vec3> positions);
+
   static Eigen::AlignedBox3d tet_box(const fem::TetNodes& tet,
                                      std::span<const fem::Vec3> positions);
 

@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "softcut/fem/corotational_tet.h"
@@ -39,6 +40,14 @@ class CorotationalAssembler {
   const ElasticBody& body() const { return *body_; }
   const StiffnessPattern& pattern() const { return pattern_; }
 
+  // After a cut edited the mesh (and the body has rest data for the added tets): patches the
+  // pattern in the touched rows (StiffnessPattern::patch) and updates the thread partition: node
+  // ranges stay, a new node joins the thread of a lower-id neighbour, removed tets leave their
+  // threads' lists and added ones are merged in (lists stay in increasing id order, so results
+  // stay bitwise equal to a rebuild's). The partition is redone when a thread has grown 25%
+  // above the mean.
+  PatternPatch update_topology(std::span<const TetId> removed_tets, std::span<const TetId> added_tets);
+
   // Threads used by assembly (1 to 64; default 1). Throws std::invalid_argument otherwise.
   void set_num_threads(int num_threads);
   int num_threads() const { return num_threads_; }
@@ -63,11 +72,13 @@ class CorotationalAssembler {
     std::vector<std::uint8_t> owned_nodes;
   };
   void partition();
+  void update_partition(std::span<const TetId> removed_tets, std::span<const TetId> added_tets);
 
   const ElasticBody* body_;
   StiffnessPattern pattern_;
   int num_threads_ = 1;
   std::vector<ThreadShare> shares_;
+  std::vector<std::size_t> owner_;  // per node: the thread that owns its rows
 };
 
 }  // namespace softcut::fem

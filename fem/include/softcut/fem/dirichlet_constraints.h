@@ -28,6 +28,13 @@ class DirichletConstraints {
   // Prescribes `motion` for `nodes` (a later call for the same node replaces the earlier one).
   void prescribe(const TetMesh& mesh, std::span<const NodeId> nodes, Motion motion);
 
+  // After a cut added nodes: makes room for `num_nodes` nodes (new ones free). Never shrinks.
+  void grow_to(std::size_t num_nodes);
+  // Gives `node` the constraint of `model` (fixed at rest, or the same prescribed motion, which
+  // then follows from the node's own rest position), or frees it if `model` is free. Used for new
+  // nodes of a cut inside a constrained region. Throws std::invalid_argument for unknown ids.
+  void constrain_like(const TetMesh& mesh, NodeId node, NodeId model);
+
   bool empty() const { return constrained_nodes_.empty(); }
   bool is_constrained(NodeId node) const;
   // Constrained node ids in increasing order.

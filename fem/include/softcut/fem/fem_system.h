@@ -12,6 +12,7 @@
 #include "softcut/fem/elastic_body.h"
 #include "softcut/fem/fem_state.h"
 #include "softcut/fem/mass_matrix.h"
+#include "softcut/fem/topology_change.h"
 
 namespace softcut::fem {
 
@@ -45,6 +46,16 @@ struct SystemEnergies {
   double total() const { return kinetic + elastic + gravitational + external_work_potential; }
 };
 
+// What FemSystem::apply_topology_change() did (the counters the coupling reports per cut).
+struct TopologyUpdateReport {
+  std::size_t tets_recomputed = 0;  // tets whose rest data was computed (added, or with a moved node)
+  std::size_t tets_reindexed = 0;   // tets whose 144 matrix entry indices were searched anew
+  std::size_t nodes_touched = 0;    // nodes whose mass and external force were recomputed
+  int rows_patched = 0;             // matrix rows rebuilt in the pattern (3 per rewritten node)
+  bool pattern_changed = false;     // the linear solver must redo its symbolic analysis
+  double seconds = 0.0;             // wall time of the update
+};
+
 class FemSystem {
  public:
   // Keeps a reference to `mesh`. Throws std::invalid_argument for bad options (material range,
@@ -62,6 +73,18 @@ class FemSystem {
   StiffnessMode stiffness_mode() const { return options_.stiffness_mode; }
   const RayleighDamping& damping() const { return options_.damping; }
   std::size_t num_dofs() const { return body_.num_dofs(); }
+
+  // Updates the system to its mesh after a cut edited it in place (the contract is in
+  // topology_change.h; the change is checked against the mesh first and std::invalid_argument
+  // names the first problem). Only the altered region is recomputed: rest data of added tets and
+  // of tets using a moved node, the pattern rows of touched nodes (StiffnessPattern::patch), the
+  // mass and external force at touched nodes (new ones have no nodal force); the thread
+  // partition is redone. Constraint arrays grow with new nodes left free: the caller adds new
+  // nodes to constrained sets (constraints().constrain_like / fix / prescribe) and carries the
+  // state (carry_node_vector), then tells the integrator (Integrator::notify_topology_change).
+  // The result equals a FemSystem rebuilt on the edited mesh (tests/fem/topology_update_test.cpp).
+  // On an exception (e.g. an added tet is degenerate) the system is left unusable.
+  TopologyUpdateReport apply_topology_change(const TopologyChange& change);
 
   DirichletConstraints& constraints() { return constraints_; }
   const DirichletConstraints& constraints() const { return constraints_; }

@@ -59,10 +59,17 @@ class Integrator {
   // the solver, and SimulationDiverged (stability_probes.h) if the new state is not finite
   // (the state is then left at its last good value).
   virtual StepReport step(const FemSystem& system, FemState& state, double dt) = 0;
+  // Tells the integrator that its system's mesh changed (FemSystem::apply_topology_change): it
+  // drops every vector and matrix of the old size or pattern and passes the news to its linear
+  // solver (LinearSolver::notify_topology_change). Integrators also remake their matrices by
+  // themselves when the pattern id changes, but only this call makes pcg-factor rebuild its
+  // preconditioner when the pattern stayed the same.
+  virtual void notify_topology_change(bool pattern_changed) { (void)pattern_changed; }
   // The linear solver, for its counters (nullptr for explicit integrators).
   virtual const LinearSolver* linear_solver() const { return nullptr; }
   // The SPD system matrix of the last linear solve (Dirichlet rows imposed), for condition
-  // probes; nullptr for explicit integrators or before the first step.
+  // probes; nullptr for explicit integrators, before the first step and after
+  // notify_topology_change() until the next step.
   virtual const SparseMatrix* last_system_matrix() const { return nullptr; }
 };
 

@@ -10,7 +10,8 @@
 //   pcg-jacobi  preconditioned conjugate gradients, Jacobi (diagonal) preconditioner.
 //   pcg-ic      PCG with Eigen's IncompleteCholesky (zero fill-in beyond the pattern, AMD order).
 //   pcg-factor  PCG preconditioned by the CHOLMOD factor of a constant matrix: the first matrix
-//               set up (e.g. M + h^2 K0 at rest) is factorised and kept until the pattern changes.
+//               set up (e.g. M + h^2 K0 at rest) is factorised and kept until the pattern changes
+//               or notify_topology_change() says the mesh changed.
 // Iterative solvers start from the `solution` passed in (warm start).
 //
 // Errors: a matrix that is not positive definite (a non-positive pivot, or p^T A p <= 0 in PCG),
@@ -52,6 +53,7 @@ struct LinearSolverCounters {
   int symbolic_analyses = 0;
   int numeric_factorizations = 0;  // or preconditioner builds
   int solves = 0;
+  int topology_changes = 0;        // notify_topology_change() calls
 };
 
 class LinearSolver {
@@ -66,6 +68,15 @@ class LinearSolver {
   // Solves A x = b for the matrix of the last setup(). `solution` is the initial guess of an
   // iterative solver (reset to zero if its size is wrong).
   virtual LinearSolveReport solve(const Eigen::VectorXd& rhs, Eigen::VectorXd& solution) = 0;
+  // Tells the solver that the system's mesh changed (a cut, FemSystem::apply_topology_change).
+  // The next setup() redoes the symbolic analysis only if `pattern_changed` (cholmod,
+  // eigen-ldlt; they also detect a different pattern themselves), and rebuilds what it keeps
+  // across setups in any case (pcg-factor's constant factor, whose matrix has changed values).
+  virtual void notify_topology_change(bool pattern_changed) {
+    (void)pattern_changed;
+    ++counters_.topology_changes;
+  }
+
   // Reciprocal condition estimate of the last factorised matrix, if the backend has one.
   virtual std::optional<double> reciprocal_condition_estimate() const { return std::nullopt; }
 

@@ -7,6 +7,8 @@
 
 #include <Eigen/Core>
 
+#include <span>
+
 #include "softcut/fem/elastic_body.h"
 #include "softcut/fem/fem_types.h"
 #include "softcut/fem/stiffness_pattern.h"
@@ -19,6 +21,14 @@ class MassMatrix {
  public:
   // The consistent matrix uses `pattern` (which must be of the body's mesh).
   MassMatrix(const ElasticBody& body, const StiffnessPattern& pattern, MassModel model);
+
+  // After a cut: `pattern` has been patched (`patch` says how) and the body has new rest data.
+  // The lumped mass, and for the consistent model the rows, of `touched_nodes` (nodes of
+  // removed, added or re-shaped tets, and new nodes) are recomputed from their tets in
+  // increasing id order, as the constructor sums them, so they equal a rebuild exactly; the
+  // other rows are carried over.
+  void update(const ElasticBody& body, const StiffnessPattern& pattern, const PatternPatch& patch,
+              std::span<const NodeId> touched_nodes);
 
   MassModel model() const { return model_; }
   // Lumped mass per dof (3 entries per node, equal) [kg]; the row sums of the consistent matrix.

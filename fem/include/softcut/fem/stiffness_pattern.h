@@ -9,6 +9,8 @@
 // symmetric and stored in full.
 
 #include <array>
+#include <cstdint>
+#include <span>
 #include <vector>
 
 #include "softcut/fem/fem_types.h"
@@ -16,13 +18,46 @@
 
 namespace softcut::fem {
 
+// What StiffnessPattern::patch() did, and what a holder of values in the old layout needs to
+// carry them over (MassMatrix does, for the consistent mass).
+struct PatternPatch {
+  bool pattern_changed = false;        // some row's columns changed, or rows were added
+  std::vector<NodeId> rewritten_nodes; // nodes whose 3 rows were rebuilt (new or changed columns)
+  std::vector<char> node_rewritten;    // per node after the patch: 1 if rewritten
+  std::vector<int> old_node_offsets;   // per node before the patch: first value index of its rows
+  std::vector<int> new_node_offsets;   // per node after it (both empty when the pattern is unchanged)
+  std::size_t tets_reindexed = 0;      // tets whose 144 entry indices were searched anew (added
+                                       // ones and those with a rewritten node)
+  int rows_patched() const { return 3 * static_cast<int>(rewritten_nodes.size()); }
+};
+
 class StiffnessPattern {
  public:
   explicit StiffnessPattern(const TetMesh& mesh);
 
+  // Updates the pattern to the mesh after a cut (see topology_change.h): `removed_tets` are slots
+  // freed (or re-used) since the last build or patch, `added_tets` live tets made since then, and
+  // nodes from num_dofs() / 3 to mesh.num_nodes() are new. Only the rows of nodes of removed and
+  // added tets and of new nodes are rebuilt (their neighbour lists are read from the mesh's
+  // node-to-tet incidence); the other rows keep their columns and are moved as blocks (one copy
+  // of the index arrays), and tets away from rewritten rows keep their block-relative indices:
+  // the work outside the touched rows is a memory copy and a prefix sum over nodes. Throws
+  // std::invalid_argument if the lists do not match the mesh.
+  PatternPatch patch(const TetMesh& mesh, std::span<const TetId> removed_tets,
+                     std::span<const TetId> added_tets);
+  // Copies values laid out in the pattern before `patch` to the layout after it, for the rows
+  // that were not rewritten; rewritten rows are set to zero. `old_values` has the old entry count.
+  void relocate_values(const PatternPatch& patch, const double* old_values, double* new_values) const;
+
+  // Unique in the process and renewed whenever the pattern changes: a holder of matrices of this
+  // pattern (an integrator) remakes them when the id differs from the one it made them for.
+  std::uint64_t pattern_id() const { return pattern_id_; }
+  // The nodes of tet slot `tet` as the pattern last saw it (also for slots since freed).
+  const TetNodes& tet_nodes(TetId tet) const { return tet_nodes_[static_cast<std::size_t>(tet)]; }
+
   int num_dofs() const { return num_dofs_; }
-  // Tet slots of the mesh when the pattern was built.
-  std::size_t num_tet_slots() const { return tet_entries_.size(); }
+  // Tet slots of the mesh when the pattern was built or last patched.
+  std::size_t num_tet_slots() const { return tet_local_entries_.size(); }
   int num_entries() const { return static_cast<int>(column_indices_.size()); }
 
   // A matrix of this pattern with all values zero. Matrices made here share the pattern exactly
@@ -30,26 +65,51 @@ class StiffnessPattern {
   SparseMatrix make_matrix() const;
 
   // For tet slot `tet`: entry (c * 12 + r) is the value-array index of element entry (r, c),
-  // i.e. of global entry (dof of local row r, dof of local column c). Only for tets that were
-  // live when the pattern was built.
-  const std::array<int, 144>& tet_entries(TetId tet) const {
-    return tet_entries_[static_cast<std::size_t>(tet)];
+  // i.e. of global entry (dof of local row r, dof of local column c). Only for tets live when the
+  // pattern was built or last patched. (Returned by value: the pattern stores indices relative
+  // to node blocks, see tet_local_entries, so that a patch leaves untouched tets alone.)
+  std::array<int, 144> tet_entries(TetId tet) const;
+  // The same index minus node_offset(node of local row r): unchanged by a patch unless a node
+  // of the tet had its rows rewritten. Assembly adds the four node offsets.
+  const std::array<int, 144>& tet_local_entries(TetId tet) const {
+    return tet_local_entries_[static_cast<std::size_t>(tet)];
   }
+  // Value-array index of the first entry of node `node`'s rows (= row_offsets()[3 node]).
+  int node_offset(NodeId node) const { return row_offsets_[3 * static_cast<std::size_t>(node)]; }
   // Value-array index of the diagonal entry of `dof`.
-  int diagonal_entry(int dof) const { return diagonal_entries_[static_cast<std::size_t>(dof)]; }
+  int diagonal_entry(int dof) const {
+    return row_offsets_[static_cast<std::size_t>(dof)] + 3 * self_ranks_[static_cast<std::size_t>(dof / 3)] + dof % 3;
+  }
   // Value-array index of entry (c, r) given that of entry (r, c).
-  int transposed_entry(int entry) const { return transposed_entries_[static_cast<std::size_t>(entry)]; }
+  int transposed_entry(int entry) const {
+    return node_offset(column_indices_[static_cast<std::size_t>(entry)] / 3) +
+           local_transposed_[static_cast<std::size_t>(entry)];
+  }
 
   const std::vector<int>& row_offsets() const { return row_offsets_; }
   const std::vector<int>& column_indices() const { return column_indices_; }
 
  private:
+  // Layout: the rows of node i form one block of 3 rows of width w_i = 3 |N(i)| starting at
+  // node_offset(i); entry (i, j, k, l) (row 3 i + k, column 3 j + l) sits at local index
+  // k w_i + 3 rank(j in N(i)) + l within it.
+  int local_entry(NodeId i, NodeId j, int k, int l) const;
+  void index_tet(TetId tet, const TetNodes& nodes);
+  // local_transposed_ of the entries of block i that pair it with node j.
+  void set_local_transposes(NodeId i, NodeId j);
+  static std::uint64_t next_pattern_id();
+
   int num_dofs_ = 0;
   std::vector<int> row_offsets_;     // num_dofs + 1
   std::vector<int> column_indices_;  // sorted within each row
-  std::vector<int> diagonal_entries_;
-  std::vector<int> transposed_entries_;
-  std::vector<std::array<int, 144>> tet_entries_;  // per tet slot
+  std::vector<int> local_transposed_;  // per entry: index of its transpose within its column node's block
+  std::vector<int> self_ranks_;        // per node: rank of i in N(i)
+  std::vector<std::array<int, 144>> tet_local_entries_;  // per tet slot
+  std::vector<std::vector<NodeId>> neighbours_;  // per node: sorted N(i), i included
+  std::vector<TetNodes> tet_nodes_;              // per tet slot (invalid nodes for never-live slots)
+  std::vector<char> slot_indexed_;               // per tet slot: tet_local_entries_ holds its indices
+  std::uint64_t pattern_id_ = 0;
+  std::vector<int> spare_columns_, spare_transposed_;  // the previous layout, during a patch
 };
 
 }  // namespace softcut::fem

@@ -27,6 +27,7 @@
 //   cutter                     {"variant"*: progressive-ss | progressive-ss-shortcut | mes |
 //                               hybrid | element-deletion | nearest-node,
 //                               "snap_threshold": in [0, 0.5) as a fraction of edge length,
+//                               "shape": "rest" (default) | "current": the shape the blade cuts,
 //                               "blade"*: {"points"*: [[..], [..], ...]}  the cutting edge, a
 //                                         polyline in the blade frame, no zero-length segment,
 //                               "trajectory"*: [{"time"*, "position"*: [..],
@@ -134,6 +135,7 @@ struct BladeKeyframe {
 struct CutterSpec {
   CutterVariant variant = CutterVariant::hybrid;
   double snap_threshold = 0.0;
+  bool cut_current_shape = false;
   std::vector<Vec3> blade_points;  // the cutting edge in the blade frame
   std::vector<BladeKeyframe> trajectory;
 };

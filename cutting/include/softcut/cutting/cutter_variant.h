@@ -1,0 +1,51 @@
+#pragma once
+// The cutter variants of the issue by name, over one machinery, so a scene or the CLI can pick
+// one from a string: every variant is stepped the same way (step(from, to, current_positions),
+// withdraw()) and reports the same CutStepReport.
+//
+//   progressive-ss           ProgressiveCutter, shortcuts off
+//   progressive-ss-shortcut  ProgressiveCutter, shortcuts on
+//   hybrid                   ProgressiveCutter, shortcuts on, core front nodes frozen
+//                            (CoreFronts::frozen; README "Hybrid")
+//   element-deletion         ElementDeletionCutter (the baseline)
+// Not built (parse_cutter_variant says so): mes (multi-step non-progressive: README "Hybrid"
+// explains why it cannot conform between steps), nearest-node (baseline).
+
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "softcut/cutting/element_deletion.h"
+#include "softcut/cutting/progressive_cutter.h"
+
+namespace softcut::cutting {
+
+enum class CutterVariant { progressive_ss, progressive_ss_shortcut, hybrid, element_deletion };
+
+// Throws std::invalid_argument naming the known variants for an unknown or unbuilt name.
+CutterVariant parse_cutter_variant(std::string_view name);
+std::string_view to_string(CutterVariant variant);
+std::vector<CutterVariant> all_cutter_variants();
+
+class Cutter {
+ public:
+  // The mesh must outlive the cutter and be edited only through it.
+  Cutter(CutterVariant variant, fem::TetMesh& mesh,
+         std::span<const fem::Vec3> current_positions = {});
+
+  CutStepReport step(const BladePose& from, const BladePose& to,
+                     std::span<const fem::Vec3> current_positions = {});
+  CutStepReport withdraw();
+  const CutterCounters& totals() const;
+  CutterVariant variant() const { return variant_; }
+
+ private:
+  CutterVariant variant_;
+  // unique_ptr: the cutters hold a reference to the mesh and are not movable.
+  std::variant<std::unique_ptr<ProgressiveCutter>, std::unique_ptr<ElementDeletionCutter>> cutter_;
+};
+
+}  // namespace softcut::cutting

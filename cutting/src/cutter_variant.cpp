@@ -1,0 +1,77 @@
+#include "softcut/cutting/cutter_variant.h"
+
+#include <array>
+#include <stdexcept>
+#include <utility>
+
+namespace softcut::cutting {
+namespace {
+
+constexpr std::array<std::pair<CutterVariant, std::string_view>, 4> kNames{{
+    {CutterVariant::progressive_ss, "progressive-ss"},
+    {CutterVariant::progressive_ss_shortcut, "progressive-ss-shortcut"},
+    {CutterVariant::hybrid, "hybrid"},
+    {CutterVariant::element_deletion, "element-deletion"},
+}};
+
+}  // namespace
+
+CutterVariant parse_cutter_variant(std::string_view name) {
+  for (const auto& [variant, text] : kNames)
+    if (text == name) return variant;
+  std::string known;
+  for (const auto& [variant, text] : kNames) known += (known.empty() ? "" : ", ") + std::string(text);
+  const bool unbuilt = name == "mes" || name == "nearest-node";
+  throw std::invalid_argument("cutter variant '" + std::string(name) + "' " +
+                              (unbuilt ? "is not built" : "is unknown") + "; known: " + known);
+}
+
+std::string_view to_string(CutterVariant variant) {
+  for (const auto& [v, text] : kNames)
+    if (v == variant) return text;
+  throw std::invalid_argument("to_string: bad CutterVariant");
+}
+
+std::vector<CutterVariant> all_cutter_variants() {
+  std::vector<CutterVariant> variants;
+  for (const auto& [variant, text] : kNames) variants.push_back(variant);
+  return variants;
+}
+
+Cutter::Cutter(CutterVariant variant, fem::TetMesh& mesh,
+               std::span<const fem::Vec3> current_positions)
+    : variant_(variant) {
+  switch (variant) {
+    case CutterVariant::progressive_ss:
+      cutter_ = std::make_unique<ProgressiveCutter>(mesh, ShortcutMode::off, current_positions);
+      return;
+    case CutterVariant::progressive_ss_shortcut:
+      cutter_ = std::make_unique<ProgressiveCutter>(mesh, ShortcutMode::on, current_positions);
+      return;
+    case CutterVariant::hybrid:
+      cutter_ = std::make_unique<ProgressiveCutter>(mesh, ShortcutMode::on, current_positions,
+                                                    CoreFronts::frozen);
+      return;
+    case CutterVariant::element_deletion:
+      cutter_ = std::make_unique<ElementDeletionCutter>(mesh, current_positions);
+      return;
+  }
+  throw std::invalid_argument("Cutter: bad CutterVariant");
+}
+
+CutStepReport Cutter::step(const BladePose& from, const BladePose& to,
+                           std::span<const fem::Vec3> current_positions) {
+  return std::visit([&](auto& cutter) { return cutter->step(from, to, current_positions); },
+                    cutter_);
+}
+
+CutStepReport Cutter::withdraw() {
+  return std::visit([](auto& cutter) { return cutter->withdraw(); }, cutter_);
+}
+
+const CutterCounters& Cutter::totals() const {
+  return std::visit([](const auto& cutter) -> const CutterCounters& { return cutter->totals(); },
+                    cutter_);
+}
+
+}  // namespace softcut::cutting

@@ -1,0 +1,110 @@
+// The hybrid variant (CoreFronts::frozen): core front nodes stay in place between state changes,
+// hull ones follow the blade. Same topology as progressive cutting everywhere, valid after
+// every step.
+#include <gtest/gtest.h>
+
+#include "cut_checks.h"
+
+#include <random>
+#include <string>
+
+#include "softcut/cutting/progressive_cutter.h"
+#include "softcut/fem/mesh_generators.h"
+#include "softcut/fem/topology_change.h"
+
+namespace softcut::cutting {
+namespace {
+
+using testing::expect_valid;
+using testing::tilted_blade;
+
+fem::TetMesh box_6() {
+  fem::BoxMeshSpec spec;
+  spec.cells = {6, 6, 6};
+  return fem::make_box_mesh(spec);
+}
+
+TEST(HybridCut, FrozenCoreFrontsGiveTheProgressiveTopologyWithFewerMovedNodes) {
+  for (const ShortcutMode shortcuts : {ShortcutMode::off, ShortcutMode::on}) {
+    int moved[2] = {0, 0};
+    std::size_t tets[2] = {0, 0};
+    int frozen = 0;
+    for (const CoreFronts core : {CoreFronts::follow, CoreFronts::frozen}) {
+      const int variant = core == CoreFronts::frozen;
+      fem::TetMesh mesh = box_6();
+      const double volume = mesh.total_volume();
+      ProgressiveCutter cutter(mesh, shortcuts, {}, core);
+      const int steps = 40;
+      for (int k = 0; k < steps; ++k) {
+        const std::string context = "variant " + std::to_string(variant) + " step " + std::to_string(k);
+        const double y0 = -0.45 + 1.95 * k / steps, y1 = -0.45 + 1.95 * (k + 1) / steps;
+        const CutStepReport report = cutter.step(tilted_blade(y0), tilted_blade(y1));
+        expect_valid(mesh, volume, context);
+        const auto problems = fem::check_topology_change(mesh, to_fem_change(report.change, mesh));
+        ASSERT_TRUE(problems.empty()) << context << ": " << problems.front();
+        moved[variant] += static_cast<int>(report.change.moved_nodes.size());
+      }
+      EXPECT_EQ(mesh.connected_components().count, 2);
+      tets[variant] = mesh.num_tets();
+      if (variant) frozen = cutter.totals().frozen_fronts;
+      else EXPECT_EQ(cutter.totals().frozen_fronts, 0);
+    }
+    // Decisions never look at front nodes, so both variants make the same sub-tets.
+    EXPECT_EQ(tets[0], tets[1]);
+    EXPECT_GT(frozen, 0);
+    EXPECT_EQ(moved[1], moved[0] - frozen);
+    RecordProperty(shortcuts == ShortcutMode::on ? "moved_follow_shortcuts" : "moved_follow",
+                   moved[0]);
+    RecordProperty(shortcuts == ShortcutMode::on ? "frozen_shortcuts" : "frozen", frozen);
+  }
+}
+
+// Random planes over a box with a core, many small steps, through or withdrawn midway: valid
+// after every step. A failure prints its seed.
+TEST(HybridCut, RandomSweepsWithFrozenCoreFrontsKeepTheMeshValid) {
+  int frozen = 0, refused = 0;
+  for (unsigned seed = 1; seed <= 40; ++seed) {
+    std::mt19937 random(seed);
+    std::uniform_real_distribution<double> uniform(0.0, 1.0);
+    fem::BoxMeshSpec spec;
+    spec.cells = {5, 4, 5};
+    fem::TetMesh mesh = fem::make_box_mesh(spec);
+    const double volume = mesh.total_volume();
+    const fem::Vec3 centre(0.2 + 0.6 * uniform(random), 0.2 + 0.6 * uniform(random),
+                           0.2 + 0.6 * uniform(random));
+    std::normal_distribution<double> gaussian;
+    const fem::Vec3 normal =
+        fem::Vec3(gaussian(random), gaussian(random), gaussian(random)).normalized();
+    const fem::Vec3 along = normal.unitOrthogonal(), across = normal.cross(along);
+    const double reach = std::sqrt(3.0);
+    const double stop = uniform(random) < 0.5 ? 1.2 * reach : (uniform(random) * 0.6 - 0.3) * reach;
+    const int steps = 4 + static_cast<int>(uniform(random) * 16);
+    auto pose = [&](double s) {
+      return BladePose{{centre + s * across - reach * along, centre + s * across + reach * along}};
+    };
+    ProgressiveCutter cutter(mesh, seed % 2 ? ShortcutMode::on : ShortcutMode::off, {},
+                             CoreFronts::frozen);
+    try {
+      for (int k = 0; k < steps; ++k) {
+        const double s0 = -1.2 * reach + (stop + 1.2 * reach) * k / steps;
+        const double s1 = -1.2 * reach + (stop + 1.2 * reach) * (k + 1) / steps;
+        const CutStepReport report = cutter.step(pose(s0), pose(s1));
+        expect_valid(mesh, volume, "seed " + std::to_string(seed) + " step " + std::to_string(k));
+        const auto problems = fem::check_topology_change(mesh, to_fem_change(report.change, mesh));
+        ASSERT_TRUE(problems.empty()) << "seed " << seed << " step " << k << ": " << problems.front();
+      }
+      cutter.withdraw();
+      expect_valid(mesh, volume, "seed " + std::to_string(seed) + " withdrawn");
+    } catch (const std::runtime_error& error) {
+      ++refused;  // only a degenerate contact may stop a step (snapping is not built)
+      EXPECT_NE(std::string(error.what()).find("degenerate"), std::string::npos)
+          << "seed " << seed << ": " << error.what();
+    }
+    frozen += cutter.totals().frozen_fronts;
+  }
+  EXPECT_GT(frozen, 0);
+  EXPECT_LE(refused, 2);
+}
+
+}  // namespace
+}  // namespace softcut::cutting
