@@ -43,7 +43,7 @@ const std::vector<std::string>& StepMetrics::columns() {
       "kinetic_energy", "elastic_energy", "potential_energy", "energy_drift", "newton_iterations",
       "solver_iterations", "residual", "condition_estimate", "lambda_max", "critical_dt",
       "step_ms", "cut_ms", "update_ms", "solve_ms", "tets_added", "tets_removed",
-      "temporary_deletions", "temporary_updates"};
+      "temporary_deletions", "temporary_updates", "tets_recomputed", "rows_patched", "reanalysis"};
   return names;
 }
 
@@ -52,7 +52,7 @@ std::vector<double> StepMetrics::values() const {
           qar, min_dihedral_deg, inverted, kinetic_energy, elastic_energy, potential_energy, energy_drift,
           newton_iterations, solver_iterations, residual, condition_estimate, lambda_max, critical_dt,
           step_ms, cut_ms, update_ms, solve_ms, tets_added, tets_removed, temporary_deletions,
-          temporary_updates};
+          temporary_updates, tets_recomputed, rows_patched, reanalysis};
 }
 
 Simulation::Simulation(fem::TetMesh mesh, const SimulationSetup& setup)
@@ -94,6 +94,9 @@ void Simulation::cut(StepMetrics& metrics) {
       return cutting::to_fem_change(report.change, mesh);
     });
     update_ms += update.update_ms;
+    metrics.tets_recomputed += static_cast<double>(update.tets_recomputed);
+    metrics.rows_patched += update.rows_patched;
+    if (update.pattern_changed) metrics.reanalysis = 1.0;
   };
   // A blade exactly through a vertex, edge or face is refused by the cutter (mesh untouched) and
   // stops the run; snapping, which the cutter will take care of, is the cure, not a nudge here.
@@ -207,6 +210,9 @@ StepMetrics Simulation::step(bool force_probes) {
   metrics.tets_removed = cut_metrics.tets_removed;
   metrics.temporary_deletions = cut_metrics.temporary_deletions;
   metrics.temporary_updates = cut_metrics.temporary_updates;
+  metrics.tets_recomputed = cut_metrics.tets_recomputed;
+  metrics.rows_patched = cut_metrics.rows_patched;
+  metrics.reanalysis = cut_metrics.reanalysis;
   metrics.step_ms = milliseconds_since(start);
   return metrics;
 }

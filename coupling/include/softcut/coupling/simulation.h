@@ -100,6 +100,9 @@ struct StepMetrics {
   double tets_removed = 0.0;
   double temporary_deletions = 0.0;
   double temporary_updates = 0.0;
+  double tets_recomputed = 0.0;  // FEM rest data computed after the step's cut
+  double rows_patched = 0.0;     // sparse rows rebuilt after the step's cut
+  double reanalysis = 0.0;       // 1 if the cut changed the matrix pattern (symbolic analysis redone)
 
   // Column names, in the order of values().
   static const std::vector<std::string>& columns();
