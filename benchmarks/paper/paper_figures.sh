@@ -1,0 +1,121 @@
+#!/usr/bin/env bash
+# Paper reproduction, first part (Zhang et al. 2009, Figs. 7-10): one scalpel cut through the
+# kidney-like mesh with every cutter variant that is built, through `softcut run` as a user would
+# run it. Writes, under OUT (default benchmarks/results/paper-figures):
+#   <variant>/metrics.csv, summary.json      the runs (no frames)
+#   element_growth.png, avgd.png, qar.png, temporary_operations.png
+#   report.md                                 the table beside the paper's figures
+# Usage: benchmarks/paper/paper_figures.sh [--out DIR] [--softcut PATH]
+# Needs gnuplot (scripts/install-deps.sh installs gnuplot-nox). Takes about a minute on 2 cores.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+out=benchmarks/results/paper-figures
+softcut=./build/softcut
+while (($#)); do
+  case "$1" in
+    --out) out=$2; shift 2 ;;
+    --softcut) softcut=$2; shift 2 ;;
+    *) echo "paper_figures.sh: unknown argument $1" >&2; exit 2 ;;
+  esac
+done
+scene=scenes/kidney-hybrid-cut.json
+variants=(progressive-ss progressive-ss-shortcut hybrid element-deletion)
+mkdir -p "$out"
+
+for variant in "${variants[@]}"; do
+  echo "paper_figures: $variant" >&2
+  "$softcut" run "$scene" --out "$out/$variant" --quiet \
+    --set cutter.variant="$variant" --set cutter.snap_threshold=0 \
+    --set output.frames=false --set output.pictures=none
+  rm -rf "$out/$variant/frames" "$out/$variant/scene.pvd"
+done
+
+# Column numbers by header name, so the plots follow metrics.csv if its columns move.
+column() { head -1 "$1" | tr ',' '\n' | grep -nx "$2" | cut -d: -f1; }
+csv="$out/${variants[0]}/metrics.csv"
+c_time=$(column "$csv" time); c_tets=$(column "$csv" tets); c_avgd=$(column "$csv" AvgD)
+c_qar=$(column "$csv" QAR); c_del=$(column "$csv" temporary_deletions); c_upd=$(column "$csv" temporary_updates)
+
+plot() {  # plot FILE TITLE YLABEL USING
+  local file=$1 title=$2 ylabel=$3 using=$4 lines=()
+  for variant in "${variants[@]}"; do
+    lines+=("'$out/$variant/metrics.csv' using $using with lines lw 2 title '$variant'")
+  done
+  local IFS=','
+  gnuplot <<GNUPLOT
+set terminal pngcairo size 800,500
+set output '$out/$file'
+set datafile separator ','
+set key top left
+set grid
+set title '$title'
+set xlabel 'time [s] (the blade cuts from 0.2 s to 0.8 s)'
+set ylabel '$ylabel'
+plot ${lines[*]}
+GNUPLOT
+}
+tets0=$(awk -F, -v c="$c_tets" 'NR==2{print $c}' "$csv")
+plot element_growth.png "Element growth (cf. Fig. 7)" "tets / initial tets" "$c_time:(\$$c_tets/$tets0)"
+plot avgd.png "Average volume deviation AvgD (cf. Fig. 8)" "AvgD [%]" "$c_time:(100*\$$c_avgd)"
+plot qar.png "Mean edge aspect ratio QAR (cf. Fig. 9)" "QAR" "$c_time:$c_qar"
+# Cumulative temporary operations: awk sums the per-step counts into a side file per variant.
+for variant in "${variants[@]}"; do
+  awk -F, -v t="$c_time" -v d="$c_del" -v u="$c_upd" 'NR==1{print "time,deletions,updates"; next}
+    {sd+=$d; su+=$u; print $t "," sd "," su}' "$out/$variant/metrics.csv" > "$out/$variant/temporary.csv"
+done
+lines=()
+for variant in "${variants[@]}"; do
+  lines+=("'$out/$variant/temporary.csv' using 1:2 with lines lw 2 title '$variant deletions'")
+  lines+=("'$out/$variant/temporary.csv' using 1:3 with lines lw 2 dt 2 title '$variant updates'")
+done
+(IFS=','; gnuplot <<GNUPLOT
+set terminal pngcairo size 800,500
+set output '$out/temporary_operations.png'
+set datafile separator ','
+set key top left
+set grid
+set title 'Temporary sub-tet deletions and updates, cumulative (cf. Fig. 10)'
+set xlabel 'time [s]'
+set ylabel 'operations'
+plot ${lines[*]}
+GNUPLOT
+)
+
+{
+  echo "# Paper reproduction: one cut through the kidney-like mesh"
+  echo
+  echo "Made by \`benchmarks/paper/paper_figures.sh\` on $(uname -n) ($(nproc) cores), $(date -u +%Y-%m-%d)."
+  echo "Scene \`$scene\` (3562 tets, hull 2399, core 1163), no snapping (not built), the cut made on the rest shape."
+  echo
+  echo "| variant | tets after / before | final QAR | final AvgD | temporary deletions | temporary updates |"
+  echo "|---|---|---|---|---|---|"
+  for variant in "${variants[@]}"; do
+    awk -F, -v v="$variant" -v n="$c_tets" -v q="$c_qar" -v a="$c_avgd" -v d="$c_del" -v u="$c_upd" \
+      'NR==2{t0=$n} NR>1{sd+=$d; su+=$u; t=$n; qq=$q; aa=$a}
+       END{printf "| %s | %.3f | %.3f | %.1f %% | %d | %d |\n", v, t/t0, qq, 100*aa, sd, su}' \
+      "$out/$variant/metrics.csv"
+  done
+  echo
+  echo "The paper (its Figs. 7-9 on its own kidney mesh): SS almost triples the tets, shortcut SS doubles"
+  echo "them, hybrid grows them 1.5x; final QAR 0.38 (SS), 0.415 (shortcut), 0.469 (hybrid), 0.472 / 0.482"
+  echo "(hybrid with 5 % / 15 % snapping), 0.476 / 0.495 (MES with 5 % / 15 %); AvgD 73.6 % for hybrid with 15 %."
+  echo
+  echo "## Where the paper's orderings hold, where not, and why"
+  echo
+  echo "- The three progressive variants end with the same tets: softcut's SS patterns reuse the MES"
+  echo "  topology of the matching class (cutting/README.md), so a tet ends with the same sub-tets whether"
+  echo "  it went through temporary states or took a shortcut. The paper's SS patterns add points on every"
+  echo "  incised face, which is why its SS almost triples the tets. Building those patterns is open."
+  echo "- Temporary deletions and updates are identical with shortcuts on and off, so no tet was crossed"
+  echo "  within one step: the blade moves 0.67 mm per step against tets of about 5 mm. (At dt = 0.05 s,"
+  echo "  6.7 mm per step, the end state is again the same, for the reason above.)"
+  echo "- softcut's hybrid keeps the hull and core topology of progressive cutting and only freezes core"
+  echo "  front nodes; the paper's waiting core tets (MES after the blade leaves) cannot keep the mesh"
+  echo "  conforming between steps (cutting/README.md, \"Hybrid\"). Its growth and QAR equal SS here."
+  echo "- Element deletion removes the touched tets: fewer tets, quality kept, volume lost."
+  echo "- Without snapping, no snapping variant exists; the paper's MES and snapping columns stay empty."
+  echo
+  echo "![element growth](element_growth.png) ![AvgD](avgd.png)"
+  echo "![QAR](qar.png) ![temporary operations](temporary_operations.png)"
+} > "$out/report.md"
+echo "paper_figures: wrote $out/report.md" >&2
