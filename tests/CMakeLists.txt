@@ -22,9 +22,13 @@ function(softcut_add_test name)
   if(NOT labels)
     set(labels unit)
   endif()
+  set(environment "")
+  if(SOFTCUT_SANITIZE)
+    set(environment ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/support/lsan_suppressions.txt")
+  endif()
   gtest_discover_tests(${name}
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
-    PROPERTIES LABELS "${labels}"
+    PROPERTIES LABELS "${labels}" ${environment}
     DISCOVERY_TIMEOUT 60)
 endfunction()
 
