@@ -1,46 +1,31 @@
 #include "softcut/fem/integrator.h"
 
-#include <map>
-#include <mutex>
+#include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "integrator_backends.h"
+#include "named_factory_registry.h"
 
 namespace softcut::fem {
 namespace {
 
-struct Registry {
-  std::mutex mutex;
-  std::map<std::string, IntegratorFactory, std::less<>> factories{
+detail::NamedFactoryRegistry<IntegratorFactory>& registry() {
+  static detail::NamedFactoryRegistry<IntegratorFactory> instance("integrator", {
       {"backward-euler", detail::make_linearized_backward_euler},
       {"backward-euler-newton", detail::make_newton_backward_euler},
       {"quasi-static", detail::make_quasi_static},
       {"symplectic-euler", detail::make_symplectic_euler},
       {"central-difference", detail::make_central_difference},
       {"sundials-arkode", detail::make_sundials_arkode},
-  };
-};
-
-Registry& registry() {
-  static Registry instance;
+  });
   return instance;
 }
 
 }  // namespace
 
 std::unique_ptr<Integrator> make_integrator(std::string_view name, const IntegratorOptions& options) {
-  IntegratorFactory factory;
-  {
-    Registry& r = registry();
-    const std::lock_guard lock(r.mutex);
-    const auto found = r.factories.find(name);
-    if (found != r.factories.end()) factory = found->second;
-  }
-  if (!factory) {
-    std::string known;
-    for (const std::string& n : integrator_names()) known += (known.empty() ? "" : ", ") + n;
-    throw std::invalid_argument("make_integrator: unknown integrator '" + std::string(name) +
-                                "' (known: " + known + ")");
-  }
+  const IntegratorFactory factory = registry().find(name, "make_integrator");
   if (!(options.newton_tolerance > 0.0) || options.max_newton_iterations < 1)
     throw std::invalid_argument("make_integrator: newton_tolerance must be > 0 and "
                                 "max_newton_iterations >= 1");
@@ -48,19 +33,10 @@ std::unique_ptr<Integrator> make_integrator(std::string_view name, const Integra
 }
 
 void register_integrator(const std::string& name, IntegratorFactory factory) {
-  if (!factory) throw std::invalid_argument("register_integrator: empty factory for " + name);
-  Registry& r = registry();
-  const std::lock_guard lock(r.mutex);
-  r.factories[name] = std::move(factory);
+  registry().add(name, std::move(factory), "register_integrator");
 }
 
-std::vector<std::string> integrator_names() {
-  Registry& r = registry();
-  const std::lock_guard lock(r.mutex);
-  std::vector<std::string> names;
-  for (const auto& entry : r.factories) names.push_back(entry.first);
-  return names;
-}
+std::vector<std::string> integrator_names() { return registry().names(); }
 
 namespace detail {
 

@@ -2,27 +2,21 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
-#include <mutex>
 
 #include "linear_solver_backends.h"
+#include "named_factory_registry.h"
 
 namespace softcut::fem {
 namespace {
 
-struct Registry {
-  std::mutex mutex;
-  std::map<std::string, LinearSolverFactory, std::less<>> factories{
+detail::NamedFactoryRegistry<LinearSolverFactory>& registry() {
+  static detail::NamedFactoryRegistry<LinearSolverFactory> instance("solver", {
       {"cholmod", detail::make_cholmod_solver},
       {"eigen-ldlt", detail::make_eigen_ldlt_solver},
       {"pcg-jacobi", detail::make_pcg_jacobi_solver},
       {"pcg-ic", detail::make_pcg_incomplete_cholesky_solver},
       {"pcg-factor", detail::make_pcg_constant_factor_solver},
-  };
-};
-
-Registry& registry() {
-  static Registry instance;
+  });
   return instance;
 }
 
@@ -30,19 +24,7 @@ Registry& registry() {
 
 std::unique_ptr<LinearSolver> make_linear_solver(std::string_view name,
                                                  const LinearSolverOptions& options) {
-  LinearSolverFactory factory;
-  {
-    Registry& r = registry();
-    const std::lock_guard lock(r.mutex);
-    const auto found = r.factories.find(name);
-    if (found != r.factories.end()) factory = found->second;
-  }
-  if (!factory) {
-    std::string known;
-    for (const std::string& n : linear_solver_names()) known += (known.empty() ? "" : ", ") + n;
-    throw std::invalid_argument("make_linear_solver: unknown solver '" + std::string(name) +
-                                "' (known: " + known + ")");
-  }
+  const LinearSolverFactory factory = registry().find(name, "make_linear_solver");
   if (!(options.relative_tolerance > 0.0) || options.max_iterations < 0)
     throw std::invalid_argument("make_linear_solver: relative_tolerance must be > 0 and "
                                 "max_iterations >= 0");
@@ -50,19 +32,10 @@ std::unique_ptr<LinearSolver> make_linear_solver(std::string_view name,
 }
 
 void register_linear_solver(const std::string& name, LinearSolverFactory factory) {
-  if (!factory) throw std::invalid_argument("register_linear_solver: empty factory for " + name);
-  Registry& r = registry();
-  const std::lock_guard lock(r.mutex);
-  r.factories[name] = std::move(factory);
+  registry().add(name, std::move(factory), "register_linear_solver");
 }
 
-std::vector<std::string> linear_solver_names() {
-  Registry& r = registry();
-  const std::lock_guard lock(r.mutex);
-  std::vector<std::string> names;
-  for (const auto& entry : r.factories) names.push_back(entry.first);
-  return names;
-}
+std::vector<std::string> linear_solver_names() { return registry().names(); }
 
 namespace detail {
 
