@@ -16,6 +16,7 @@
 #include <random>
 #include <string>
 
+#include "softcut/fem/edge_bisection.h"
 #include "softcut/fem/corotational_assembler.h"
 #include "softcut/fem/corotational_tet.h"
 #include "softcut/fem/fem_state.h"
@@ -157,24 +158,7 @@ TopologyChange bisect_edges_near_centre(TetMesh& mesh, int count) {
       }
     });
     const EdgeKey edge = edge_key_of(mesh.tet(nearest), k % 6);
-    TopologyChange change;
-    change.first_new_node = static_cast<NodeId>(mesh.num_nodes());
-    const NodeId a = edge.nodes[0], b = edge.nodes[1];
-    const NodeId middle = mesh.add_node(0.5 * (mesh.rest_position(a) + mesh.rest_position(b)));
-    change.new_nodes.push_back(NodePlacement::on_edge(middle, a, b, 0.5));
-    std::vector<TetNodes> around;
-    for (TetId split : mesh.tets_of_edge(edge)) {
-      around.push_back(mesh.tet(split));
-      mesh.remove_tet(split);
-      change.removed_tets.push_back(split);
-    }
-    for (TetNodes nodes : around) {
-      TetNodes toward_a = nodes, toward_b = nodes;
-      std::replace(toward_a.begin(), toward_a.end(), b, middle);
-      std::replace(toward_b.begin(), toward_b.end(), a, middle);
-      change.added_tets.push_back(mesh.add_tet(toward_a));
-      change.added_tets.push_back(mesh.add_tet(toward_b));
-    }
+    const TopologyChange change = bisect_edge(mesh, edge, 0.5);
     total.append(change);
   }
   return total;

@@ -4,6 +4,7 @@ set(fem_sources
   src/tet_mesh_validate.cpp
   src/mesh_generators.cpp
   src/topology_change.cpp
+  src/edge_bisection.cpp
   # ---- quality ----
   src/tet_quality.cpp
   src/mesh_quality.cpp

@@ -10,6 +10,7 @@
 
 #include "softcut/coupling/simulation.h"
 #include "softcut/fem/dirichlet_constraints.h"
+#include "softcut/fem/edge_bisection.h"
 #include "softcut/fem/mesh_generators.h"
 
 namespace softcut::coupling {
@@ -28,25 +29,8 @@ SimulationSetup beam_setup(const fem::TetMesh& mesh) {
   return setup;
 }
 
-// Splits edge (a, b) at parameter t in every tet around it, as a conforming refinement.
 fem::TopologyChange bisect_edge(fem::TetMesh& mesh, fem::NodeId a, fem::NodeId b, double t) {
-  fem::TopologyChange change;
-  change.first_new_node = static_cast<fem::NodeId>(mesh.num_nodes());
-  const fem::NodePlacement split = fem::NodePlacement::on_edge(change.first_new_node, a, b, t);
-  mesh.add_node(split.interpolate(mesh.rest_positions()));
-  change.new_nodes.push_back(split);
-  for (fem::TetId tet : mesh.tets_of_edge(fem::make_edge_key(a, b))) {
-    const fem::TetNodes nodes = mesh.tet(tet);
-    mesh.remove_tet(tet);
-    change.removed_tets.push_back(tet);
-    // Replacing one end of the edge by a point inside it keeps the orientation.
-    for (fem::NodeId end : {a, b}) {
-      fem::TetNodes child = nodes;
-      std::replace(child.begin(), child.end(), end, split.node);
-      change.added_tets.push_back(mesh.add_tet(child));
-    }
-  }
-  return change;
+  return fem::bisect_edge(mesh, fem::make_edge_key(a, b), t);
 }
 
 TEST(Simulation, StepsMeasureAndSag) {

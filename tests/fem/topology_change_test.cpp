@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "softcut/fem/edge_bisection.h"
+#include "softcut/fem/mesh_generators.h"
 #include "softcut/fem/topology_change.h"
 
 namespace softcut::fem {
@@ -112,6 +114,29 @@ TEST(TopologyChange, AppendGivesTheNetEffectPerSlot) {
   EXPECT_THROW(first.append(gap), std::invalid_argument);
   EXPECT_FALSE(first.empty());
   EXPECT_TRUE(TopologyChange{}.empty());
+}
+
+TEST(EdgeBisection, SplitsEveryTetAroundTheEdgeConformingly) {
+  TetMesh mesh = make_box_mesh(BoxMeshSpec{.min_corner = Vec3(0, 0, 0), .max_corner = Vec3(1, 1, 1), .cells = {2, 2, 2}});
+  const double volume = mesh.total_volume();
+  const std::size_t tets = mesh.num_tets();
+  // The edge from the centre node (1,1,1) = 13 to the corner (2,2,2) = 26: the cube diagonal
+  // every Freudenthal tet of that cube shares.
+  const EdgeKey edge = make_edge_key(13, 26);
+  const std::size_t around = mesh.tets_of_edge(edge).size();
+  ASSERT_EQ(around, 6u);
+  const TopologyChange change = bisect_edge(mesh, edge, 0.25);
+  EXPECT_TRUE(check_topology_change(mesh, change).empty());
+  EXPECT_TRUE(mesh.validate().empty());
+  EXPECT_EQ(mesh.num_tets(), tets + around);
+  EXPECT_EQ(change.added_tets.size(), 2 * around);
+  // Box [0, 1]^3 in 2^3 cells: node 13 is (0.5, 0.5, 0.5), node 26 is (1, 1, 1); at t = 0.25 the new node is at 0.625.
+  EXPECT_EQ(mesh.rest_position(change.first_new_node), Vec3(0.625, 0.625, 0.625));
+  // The children of a parent split it at t and 1 - t: volumes add up to rounding (1e-14 relative).
+  EXPECT_NEAR(mesh.total_volume(), volume, 1e-14 * volume);
+  EXPECT_THROW(bisect_edge(mesh, edge, 0.5), std::invalid_argument) << "the edge no longer exists";
+  EXPECT_THROW(bisect_edge(mesh, make_edge_key(0, 1), 1.0), std::invalid_argument);
+  EXPECT_THROW(bisect_edge(mesh, make_edge_key(0, 1), 0.0), std::invalid_argument);
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 
 #include "softcut/cutting/mes_through_cut.h"
 #include "softcut/cutting/progressive_cutter.h"
+#include "softcut/fem/edge_bisection.h"
 #include "softcut/fem/fem_system.h"
 #include "softcut/fem/integrator.h"
 #include "softcut/fem/mesh_generators.h"
@@ -168,32 +169,13 @@ double solution_tolerance(const std::string& solver) { return solver.rfind("pcg"
 
 // ---- Random edits, made as a cutter would make them: edit the mesh, then describe the edit ----
 
-// Splits a random edge at (1 - t) a + t b in every tet around it (a conforming bisection).
+// Splits a random edge at a random t in every tet around it (a conforming bisection).
 TopologyChange bisect_random_edge(TetMesh& mesh, std::mt19937& rng) {
   const std::vector<TetId> live = mesh.live_tets();
   const TetId tet = live[std::uniform_int_distribution<std::size_t>(0, live.size() - 1)(rng)];
   const EdgeKey edge = edge_key_of(mesh.tet(tet), std::uniform_int_distribution<int>(0, 5)(rng));
   const double t = std::uniform_real_distribution<double>(0.3, 0.7)(rng);
-  const NodeId a = edge.nodes[0], b = edge.nodes[1];
-  TopologyChange change;
-  change.first_new_node = static_cast<NodeId>(mesh.num_nodes());
-  const NodeId middle = mesh.add_node((1.0 - t) * mesh.rest_position(a) + t * mesh.rest_position(b));
-  change.new_nodes.push_back(NodePlacement::on_edge(middle, a, b, t));
-  std::vector<TetNodes> around;
-  for (TetId split : mesh.tets_of_edge(edge)) {
-    around.push_back(mesh.tet(split));
-    mesh.remove_tet(split);
-    change.removed_tets.push_back(split);
-  }
-  // Replacing one end by a point between the ends keeps the orientation.
-  for (TetNodes nodes : around) {
-    TetNodes toward_a = nodes, toward_b = nodes;
-    std::replace(toward_a.begin(), toward_a.end(), b, middle);
-    std::replace(toward_b.begin(), toward_b.end(), a, middle);
-    change.added_tets.push_back(mesh.add_tet(toward_a));
-    change.added_tets.push_back(mesh.add_tet(toward_b));
-  }
-  return change;
+  return bisect_edge(mesh, edge, t);
 }
 
 // Moves a random node a tenth of the way to a neighbour (snapping), if its tets stay well shaped.
