@@ -18,7 +18,10 @@ softcut_library(cutting
     src/tracking_grid.cpp
     src/cut_geometry.cpp
     src/mes_through_cut.cpp
+    src/edge_refinement.cpp
+    src/step_observation.cpp
     src/progressive_cutter.cpp
+    src/non_progressive_cutter.cpp
     src/element_deletion.cpp
     src/cutter_variant.cpp
     src/node_positions.cpp

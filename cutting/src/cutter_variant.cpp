@@ -7,10 +7,11 @@
 namespace softcut::cutting {
 namespace {
 
-constexpr std::array<std::pair<CutterVariant, std::string_view>, 4> kNames{{
+constexpr std::array<std::pair<CutterVariant, std::string_view>, 5> kNames{{
     {CutterVariant::progressive_ss, "progressive-ss"},
     {CutterVariant::progressive_ss_shortcut, "progressive-ss-shortcut"},
     {CutterVariant::hybrid, "hybrid"},
+    {CutterVariant::mes, "mes"},
     {CutterVariant::element_deletion, "element-deletion"},
 }};
 
@@ -21,7 +22,7 @@ CutterVariant parse_cutter_variant(std::string_view name) {
     if (text == name) return variant;
   std::string known;
   for (const auto& [variant, text] : kNames) known += (known.empty() ? "" : ", ") + std::string(text);
-  const bool unbuilt = name == "mes" || name == "nearest-node";
+  const bool unbuilt = name == "nearest-node";
   throw std::invalid_argument("cutter variant '" + std::string(name) + "' " +
                               (unbuilt ? "is not built" : "is unknown") + "; known: " + known);
 }
@@ -51,6 +52,9 @@ Cutter::Cutter(CutterVariant variant, fem::TetMesh& mesh,
     case CutterVariant::hybrid:
       cutter_ = std::make_unique<ProgressiveCutter>(mesh, ShortcutMode::on, current_positions,
                                                     CoreFronts::frozen);
+      return;
+    case CutterVariant::mes:
+      cutter_ = std::make_unique<NonProgressiveCutter>(mesh, current_positions);
       return;
     case CutterVariant::element_deletion:
       cutter_ = std::make_unique<ElementDeletionCutter>(mesh, current_positions);

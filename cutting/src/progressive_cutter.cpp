@@ -6,6 +6,7 @@
 #include <string>
 
 #include "cut_geometry.h"
+#include "step_observation.h"
 #include "softcut/cutting/subdivision_pattern.h"
 
 namespace softcut::cutting {
@@ -13,11 +14,6 @@ namespace {
 
 bool is_cutting(const StateCatalog& catalog, StateId id) {
   return catalog.class_of(id).phase == CutPhase::cutting;
-}
-
-std::string tet_text(const fem::TetNodes& nodes) {
-  return "tet (" + std::to_string(nodes[0]) + ", " + std::to_string(nodes[1]) + ", " +
-         std::to_string(nodes[2]) + ", " + std::to_string(nodes[3]) + ")";
 }
 
 }  // namespace
@@ -30,6 +26,8 @@ CutterCounters& CutterCounters::operator+=(const CutterCounters& other) {
   transitions += other.transitions;
   shortcuts += other.shortcuts;
   frozen_fronts += other.frozen_fronts;
+  conformity_refinements += other.conformity_refinements;
+  edges_opened += other.edges_opened;
   seconds += other.seconds;
   return *this;
 }
@@ -56,75 +54,30 @@ CutStepReport ProgressiveCutter::step(const BladePose& from, const BladePose& to
   const auto start_time = std::chrono::steady_clock::now();
   const SweptSurface surface = sweep(from, to);
   const StateCatalog& catalog = machine_.catalog();
-  // Rest positions change only through this cutter's own edits, which keep the grid in step:
-  // no scan while the caller stays in the rest configuration.
-  const bool at_rest = current_positions.empty();
-  if (at_rest) current_positions = mesh_.rest_positions();
-  if (current_positions.size() != mesh_.num_nodes())
-    throw std::invalid_argument("ProgressiveCutter::step: " +
-                                std::to_string(current_positions.size()) +
-                                " current positions for " + std::to_string(mesh_.num_nodes()) +
-                                " nodes");
-  for (std::size_t n = 0; n < current_positions.size(); ++n)
-    if (!current_positions[n].allFinite())
-      throw std::invalid_argument("ProgressiveCutter::step: current position of node " +
-                                  std::to_string(n) + " is not finite");
-  if (!at_rest || !grid_at_rest_) grid_.follow(mesh_, current_positions);
-  grid_at_rest_ = at_rest;
-  const std::span<const fem::Vec3> current = grid_.positions();
+  detail::follow_current_positions(mesh_, grid_, grid_at_rest_, current_positions,
+                                   "ProgressiveCutter::step");
 
-  // 1. The original tets to look at: the penetrated ones, and those the grid finds near the
-  // strip (a temporary sub-tet stands for its original).
-  std::set<int> record_keys;
-  std::set<fem::TetId> ordinary;
-  for (const auto& [key, record] : records_) record_keys.insert(key);
-  for (const auto& triangle : surface.triangles) {
-    Eigen::AlignedBox3d box;
-    box.setEmpty();
-    for (const Vec3& corner : triangle) box.extend(corner);
-    for (fem::TetId t : grid_.query(box)) {
-      if (const auto found = record_of_piece_.find(t); found != record_of_piece_.end())
-        record_keys.insert(found->second);
-      else
-        ordinary.insert(t);
-    }
-  }
+  // 1-2. The penetrated tets and those near the strip, with the cut each now holds.
+  std::vector<detail::TrackedTet> tracked;
+  for (const auto& [key, record] : records_) tracked.push_back({key, record.nodes, record.state});
+  const auto record_of = [this](fem::TetId t) -> std::optional<int> {
+    const auto found = record_of_piece_.find(t);
+    if (found == record_of_piece_.end()) return std::nullopt;
+    return found->second;
+  };
+  detail::StepObservation observation =
+      detail::observe_step(grid_, surface, tracked, record_of, mesh_, edge_parameter_, catalog);
+  const auto& new_edges = observation.new_edges;
+  const auto& fronts = observation.fronts;
   std::vector<Change> changes;
-  for (int key : record_keys)
-    changes.push_back({key, fem::kInvalidTet, records_.at(key).nodes, records_.at(key).state, -1});
-  for (fem::TetId t : ordinary) changes.push_back({-1, t, mesh_.tet(t), catalog.start(), -1});
-
-  // 2. Cut data on the originals' edges and faces, once per key (exact decisions).
-  std::map<fem::EdgeKey, double> new_edges;
-  std::map<fem::FaceKey, detail::FrontPoint> fronts;
-  std::set<fem::EdgeKey> edges_seen;
-  std::set<fem::FaceKey> faces_seen;
-  for (const Change& change : changes) {
-    for (int e = 0; e < 6; ++e) {
-      const fem::EdgeKey edge = fem::edge_key_of(change.nodes, e);
-      if (edge_parameter_.count(edge) || !edges_seen.insert(edge).second) continue;
-      if (const auto t = detail::crossing_of(current, edge, surface)) new_edges.emplace(edge, *t);
-    }
-    for (int f = 0; f < 4; ++f) {
-      const fem::FaceKey face = fem::face_key_of(change.nodes, f);
-      if (!faces_seen.insert(face).second) continue;
-      if (const auto x = detail::front_point_of(current, face, surface)) fronts.emplace(face, *x);
-    }
-  }
+  for (const detail::ObservedTet& tet : observation.tets)
+    changes.push_back({tet.record, tet.ordinary, tet.nodes, tet.from, -1});
 
   // 3. New states and their plans, all checked before any edit.
   std::vector<Change> effective;
-  for (Change& change : changes) {
-    CutState state;
-    for (int e = 0; e < 6; ++e) {
-      const fem::EdgeKey edge = fem::edge_key_of(change.nodes, e);
-      if (edge_parameter_.count(edge) || new_edges.count(edge))
-        state.cut_edges = static_cast<std::uint8_t>(state.cut_edges | 1u << e);
-    }
-    for (int f = 0; f < 4; ++f)
-      if (fronts.count(fem::face_key_of(change.nodes, f)))
-        state.front_points[static_cast<std::size_t>(f)] = 1;
-    state.tool_inside = state.front_point_count() > 0;
+  for (std::size_t i = 0; i < changes.size(); ++i) {
+    Change& change = changes[i];
+    const CutState& state = observation.tets[i].cut;
     auto id = catalog.observe(state);
     // The blade no longer meets a tet it was cutting, and crossed none of its edges this step,
     // yet the tet's cut is not complete: the tissue moved the tet off the blade (deformed
@@ -138,12 +91,12 @@ CutStepReport ProgressiveCutter::step(const BladePose& from, const BladePose& to
     }
     if (!id)
       throw std::runtime_error(
-          "ProgressiveCutter::step: " + tet_text(change.nodes) + " would be in " +
+          "ProgressiveCutter::step: " + detail::tet_text(change.nodes) + " would be in " +
           to_string(state) + ", which has no pattern (" +
           std::string(to_string(find_defect(StateCatalog::normalise_observation(state)))) + ")");
     change.to = *id;
     if (machine_.plan_step(change.from, change.to).kind == StepKind::unreachable)
-      throw std::runtime_error("ProgressiveCutter::step: " + tet_text(change.nodes) +
+      throw std::runtime_error("ProgressiveCutter::step: " + detail::tet_text(change.nodes) +
                                " cannot go from " + to_string(catalog.at(change.from).state) +
                                " to " + to_string(state));
     if (change.record < 0 && change.to == catalog.start()) continue;  // untouched

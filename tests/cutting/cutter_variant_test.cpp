@@ -14,10 +14,10 @@ namespace {
 TEST(CutterVariant, NamesRoundTripAndUnknownOrUnbuiltNamesAreRefused) {
   for (const CutterVariant variant : all_cutter_variants())
     EXPECT_EQ(parse_cutter_variant(to_string(variant)), variant);
-  EXPECT_EQ(all_cutter_variants().size(), 4u);
+  EXPECT_EQ(all_cutter_variants().size(), 5u);
   try {
-    parse_cutter_variant("mes");
-    FAIL() << "mes is not built";
+    parse_cutter_variant("nearest-node");
+    FAIL() << "nearest-node is not built";
   } catch (const std::invalid_argument& error) {
     EXPECT_NE(std::string(error.what()).find("not built"), std::string::npos) << error.what();
     EXPECT_NE(std::string(error.what()).find("hybrid"), std::string::npos) << error.what();

@@ -9,6 +9,7 @@
 #include "softcut/cutting/element_deletion.h"
 #include "softcut/cutting/exact_predicates.h"
 #include "softcut/cutting/mes_through_cut.h"
+#include "softcut/cutting/non_progressive_cutter.h"
 #include "softcut/cutting/progressive_cutter.h"
 #include "softcut/fem/topology_change.h"
 #include "softcut/scenes/mesh_reader.h"
@@ -147,6 +148,22 @@ TEST_P(RealMeshCut, HybridDeformedAndElementDeletionVariants) {
   }
   EXPECT_EQ(hybrid.num_tets(), reference.num_tets()) << GetParam();
   EXPECT_EQ(hybrid.connected_components().count, pieces) << GetParam();
+
+  // Non-progressive (mes): every tet cut once after the blade left it, valid after every step;
+  // the end state is the progressive one's (the same MES sub-tets).
+  fem::TetMesh non_progressive = original;
+  NonProgressiveCutter mes(non_progressive);
+  for (int k = 0; k < steps; ++k) {
+    const auto report = mes.step(blade.at(s_at(k)), blade.at(s_at(k + 1)));
+    expect_valid(non_progressive, volume, GetParam() + " mes step " + std::to_string(k));
+    ASSERT_TRUE(fem::check_topology_change(non_progressive,
+                                           to_fem_change(report.change, non_progressive))
+                    .empty());
+  }
+  EXPECT_EQ(mes.waiting_count(), 0u) << GetParam();
+  EXPECT_EQ(mes.joined_edge_count(), 0u) << GetParam();
+  EXPECT_EQ(non_progressive.num_tets(), reference.num_tets()) << GetParam();
+  EXPECT_EQ(non_progressive.connected_components().count, pieces) << GetParam();
 
   fem::TetMesh deformed = original;
   Eigen::VectorXd current(3 * static_cast<Eigen::Index>(deformed.num_nodes()));

@@ -7,9 +7,10 @@
 //   progressive-ss-shortcut  ProgressiveCutter, shortcuts on
 //   hybrid                   ProgressiveCutter, shortcuts on, core front nodes frozen
 //                            (CoreFronts::frozen; README "Hybrid")
+//   mes                      NonProgressiveCutter: every tet cut once with its MES pattern after
+//                            the blade has left it (README "Non-progressive")
 //   element-deletion         ElementDeletionCutter (the baseline)
-// Not built (parse_cutter_variant says so): mes (multi-step non-progressive: README "Hybrid"
-// explains why it cannot conform between steps), nearest-node (baseline).
+// Not built (parse_cutter_variant says so): nearest-node (baseline).
 
 #include <memory>
 #include <span>
@@ -19,11 +20,12 @@
 #include <vector>
 
 #include "softcut/cutting/element_deletion.h"
+#include "softcut/cutting/non_progressive_cutter.h"
 #include "softcut/cutting/progressive_cutter.h"
 
 namespace softcut::cutting {
 
-enum class CutterVariant { progressive_ss, progressive_ss_shortcut, hybrid, element_deletion };
+enum class CutterVariant { progressive_ss, progressive_ss_shortcut, hybrid, mes, element_deletion };
 
 // Throws std::invalid_argument naming the known variants for an unknown or unbuilt name.
 CutterVariant parse_cutter_variant(std::string_view name);
@@ -45,7 +47,9 @@ class Cutter {
  private:
   CutterVariant variant_;
   // unique_ptr: the cutters hold a reference to the mesh and are not movable.
-  std::variant<std::unique_ptr<ProgressiveCutter>, std::unique_ptr<ElementDeletionCutter>> cutter_;
+  std::variant<std::unique_ptr<ProgressiveCutter>, std::unique_ptr<NonProgressiveCutter>,
+               std::unique_ptr<ElementDeletionCutter>>
+      cutter_;
 };
 
 }  // namespace softcut::cutting

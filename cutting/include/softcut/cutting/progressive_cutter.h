@@ -50,6 +50,10 @@ struct CutterCounters {
   int transitions = 0;          // state-machine events replayed
   int shortcuts = 0;            // start -> end within one step, MES pattern applied directly
   int frozen_fronts = 0;        // core front nodes left in place instead of following (hybrid)
+  int conformity_refinements = 0;  // non-progressive: tets the blade is in refined, unopened,
+                                   // to match a cut neighbour (edge_refinement.h)
+  int edges_opened = 0;         // non-progressive: edge points duplicated once every tet around
+                                // the edge was cut
   double seconds = 0.0;         // wall time spent in step() / withdraw()
 
   CutterCounters& operator+=(const CutterCounters& other);

@@ -1,0 +1,121 @@
+#pragma once
+// Non-progressive cutting (Zhang et al. 2009 §1-2.1, after Bielser's and Mor & Kanade's
+// non-progressive methods): a tet is subdivided once, with the MES pattern of its end class,
+// after the blade has left it; while the blade is in it, it shows no cut. The incision lags
+// behind the blade (the paper's Fig. 12a, d).
+//
+// One machinery with ProgressiveCutter: the same observation of each step (step_observation.h),
+// the same states and BFS table (a tet's state is tracked through the cutting states; for
+// non-progressive cutting only the start and the end state matter, paper §2.2 item 5), the same
+// MES patterns and node duplication keyed by (edge, side vertex).
+//
+// Conformity between steps (cutting/README.md, "Non-progressive"): a tet T that is cut shares
+// its cut edges, and faces holding two of them, with tets the blade is still in. So that the
+// mesh passes validate() after every step without showing the cut early,
+//   - an edge point is *joined* (one node for both sides) while any tet around its edge waits,
+//     and *opened* (the second copy made, the tets on that side re-labelled) once every tet
+//     around it has been cut: the incision opens behind the last waiting tet;
+//   - a waiting tet holding a cut edge that some cut tet already split is refined at those
+//     joined points without opening (refine_at_edge_points, whose face rule equals the MES
+//     quad rule), and re-refined when more of its edges get split.
+// A waiting tet whose edges no cut tet has split stays whole. A tet the tissue moved off the blade
+// keeps waiting (it cannot freeze into a partial class alone: its front faces are shared with
+// waiting tets that show no front). withdraw() cuts every waiting tet with the MES pattern of its
+// partial class (its front points become nodes) and opens every edge.
+//
+// Limits: as ProgressiveCutter (degenerate contacts refused with std::runtime_error and the mesh
+// untouched, no blade tip inside a tet), and a blade crossing a cut whose edges have not all
+// opened yet is refused the same way (a recursive cut needs the first cut finished).
+
+#include <chrono>
+#include <map>
+#include <set>
+#include <span>
+#include <unordered_map>
+#include <vector>
+
+#include "softcut/cutting/blade.h"
+#include "softcut/cutting/progressive_cutter.h"
+#include "softcut/cutting/state_machine.h"
+#include "softcut/cutting/topology_change.h"
+#include "softcut/cutting/tracking_grid.h"
+#include "softcut/fem/tet_mesh.h"
+
+namespace softcut::cutting {
+
+class NonProgressiveCutter {
+ public:
+  // Cuts `mesh` in place; the mesh must outlive the cutter and be edited only through it.
+  // `current_positions`: the deformed shape to build the grid over (empty = rest positions).
+  explicit NonProgressiveCutter(fem::TetMesh& mesh,
+                                std::span<const fem::Vec3> current_positions = {});
+
+  // As ProgressiveCutter::step.
+  CutStepReport step(const BladePose& from, const BladePose& to,
+                     std::span<const fem::Vec3> current_positions = {});
+  // The tool leaves the tissue: every waiting tet is cut with its partial class (or stays whole
+  // if no edge was cut) and every edge point opens.
+  CutStepReport withdraw();
+
+  const CutterCounters& totals() const { return totals_; }
+  // Original tets the blade is in, not cut yet.
+  std::size_t waiting_count() const { return waiting_.size(); }
+  // Cut tets with an edge point not opened yet.
+  std::size_t unopened_count() const { return unopened_.size(); }
+  // Cut edges whose point is still one node.
+  std::size_t joined_edge_count() const { return joined_.size(); }
+
+ private:
+  struct WaitingTet {
+    fem::TetNodes nodes{};
+    StateId state = -1;
+    std::uint8_t refined_edges = 0;  // local edges it is refined at (cut and split elsewhere)
+    std::vector<fem::TetId> pieces;  // the tet itself while unrefined
+  };
+  struct CutTet {
+    fem::TetNodes nodes{};
+    StateId state = -1;  // an end state
+    std::vector<fem::TetId> pieces;
+  };
+
+  // What a step (or withdraw) does to one original tet, decided before any edit.
+  struct Plan {
+    int waiting = -1;                        // key into waiting_, or -1 for an ordinary tet
+    fem::TetId ordinary = fem::kInvalidTet;  // the ordinary tet, if waiting == -1
+    fem::TetNodes nodes{};
+    StateId to = -1;
+  };
+
+  void apply(const std::vector<Plan>& plans, CutStepReport& report,
+             std::chrono::steady_clock::time_point start_time);
+  fem::NodeId add_node(const CutNode& placement, fem::Vec3 rest, fem::Vec3 current,
+                       CutStepReport& report);
+  fem::NodeId node_for(const MeshPatternNode& node, CutStepReport& report);
+  std::vector<fem::TetId> replace(const std::vector<fem::TetId>& old_pieces,
+                                  const std::vector<fem::TetNodes>& new_pieces,
+                                  CutStepReport& report);
+  std::vector<fem::TetNodes> mes_pieces(const fem::TetNodes& nodes, StateId end_state,
+                                        CutStepReport& report);
+  bool has_joined_edge(const fem::TetNodes& nodes, StateId state) const;
+  void keep_if_unopened(const CutTet& tet);
+  void refine_waiting_tets(CutStepReport& report);
+
+  fem::TetMesh& mesh_;
+  TrackingGrid grid_;
+  bool grid_at_rest_ = false;
+  const CutStateMachine& machine_;
+  std::map<int, WaitingTet> waiting_;
+  std::map<int, CutTet> unopened_;
+  int next_key_ = 0;
+  std::unordered_map<fem::TetId, int> waiting_of_piece_;
+  std::unordered_map<fem::TetId, int> unopened_of_piece_;
+  std::map<fem::EdgeKey, double> edge_parameter_;      // cut edges, never uncut
+  std::map<fem::EdgeKey, fem::NodeId> joined_;  // split by a cut tet, not opened: the one node
+  std::set<fem::EdgeKey> opened_;               // edges whose point is two nodes
+  std::map<std::pair<fem::EdgeKey, fem::NodeId>, fem::NodeId> edge_copies_;  // opened edges
+  std::map<fem::FaceKey, std::array<double, 3>> last_fronts_;  // weights, for withdraw()
+  std::map<fem::FaceKey, fem::NodeId> front_nodes_;            // made by withdraw()
+  CutterCounters totals_;
+};
+
+}  // namespace softcut::cutting

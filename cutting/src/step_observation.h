@@ -1,0 +1,68 @@
+#pragma once
+// What one blade step does to the tets near it, before any edit: shared by the cutters that keep
+// cut state across steps (ProgressiveCutter, NonProgressiveCutter; private to cutting/src).
+//
+// A step looks at the original tets the cutter is tracking (its records) and the ordinary tets
+// the grid finds near the swept strip, decides the new edge crossings and the front points of
+// the final cutting edge once per edge and face key (exact predicates), and gives each tet the
+// cut it now holds. Mapping that cut to a state and acting on it is the cutter's business.
+
+#include <functional>
+#include <map>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "cut_geometry.h"
+#include "softcut/cutting/blade.h"
+#include "softcut/cutting/cut_state.h"
+#include "softcut/cutting/state_catalog.h"
+#include "softcut/cutting/tracking_grid.h"
+#include "softcut/fem/tet_mesh.h"
+
+namespace softcut::cutting::detail {
+
+// An original tet the cutter tracks across steps (a penetrated tet).
+struct TrackedTet {
+  int record = -1;
+  fem::TetNodes nodes{};
+  StateId state = -1;
+};
+
+// One original tet looked at in this step.
+struct ObservedTet {
+  int record = -1;                         // the cutter's record key, or -1 for an ordinary tet
+  fem::TetId ordinary = fem::kInvalidTet;  // the ordinary tet, if record == -1
+  fem::TetNodes nodes{};
+  StateId from = -1;  // its state before the step (the start state for an ordinary tet)
+  CutState cut;       // the cut it holds after the step (old and new edges, this step's fronts)
+};
+
+struct StepObservation {
+  std::vector<ObservedTet> tets;
+  std::map<fem::EdgeKey, double> new_edges;   // edges first crossed in this step
+  std::map<fem::FaceKey, FrontPoint> fronts;  // where the final cutting edge pierces faces
+};
+
+// `record_of_piece(t)` names the record a live tet belongs to (a temporary sub-tet stands for its
+// original), or nullopt for an ordinary tet. `cut_edges` are the edges cut in earlier steps
+// (never uncut). Throws std::runtime_error for a degenerate contact (nothing is changed).
+StepObservation observe_step(const TrackingGrid& grid, const SweptSurface& surface,
+                             std::span<const TrackedTet> records,
+                             const std::function<std::optional<int>(fem::TetId)>& record_of_piece,
+                             const fem::TetMesh& mesh,
+                             const std::map<fem::EdgeKey, double>& cut_edges,
+                             const StateCatalog& catalog);
+
+// Checks the caller's current positions (std::invalid_argument for a wrong count or a non-finite
+// one, naming `where`) and brings the grid to them; empty positions mean the rest shape, whose
+// changes the cutter makes itself, so the scan is skipped while the caller stays at rest.
+// Returns the positions the step decides at (the grid's).
+std::span<const fem::Vec3> follow_current_positions(const fem::TetMesh& mesh, TrackingGrid& grid,
+                                                    bool& grid_at_rest,
+                                                    std::span<const fem::Vec3> current_positions,
+                                                    const char* where);
+
+std::string tet_text(const fem::TetNodes& nodes);
+
+}  // namespace softcut::cutting::detail
