@@ -73,6 +73,14 @@ CutStepReport Cutter::withdraw() {
   return std::visit([](auto& cutter) { return cutter->withdraw(); }, cutter_);
 }
 
+std::vector<IncisionPoint> Cutter::open_incision() const {
+  if (const auto* progressive = std::get_if<std::unique_ptr<ProgressiveCutter>>(&cutter_))
+    return (*progressive)->open_incision();
+  if (const auto* non_progressive = std::get_if<std::unique_ptr<NonProgressiveCutter>>(&cutter_))
+    return (*non_progressive)->open_incision();
+  return {};
+}
+
 const CutterCounters& Cutter::totals() const {
   return std::visit([](const auto& cutter) -> const CutterCounters& { return cutter->totals(); },
                     cutter_);

@@ -15,7 +15,20 @@ NonProgressiveCutter::NonProgressiveCutter(fem::TetMesh& mesh,
     : mesh_(mesh),
       grid_(mesh, current_positions.empty() ? mesh.rest_positions() : current_positions),
       grid_at_rest_(current_positions.empty()),
-      machine_(cut_state_machine()) {}
+      machine_(cut_state_machine()),
+      original_surface_(mesh.surface_node_flags()) {}
+
+std::vector<IncisionPoint> NonProgressiveCutter::open_incision() const {
+  std::vector<IncisionPoint> points;
+  for (const auto& [key, node] : edge_copies_) {
+    bool hull = false;
+    for (fem::NodeId n : key.first.nodes)
+      hull = hull || static_cast<std::size_t>(n) >= original_surface_.size() ||
+             original_surface_[static_cast<std::size_t>(n)];
+    points.push_back({node, hull});
+  }
+  return points;
+}
 
 CutStepReport NonProgressiveCutter::step(const BladePose& from, const BladePose& to,
                                          std::span<const fem::Vec3> current_positions) {

@@ -49,6 +49,23 @@ std::vector<fem::TetNodes> ProgressiveCutter::penetrated() const {
   return tets;
 }
 
+bool ProgressiveCutter::is_hull(std::span<const fem::NodeId> nodes) const {
+  for (fem::NodeId n : nodes)
+    if (static_cast<std::size_t>(n) >= original_surface_.size() ||
+        original_surface_[static_cast<std::size_t>(n)])
+      return true;
+  return false;
+}
+
+std::vector<IncisionPoint> ProgressiveCutter::open_incision() const {
+  std::vector<IncisionPoint> points;
+  for (const auto& [key, node] : edge_copies_) points.push_back({node, is_hull(key.first.nodes)});
+  for (const auto& [face, node] : front_nodes_) points.push_back({node, is_hull(face.nodes)});
+  // Crack tips a withdrawal or the tissue's motion left behind are not tracked (their faces are
+  // forgotten); they lie behind the blade, so the farthest open point is still found.
+  return points;
+}
+
 CutStepReport ProgressiveCutter::step(const BladePose& from, const BladePose& to,
                                       std::span<const fem::Vec3> current_positions) {
   const auto start_time = std::chrono::steady_clock::now();
@@ -110,14 +127,9 @@ CutStepReport ProgressiveCutter::step(const BladePose& from, const BladePose& to
   // their front nodes always follow the blade.
   std::set<fem::FaceKey> hull_faces;
   if (core_fronts_ == CoreFronts::frozen)
-    for (const Change& change : changes) {
-      bool hull = false;
-      for (fem::NodeId n : change.nodes)
-        hull = hull || static_cast<std::size_t>(n) >= original_surface_.size() ||
-               original_surface_[static_cast<std::size_t>(n)];
-      if (hull)
+    for (const Change& change : changes)
+      if (is_hull(change.nodes))
         for (int f = 0; f < 4; ++f) hull_faces.insert(fem::face_key_of(change.nodes, f));
-    }
   std::map<fem::FaceKey, fem::NodeId> front_nodes;
   for (const auto& [face, point] : fronts) {
     const fem::Vec3 rest = detail::interpolate(mesh_.rest_positions(), face.nodes, point.weights);

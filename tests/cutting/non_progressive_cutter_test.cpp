@@ -165,24 +165,45 @@ TEST(NonProgressiveCut, CutsEachTetOnceAfterTheBladeLeftItAndEndsAsProgressiveCu
   RecordProperty("conformity_refinements", cutter.totals().conformity_refinements);
 }
 
-// The incision lags: mid-cut, fewer edge points are open than the blade has crossed, and the
-// progressive cutter has already opened them all.
+// The incision lags: mid-cut, the farthest open point along the blade's motion (+y) is behind
+// the progressive cut's, whose front nodes ride on the blade; once the blade has left, both have
+// opened the same points.
 TEST(NonProgressiveCut, TheIncisionOpensBehindTheBlade) {
   fem::TetMesh mesh = box_6();
+  fem::TetMesh reference = box_6();
   NonProgressiveCutter cutter(mesh);
+  ProgressiveCutter progressive(reference, ShortcutMode::off);
+  const auto farthest = [](const fem::TetMesh& m, const std::vector<IncisionPoint>& points) {
+    double y = -1e9;
+    for (const IncisionPoint& p : points) y = std::max(y, m.rest_position(p.node).y());
+    return y;
+  };
   const int steps = 20;
+  const auto y_at = [&](int k) { return -0.45 + 1.95 * k / steps; };
   int opened = 0;
   for (int k = 0; k < steps / 2; ++k) {
-    const auto report = cutter.step(tilted_blade(-0.45 + 1.95 * k / steps),
-                                    tilted_blade(-0.45 + 1.95 * (k + 1) / steps));
-    opened += report.counters.edges_opened;
+    opened += cutter.step(tilted_blade(y_at(k)), tilted_blade(y_at(k + 1))).counters.edges_opened;
+    progressive.step(tilted_blade(y_at(k)), tilted_blade(y_at(k + 1)));
   }
+  const double blade_y = y_at(steps / 2);
+  const double lag = blade_y - farthest(mesh, cutter.open_incision());
+  const double progressive_lag = blade_y - farthest(reference, progressive.open_incision());
+  // Box cells are 1/6 wide: the progressive front rides on the blade (lag ~0 up to the blade's
+  // tilt across the box, 0.1 per unit); the non-progressive incision opens only behind the last
+  // waiting tet around an edge, here 0.058 = a third of a cell behind; a quarter cell is asserted.
+  EXPECT_LT(progressive_lag, 0.1);
+  EXPECT_GT(lag, progressive_lag + 0.25 / 6.0);
+  EXPECT_LT(cutter.open_incision().size(), progressive.open_incision().size());
   EXPECT_GT(cutter.joined_edge_count() + cutter.waiting_count(), 0u);
   const auto withdrawn = cutter.withdraw();
+  progressive.withdraw();
   EXPECT_GT(withdrawn.counters.edges_opened, 0);  // what still waited opens at the withdrawal
   EXPECT_EQ(cutter.joined_edge_count(), 0u);
   EXPECT_EQ(mesh.connected_components().count, 1);  // a partial cut: still one piece
+  EXPECT_EQ(mesh.num_tets(), reference.num_tets());
   RecordProperty("opened_before_withdraw", opened);
+  RecordProperty("lag_x1000", static_cast<int>(1000 * lag));
+  RecordProperty("progressive_lag_x1000", static_cast<int>(1000 * progressive_lag));
 }
 
 // Random planes over a box, many small steps, through or withdrawn midway: valid after every

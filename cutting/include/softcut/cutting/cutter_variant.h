@@ -43,6 +43,8 @@ class Cutter {
   CutStepReport withdraw();
   const CutterCounters& totals() const;
   CutterVariant variant() const { return variant_; }
+  // The open incision (incision.h); empty for element deletion, which opens by removing tets.
+  std::vector<IncisionPoint> open_incision() const;
 
  private:
   CutterVariant variant_;

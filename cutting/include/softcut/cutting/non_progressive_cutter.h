@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "softcut/cutting/blade.h"
+#include "softcut/cutting/incision.h"
 #include "softcut/cutting/progressive_cutter.h"
 #include "softcut/cutting/state_machine.h"
 #include "softcut/cutting/topology_change.h"
@@ -64,6 +65,8 @@ class NonProgressiveCutter {
   std::size_t unopened_count() const { return unopened_.size(); }
   // Cut edges whose point is still one node.
   std::size_t joined_edge_count() const { return joined_.size(); }
+  // The open incision (incision.h): the copies of opened edge points (joined ones are not open).
+  std::vector<IncisionPoint> open_incision() const;
 
  private:
   struct WaitingTet {
@@ -104,6 +107,7 @@ class NonProgressiveCutter {
   TrackingGrid grid_;
   bool grid_at_rest_ = false;
   const CutStateMachine& machine_;
+  std::vector<bool> original_surface_;  // per node at construction; later nodes count as surface
   std::map<int, WaitingTet> waiting_;
   std::map<int, CutTet> unopened_;
   int next_key_ = 0;

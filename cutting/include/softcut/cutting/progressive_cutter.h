@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "softcut/cutting/blade.h"
+#include "softcut/cutting/incision.h"
 #include "softcut/cutting/mes_through_cut.h"
 #include "softcut/cutting/spatial_grid.h"
 #include "softcut/cutting/tracking_grid.h"
@@ -98,6 +99,8 @@ class ProgressiveCutter {
   std::vector<fem::TetNodes> penetrated() const;
   // Live sub-tets under temporary subdivision.
   std::size_t keep_back_size() const { return record_of_piece_.size(); }
+  // The open incision (incision.h): every edge-point copy and the current front nodes.
+  std::vector<IncisionPoint> open_incision() const;
 
  private:
   // An original tet under temporary subdivision (a penetrated tet).
@@ -115,6 +118,7 @@ class ProgressiveCutter {
     StateId to = -1;
   };
 
+  bool is_hull(std::span<const fem::NodeId> nodes) const;
   void apply(const std::vector<Change>& changes, CutStepReport& report,
              std::chrono::steady_clock::time_point start_time);
   fem::NodeId node_for(const MeshPatternNode& node, CutStepReport& report);
