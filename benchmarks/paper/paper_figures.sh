@@ -19,7 +19,7 @@ while (($#)); do
   esac
 done
 scene=scenes/kidney-hybrid-cut.json
-variants=(progressive-ss progressive-ss-shortcut hybrid element-deletion)
+variants=(progressive-ss progressive-ss-shortcut hybrid mes element-deletion)
 mkdir -p "$out"
 
 for variant in "${variants[@]}"; do
@@ -110,8 +110,12 @@ GNUPLOT
   echo "  within one step: the blade moves 0.67 mm per step against tets of about 5 mm. (At dt = 0.05 s,"
   echo "  6.7 mm per step, the end state is again the same, for the reason above.)"
   echo "- softcut's hybrid keeps the hull and core topology of progressive cutting and only freezes core"
-  echo "  front nodes; the paper's waiting core tets (MES after the blade leaves) cannot keep the mesh"
-  echo "  conforming between steps (cutting/README.md, \"Hybrid\"). Its growth and QAR equal SS here."
+  echo "  front nodes (cutting/README.md, \"Hybrid\"). Its growth and QAR equal SS here."
+  echo "- mes (non-progressive: each tet cut once after the blade has left it) ends with the same tets as"
+  echo "  the progressive variants, since they share the MES end patterns; during the cut it has fewer"
+  echo "  tets (waiting tets stay whole or are only refined where a cut neighbour split their edges), and"
+  echo "  its temporary operations are the re-refinements of waiting tets that keep the mesh conforming"
+  echo "  (the paper counts none: it does not keep a conforming mesh between steps)."
   echo "- Element deletion removes the touched tets: fewer tets, quality kept, volume lost."
   echo "- Without snapping, no snapping variant exists; the paper's MES and snapping columns stay empty."
   echo
