@@ -40,8 +40,11 @@ std::vector<CutterVariant> all_cutter_variants() {
 }
 
 Cutter::Cutter(CutterVariant variant, fem::TetMesh& mesh,
-               std::span<const fem::Vec3> current_positions)
+               std::span<const fem::Vec3> current_positions, double snap_threshold)
     : variant_(variant) {
+  if (snap_threshold != 0.0 && !snaps(variant))
+    throw std::invalid_argument("cutter variant '" + std::string(to_string(variant)) +
+                                "' has no snapping (built for mes); snap threshold must be 0");
   switch (variant) {
     case CutterVariant::progressive_ss:
       cutter_ = std::make_unique<ProgressiveCutter>(mesh, ShortcutMode::off, current_positions);
@@ -54,7 +57,7 @@ Cutter::Cutter(CutterVariant variant, fem::TetMesh& mesh,
                                                     CoreFronts::frozen);
       return;
     case CutterVariant::mes:
-      cutter_ = std::make_unique<NonProgressiveCutter>(mesh, current_positions);
+      cutter_ = std::make_unique<NonProgressiveCutter>(mesh, current_positions, snap_threshold);
       return;
     case CutterVariant::element_deletion:
       cutter_ = std::make_unique<ElementDeletionCutter>(mesh, current_positions);

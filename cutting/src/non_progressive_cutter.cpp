@@ -1,22 +1,31 @@
 #include "softcut/cutting/non_progressive_cutter.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
 #include "cut_geometry.h"
 #include "softcut/cutting/edge_refinement.h"
+#include "softcut/cutting/snapped_cut_pattern.h"
+#include "softcut/fem/tet_quality.h"
 #include "softcut/cutting/subdivision_pattern.h"
 #include "step_observation.h"
 
 namespace softcut::cutting {
 
 NonProgressiveCutter::NonProgressiveCutter(fem::TetMesh& mesh,
-                                           std::span<const fem::Vec3> current_positions)
+                                           std::span<const fem::Vec3> current_positions,
+                                           double snap_threshold)
     : mesh_(mesh),
       grid_(mesh, current_positions.empty() ? mesh.rest_positions() : current_positions),
       grid_at_rest_(current_positions.empty()),
       machine_(cut_state_machine()),
-      original_surface_(mesh.surface_node_flags()) {}
+      original_surface_(mesh.surface_node_flags()),
+      snap_threshold_(snap_threshold) {
+  if (!(snap_threshold >= 0.0 && snap_threshold < 0.5))
+    throw std::invalid_argument("NonProgressiveCutter: snap threshold " +
+                                std::to_string(snap_threshold) + " is not in [0, 0.5)");
+}
 
 std::vector<IncisionPoint> NonProgressiveCutter::open_incision() const {
   std::vector<IncisionPoint> points;
@@ -75,7 +84,16 @@ CutStepReport NonProgressiveCutter::step(const BladePose& from, const BladePose&
   }
 
   CutStepReport report;
-  for (const auto& [edge, t] : observation.new_edges) edge_parameter_.emplace(edge, t);
+  for (const auto& [edge, t] : observation.new_edges) {
+    edge_parameter_.emplace(edge, t);
+    const auto [a, b] = edge.nodes;
+    if (snapped_.count(a) || snapped_.count(b)) {
+      cut_at_vertex_.insert(edge);  // the cut already passes through that end
+    } else if (snap_threshold_ > 0.0) {
+      if (t < snap_threshold_) snap_candidates_[a].emplace_back(edge, t);
+      if (1.0 - t < snap_threshold_) snap_candidates_[b].emplace_back(edge, 1.0 - t);
+    }
+  }
   for (const auto& [face, point] : observation.fronts) last_fronts_[face] = point.weights;
   apply(plans, report, start_time);
   return report;
@@ -145,7 +163,10 @@ void NonProgressiveCutter::apply(const std::vector<Plan>& plans, CutStepReport& 
     cut_now.push_back({plan.nodes, plan.to, pieces});
   }
 
-  // 2. Edge points that open now: cut edges no waiting tet holds any more.
+  // 2. Vertices that snap now (their crossed edges lose their points), then the edge points that
+  // open now: cut edges no waiting tet holds any more.
+  std::set<int> relabel;  // cut tets to build again: a point opened or a vertex snapped
+  if (snap_threshold_ > 0.0) decide_snaps(cut_now, relabel, report);
   std::set<fem::EdgeKey> held;
   for (const auto& [key, tet] : waiting_) {
     const CutState& state = catalog.at(tet.state).state;
@@ -159,10 +180,11 @@ void NonProgressiveCutter::apply(const std::vector<Plan>& plans, CutStepReport& 
     const CutState& state = catalog.at(tet.state).state;
     for (int e = 0; e < 6; ++e) {
       const fem::EdgeKey edge = fem::edge_key_of(tet.nodes, e);
-      if (state.edge_is_cut(e) && !held.count(edge) && !opened_.count(edge)) opening.insert(edge);
+      if (state.edge_is_cut(e) && !held.count(edge) && !opened_.count(edge) &&
+          !cut_at_vertex_.count(edge))
+        opening.insert(edge);
     }
   }
-  std::set<int> relabel;  // cut tets holding a joined point that opens
   for (const fem::EdgeKey& edge : opening) {
     opened_.insert(edge);
     ++report.counters.edges_opened;
@@ -207,7 +229,9 @@ void NonProgressiveCutter::apply(const std::vector<Plan>& plans, CutStepReport& 
 }
 
 void NonProgressiveCutter::keep_if_unopened(const CutTet& tet) {
-  if (!has_joined_edge(tet.nodes, tet.state)) return;  // finished: its pieces are ordinary
+  bool pending = has_joined_edge(tet.nodes, tet.state);
+  for (fem::NodeId n : tet.nodes) pending = pending || snap_candidates_.count(n) > 0;
+  if (!pending) return;  // finished: its pieces are ordinary
   const int key = next_key_++;
   unopened_.emplace(key, tet);
   for (fem::TetId t : tet.pieces) unopened_of_piece_[t] = key;
@@ -242,9 +266,234 @@ void NonProgressiveCutter::refine_waiting_tets(CutStepReport& report) {
   }
 }
 
+bool NonProgressiveCutter::is_crossed(fem::NodeId a, fem::NodeId b) const {
+  return edge_parameter_.count(fem::make_edge_key(a, b)) > 0;
+}
+
+// Per local vertex: 0 on the cut (snapped), else +1 / -1 by the crossings from the first vertex
+// off the cut (a crossed edge joins the two sides).
+std::array<int, 4> NonProgressiveCutter::sides_of(const fem::TetNodes& nodes) const {
+  std::array<int, 4> side{};
+  int reference = -1;
+  for (int v = 0; v < 4; ++v) {
+    const fem::NodeId n = nodes[static_cast<std::size_t>(v)];
+    if (snapped_.count(n)) continue;
+    if (reference < 0) reference = v;
+    side[static_cast<std::size_t>(v)] =
+        v == reference || !is_crossed(nodes[static_cast<std::size_t>(reference)], n) ? 1 : -1;
+  }
+  return side;
+}
+
+namespace {
+
+int local_edge(int a, int b) {
+  for (int e = 0; e < 6; ++e) {
+    const auto [x, y] = fem::kLocalEdgeVertices[static_cast<std::size_t>(e)];
+    if ((x == a && y == b) || (x == b && y == a)) return e;
+  }
+  throw std::logic_error("local_edge: not an edge");
+}
+
+// Corners and edge points of a tet at `positions` (snapped_cut_pattern's layout); `moved` and
+// `moved_to` override one node's position (a snap being tried).
+std::array<fem::Vec3, 10> pattern_positions(const fem::TetNodes& nodes,
+                                            std::span<const fem::Vec3> positions,
+                                            const std::map<fem::EdgeKey, double>& edge_parameter,
+                                            fem::NodeId moved, const fem::Vec3& moved_to) {
+  const auto at = [&](fem::NodeId n) -> fem::Vec3 {
+    return n == moved ? moved_to : positions[static_cast<std::size_t>(n)];
+  };
+  std::array<fem::Vec3, 10> out;
+  for (int v = 0; v < 4; ++v) out[static_cast<std::size_t>(v)] = at(nodes[static_cast<std::size_t>(v)]);
+  for (int e = 0; e < 6; ++e) {
+    const fem::EdgeKey edge = fem::edge_key_of(nodes, e);
+    const auto found = edge_parameter.find(edge);
+    const double t = found == edge_parameter.end() ? 0.5 : found->second;
+    out[static_cast<std::size_t>(4 + e)] = (1 - t) * at(edge.nodes[0]) + t * at(edge.nodes[1]);
+  }
+  return out;
+}
+
+}  // namespace
+
+void NonProgressiveCutter::decide_snaps(const std::vector<CutTet>& cut_now, std::set<int>& relabel,
+                                        CutStepReport& report) {
+  const StateCatalog& catalog = machine_.catalog();
+  std::set<fem::NodeId> held, partial;
+  for (const auto& [key, tet] : waiting_)
+    for (fem::NodeId n : tet.nodes) held.insert(n);
+  const auto note_partial = [&](const fem::TetNodes& nodes, StateId state) {
+    if (catalog.class_of(state).phase == CutPhase::partial)
+      for (fem::NodeId n : nodes) partial.insert(n);
+  };
+  for (const CutTet& tet : cut_now) note_partial(tet.nodes, tet.state);
+  for (const auto& [key, tet] : unopened_) note_partial(tet.nodes, tet.state);
+
+  std::vector<fem::NodeId> ready;
+  for (const auto& [vertex, crossings] : snap_candidates_)
+    if (!held.count(vertex)) ready.push_back(vertex);
+  for (const fem::NodeId z : ready) {
+    std::vector<std::pair<fem::EdgeKey, double>> crossings = snap_candidates_.at(z);
+    snap_candidates_.erase(z);
+    std::erase_if(crossings, [&](const auto& crossing) {
+      const auto [a, b] = crossing.first.nodes;
+      return cut_at_vertex_.count(crossing.first) || snapped_.count(a == z ? b : a);
+    });
+    if (crossings.empty() || partial.count(z)) {
+      ++report.counters.snaps_refused;
+      continue;
+    }
+    const auto nearest = *std::min_element(crossings.begin(), crossings.end(),
+                                           [](const auto& x, const auto& y) { return x.second < y.second; });
+    const auto [a, b] = nearest.first.nodes;
+    const fem::NodeId far = a == z ? b : a;
+    const double f = nearest.second;  // from z towards far
+    const std::span<const fem::Vec3> current = grid_.positions();
+    const fem::Vec3 rest_target = (1 - f) * mesh_.rest_position(z) + f * mesh_.rest_position(far);
+    const fem::Vec3 current_target = (1 - f) * current[static_cast<std::size_t>(z)] +
+                                     f * current[static_cast<std::size_t>(far)];
+
+    // The tets around z: cut ones (records of this cut and tets cut now) get the snapped
+    // pattern, the others keep their nodes with z moved.
+    std::vector<std::pair<fem::TetNodes, bool>> around;  // nodes, cut
+    std::set<fem::TetId> pieces_of_cut;
+    for (const auto& [key, tet] : unopened_)
+      if (std::count(tet.nodes.begin(), tet.nodes.end(), z)) {
+        around.emplace_back(tet.nodes, true);
+        pieces_of_cut.insert(tet.pieces.begin(), tet.pieces.end());
+      }
+    for (const CutTet& tet : cut_now)
+      if (std::count(tet.nodes.begin(), tet.nodes.end(), z)) {
+        around.emplace_back(tet.nodes, true);
+        pieces_of_cut.insert(tet.pieces.begin(), tet.pieces.end());
+      }
+    for (fem::TetId t : mesh_.tets_of_node(z))
+      if (!pieces_of_cut.count(t)) around.emplace_back(mesh_.tet(t), false);
+    // The worst tet around z without the snap (the sub-tets the cut tets get) and with it, in
+    // the rest shape; every tet must stay positive in both shapes.
+    const auto worst = [&](std::span<const fem::Vec3> shape, fem::NodeId moved,
+                           const fem::Vec3& moved_to, bool& positive) {
+      double quality = 1.0;
+      for (const auto& [nodes, cut] : around) {
+        const auto positions = pattern_positions(nodes, shape, edge_parameter_, moved, moved_to);
+        for (const auto& c : cut ? sub_tet_corners(nodes, positions)
+                                 : std::vector<std::array<fem::Vec3, 4>>{
+                                       {positions[0], positions[1], positions[2], positions[3]}}) {
+          const fem::TetQuality q = fem::tet_quality(c[0], c[1], c[2], c[3]);
+          positive = positive && q.signed_volume > 0.0;
+          quality = std::min(quality, q.mean_ratio);
+        }
+      }
+      return quality;
+    };
+    bool unused = true;
+    const double before = worst(mesh_.rest_positions(), fem::kInvalidNode, rest_target, unused);
+    snapped_.insert(z);  // tried: sides and patterns now see z on the cut
+    bool accepted = true;
+    const double after = worst(mesh_.rest_positions(), z, rest_target, accepted);
+    worst(current, z, current_target, accepted);
+    accepted = accepted && after >= std::min(kSnapQualityFloor, before);
+    if (!accepted) {
+      snapped_.erase(z);
+      ++report.counters.snaps_refused;
+      continue;
+    }
+    // Commit: z moves onto the cut (rest and current), its crossed edges lose their points, and
+    // it gets a copy for the far side, placed like z itself.
+    const CutNode placement{z, PatternNodeKind::edge_point, {z, far, fem::kInvalidNode},
+                            {1 - f, f, 0.0}, z};
+    report.change.moved_nodes.push_back(placement);
+    mesh_.set_rest_position(z, rest_target);
+    grid_.move_node(mesh_, z, current_target);
+    CutNode copy = placement;
+    copy.node = fem::kInvalidNode;
+    snapped_copy_[z] = add_node(copy, rest_target, current_target, report);
+    for (const auto& [edge, parameter] : edge_parameter_) {
+      (void)parameter;
+      if (edge.nodes[0] != z && edge.nodes[1] != z) continue;
+      cut_at_vertex_.insert(edge);
+      joined_.erase(edge);  // its node, if made, is left unused
+      edge_copies_.erase({edge, edge.nodes[0]});
+      edge_copies_.erase({edge, edge.nodes[1]});
+    }
+    for (const auto& [key, tet] : unopened_)
+      if (std::count(tet.nodes.begin(), tet.nodes.end(), z)) relabel.insert(key);
+    ++report.counters.snapped_vertices;
+  }
+}
+
+// The corners of the sub-tets a cut tet gets (snapped pattern if a vertex is snapped, else its MES
+// pattern), at `positions` (pattern_positions' layout).
+std::vector<std::array<fem::Vec3, 4>> NonProgressiveCutter::sub_tet_corners(
+    const fem::TetNodes& nodes, const std::array<fem::Vec3, 10>& positions) const {
+  std::vector<std::array<fem::Vec3, 4>> tets;
+  const bool snapped = std::any_of(nodes.begin(), nodes.end(), [&](fem::NodeId n) { return snapped_.count(n); });
+  if (snapped) {
+    const SnappedCutPattern pattern =
+        snapped_cut_pattern(nodes, sides_of(nodes), std::span<const fem::Vec3, 10>(positions));
+    for (const auto& sub_tet : pattern.tets) {
+      std::array<fem::Vec3, 4> corners;
+      for (std::size_t k = 0; k < 4; ++k) {
+        const SnappedNode& node = sub_tet[k];
+        corners[k] = node.kind == SnappedNodeKind::edge_point
+                         ? positions[static_cast<std::size_t>(4 + local_edge(node.a, node.b))]
+                         : positions[static_cast<std::size_t>(node.a)];
+      }
+      tets.push_back(corners);
+    }
+    return tets;
+  }
+  CutState cut;
+  for (int e = 0; e < 6; ++e)
+    if (edge_parameter_.count(fem::edge_key_of(nodes, e)))
+      cut.cut_edges = static_cast<std::uint8_t>(cut.cut_edges | 1u << e);
+  for (const auto& sub_tet : mes_pattern(cut, nodes).tets) {
+    std::array<fem::Vec3, 4> corners;
+    for (std::size_t k = 0; k < 4; ++k) {
+      const PatternNode& node = sub_tet[k];
+      corners[k] = node.kind == PatternNodeKind::edge_point
+                       ? positions[static_cast<std::size_t>(4 + node.edge())]
+                       : positions[static_cast<std::size_t>(node.a)];
+    }
+    tets.push_back(corners);
+  }
+  return tets;
+}
+
 std::vector<fem::TetNodes> NonProgressiveCutter::mes_pieces(const fem::TetNodes& nodes,
                                                             StateId end_state,
                                                             CutStepReport& report) {
+  if (std::any_of(nodes.begin(), nodes.end(), [&](fem::NodeId n) { return snapped_.count(n); })) {
+    const auto positions = pattern_positions(nodes, mesh_.rest_positions(), edge_parameter_,
+                                             fem::kInvalidNode, fem::Vec3::Zero());
+    const SnappedCutPattern pattern =
+        snapped_cut_pattern(nodes, sides_of(nodes), std::span<const fem::Vec3, 10>(positions));
+    std::vector<fem::TetNodes> pieces;
+    for (const auto& sub_tet : pattern.tets) {
+      fem::TetNodes ids{};
+      for (std::size_t k = 0; k < 4; ++k) {
+        const SnappedNode& node = sub_tet[k];
+        const fem::NodeId a = nodes[static_cast<std::size_t>(node.a)];
+        switch (node.kind) {
+          case SnappedNodeKind::vertex:
+            ids[k] = a;
+            break;
+          case SnappedNodeKind::vertex_on_cut:
+            // The copy for the side its crossed edges lead to; z itself on its own side.
+            ids[k] = is_crossed(a, nodes[static_cast<std::size_t>(node.b)]) ? snapped_copy_.at(a) : a;
+            break;
+          case SnappedNodeKind::edge_point:
+            ids[k] = node_for({PatternNodeKind::edge_point, a,
+                               fem::make_edge_key(a, nodes[static_cast<std::size_t>(node.b)]), {}},
+                              report);
+            break;
+        }
+      }
+      pieces.push_back(ids);
+    }
+    return pieces;
+  }
   const SubdivisionPattern pattern = mes_pattern(machine_.catalog().at(end_state).state, nodes);
   std::vector<fem::TetNodes> pieces;
   for (const auto& sub_tet : pattern.tets) {

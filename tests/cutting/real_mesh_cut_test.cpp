@@ -165,6 +165,23 @@ TEST_P(RealMeshCut, HybridDeformedAndElementDeletionVariants) {
   EXPECT_EQ(non_progressive.num_tets(), reference.num_tets()) << GetParam();
   EXPECT_EQ(non_progressive.connected_components().count, pieces) << GetParam();
 
+  // mes with 15 % snapping (the paper's larger threshold): valid after every step, the same pieces.
+  fem::TetMesh snapped_mesh = original;
+  NonProgressiveCutter snapping(snapped_mesh, {}, 0.15);
+  for (int k = 0; k < steps; ++k) {
+    const auto report = snapping.step(blade.at(s_at(k)), blade.at(s_at(k + 1)));
+    const auto violations = snapped_mesh.validate();
+    ASSERT_TRUE(violations.empty()) << GetParam() << " snapping step " << k << ": " << violations.front().message;
+    ASSERT_TRUE(fem::check_topology_change(snapped_mesh, to_fem_change(report.change, snapped_mesh)).empty());
+  }
+  snapped_mesh.for_each_tet([&](fem::TetId t, const fem::TetNodes&) {
+    ASSERT_GT(snapped_mesh.signed_volume(t), 0.0) << GetParam() << " tet " << t;
+  });
+  EXPECT_GT(snapping.totals().snapped_vertices, 0) << GetParam();
+  EXPECT_LT(snapped_mesh.num_tets(), reference.num_tets()) << GetParam();
+  EXPECT_EQ(snapped_mesh.connected_components().count, pieces) << GetParam();
+  RecordProperty("snapped_vertices", snapping.totals().snapped_vertices);
+
   fem::TetMesh deformed = original;
   Eigen::VectorXd current(3 * static_cast<Eigen::Index>(deformed.num_nodes()));
   for (std::size_t n = 0; n < deformed.num_nodes(); ++n)

@@ -34,9 +34,14 @@ std::vector<CutterVariant> all_cutter_variants();
 
 class Cutter {
  public:
-  // The mesh must outlive the cutter and be edited only through it.
+  // The mesh must outlive the cutter and be edited only through it. `snap_threshold` (a fraction
+  // of the edge length, 0 = off) is built for mes only: std::invalid_argument for another
+  // variant with a threshold > 0, or a threshold outside [0, 0.5).
   Cutter(CutterVariant variant, fem::TetMesh& mesh,
-         std::span<const fem::Vec3> current_positions = {});
+         std::span<const fem::Vec3> current_positions = {}, double snap_threshold = 0.0);
+
+  // Whether `variant` supports snapping.
+  static bool snaps(CutterVariant variant) { return variant == CutterVariant::mes; }
 
   CutStepReport step(const BladePose& from, const BladePose& to,
                      std::span<const fem::Vec3> current_positions = {});

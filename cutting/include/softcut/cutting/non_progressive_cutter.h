@@ -23,6 +23,16 @@
 // waiting tets that show no front). withdraw() cuts every waiting tet with the MES pattern of its
 // partial class (its front points become nodes) and opens every edge.
 //
+// Snapping (snap_threshold delta > 0, a fraction of the edge length; the paper uses 5 % and 15 %):
+// an edge crossed within delta of an end vertex makes that vertex a snap candidate. Once no tet
+// around it waits (all of them cut, so the whole cut near it is known), the vertex is moved onto
+// the nearest such crossing and becomes a vertex on the cut: crossed edges at it lose their edge
+// points, the tets around it are cut by snapped_cut_pattern.h, and it is duplicated (a copy for
+// the side its crossed edges lead to). Accepted only if every tet around it, new sub-tets
+// included, stays positive in the rest and the current shape and the smallest mean ratio does not
+// fall below min(kSnapQualityFloor, the smallest before); refused for a vertex of a partial cut
+// (withdrawn: no pattern has a vertex on a crack front). Counters snapped_vertices, snaps_refused.
+//
 // Limits: as ProgressiveCutter (degenerate contacts refused with std::runtime_error and the mesh
 // untouched, no blade tip inside a tet), and a blade crossing a cut whose edges have not all
 // opened yet is refused the same way (a recursive cut needs the first cut finished).
@@ -48,8 +58,14 @@ class NonProgressiveCutter {
  public:
   // Cuts `mesh` in place; the mesh must outlive the cutter and be edited only through it.
   // `current_positions`: the deformed shape to build the grid over (empty = rest positions).
+  // Throws std::invalid_argument for a snap threshold outside [0, 0.5).
   explicit NonProgressiveCutter(fem::TetMesh& mesh,
-                                std::span<const fem::Vec3> current_positions = {});
+                                std::span<const fem::Vec3> current_positions = {},
+                                double snap_threshold = 0.0);
+
+  // Mean ratio below which a snap may not push a tet (unless it was already lower): Sandia's
+  // krino uses 0.2 for the same decision.
+  static constexpr double kSnapQualityFloor = 0.2;
 
   // As ProgressiveCutter::step.
   CutStepReport step(const BladePose& from, const BladePose& to,
@@ -100,6 +116,12 @@ class NonProgressiveCutter {
   std::vector<fem::TetNodes> mes_pieces(const fem::TetNodes& nodes, StateId end_state,
                                         CutStepReport& report);
   bool has_joined_edge(const fem::TetNodes& nodes, StateId state) const;
+  bool is_crossed(fem::NodeId a, fem::NodeId b) const;
+  std::vector<std::array<fem::Vec3, 4>> sub_tet_corners(
+      const fem::TetNodes& nodes, const std::array<fem::Vec3, 10>& positions) const;
+  std::array<int, 4> sides_of(const fem::TetNodes& nodes) const;
+  void decide_snaps(const std::vector<CutTet>& cut_now, std::set<int>& relabel,
+                    CutStepReport& report);
   void keep_if_unopened(const CutTet& tet);
   void refine_waiting_tets(CutStepReport& report);
 
@@ -119,6 +141,12 @@ class NonProgressiveCutter {
   std::map<std::pair<fem::EdgeKey, fem::NodeId>, fem::NodeId> edge_copies_;  // opened edges
   std::map<fem::FaceKey, std::array<double, 3>> last_fronts_;  // weights, for withdraw()
   std::map<fem::FaceKey, fem::NodeId> front_nodes_;            // made by withdraw()
+  double snap_threshold_ = 0.0;
+  // Snap candidates: vertex -> crossed edges at it and the crossing's distance from it (fraction).
+  std::map<fem::NodeId, std::vector<std::pair<fem::EdgeKey, double>>> snap_candidates_;
+  std::set<fem::NodeId> snapped_;                  // vertices on the cut
+  std::map<fem::NodeId, fem::NodeId> snapped_copy_;  // their copy for the side across the cut
+  std::set<fem::EdgeKey> cut_at_vertex_;           // crossed edges whose crossing is a snapped end
   CutterCounters totals_;
 };
 

@@ -1,0 +1,234 @@
+// Snapping in non-progressive cutting: a vertex within delta of a crossing moves onto the cut and
+// is duplicated; the tets around it are cut by snapped_cut_pattern. Valid after every step, fewer
+// and better-shaped tets than without snapping.
+#include <gtest/gtest.h>
+
+#include "cut_checks.h"
+
+#include <algorithm>
+#include <random>
+#include <string>
+
+#include "softcut/cutting/cutter_variant.h"
+#include "softcut/cutting/non_progressive_cutter.h"
+#include "softcut/cutting/snapped_cut_pattern.h"
+#include "softcut/fem/mesh_generators.h"
+#include "softcut/fem/mesh_quality.h"
+#include "softcut/fem/tet_quality.h"
+#include "softcut/fem/topology_change.h"
+
+namespace softcut::cutting {
+namespace {
+
+using testing::tilted_blade;
+
+// Random tets cut by random planes through one or two of their vertices (moved onto the plane):
+// every sub-tet positive, volumes summing to the tet's, both sides present when the plane
+// separates two vertices, the tet whole otherwise.
+TEST(SnappedCutPattern, CutsThroughVerticesIntoPositivePiecesThatFillTheTet) {
+  std::mt19937 random(11);
+  std::normal_distribution<double> gaussian;
+  int split = 0, whole = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    std::array<fem::Vec3, 4> x;
+    for (auto& p : x) p = fem::Vec3(gaussian(random), gaussian(random), gaussian(random));
+    if ((x[1] - x[0]).cross(x[2] - x[0]).dot(x[3] - x[0]) < 0) std::swap(x[2], x[3]);
+    const int on_cut = 1 + trial % 2;
+    // The vertices on the plane: i0, and i1 for two (random local vertices).
+    std::array<int, 4> order{0, 1, 2, 3};
+    std::shuffle(order.begin(), order.end(), random);
+    const int i0 = order[0], i1 = order[1];
+    const fem::Vec3 origin = x[static_cast<std::size_t>(i0)];
+    fem::Vec3 n = fem::Vec3(gaussian(random), gaussian(random), gaussian(random)).normalized();
+    if (on_cut == 2) {
+      const fem::Vec3 d = (x[static_cast<std::size_t>(i1)] - origin).normalized();
+      n = (n - n.dot(d) * d).normalized();  // the plane holds x[i0] and x[i1]
+    }
+    std::array<int, 4> side{};
+    for (int v = 0; v < 4; ++v)
+      if (v != i0 && (on_cut == 1 || v != i1))
+        side[static_cast<std::size_t>(v)] = n.dot(x[static_cast<std::size_t>(v)] - origin) > 0 ? 1 : -1;
+    std::array<fem::Vec3, 10> positions;
+    for (int v = 0; v < 4; ++v) positions[static_cast<std::size_t>(v)] = x[static_cast<std::size_t>(v)];
+    for (int e = 0; e < 6; ++e) {
+      const auto [a, b] = fem::kLocalEdgeVertices[static_cast<std::size_t>(e)];
+      const fem::Vec3& xa = x[static_cast<std::size_t>(a)];
+      const fem::Vec3& xb = x[static_cast<std::size_t>(b)];
+      const double da = n.dot(xa - origin), db = n.dot(xb - origin);
+      positions[static_cast<std::size_t>(4 + e)] =
+          side[static_cast<std::size_t>(a)] * side[static_cast<std::size_t>(b)] < 0
+              ? fem::Vec3(xa + da / (da - db) * (xb - xa))
+              : fem::Vec3::Zero();
+    }
+    const double volume = (x[1] - x[0]).cross(x[2] - x[0]).dot(x[3] - x[0]) / 6.0;
+    if (volume < 1e-3) continue;
+    // Random id order: the ranks decide the apex and the fans.
+    fem::TetNodes ids{3, 17, 8, 11};
+    std::shuffle(ids.begin(), ids.end(), random);
+    const SnappedCutPattern pattern =
+        snapped_cut_pattern(ids, side, std::span<const fem::Vec3, 10>(positions));
+    double sum = 0.0;
+    bool above = false, below = false;
+    for (const auto& tet : pattern.tets) {
+      std::array<fem::Vec3, 4> c;
+      for (std::size_t k = 0; k < 4; ++k) {
+        const SnappedNode& node = tet[k];
+        if (node.kind == SnappedNodeKind::edge_point) {
+          int e = 0;
+          while (!((fem::kLocalEdgeVertices[static_cast<std::size_t>(e)][0] == node.a &&
+                    fem::kLocalEdgeVertices[static_cast<std::size_t>(e)][1] == node.b) ||
+                   (fem::kLocalEdgeVertices[static_cast<std::size_t>(e)][0] == node.b &&
+                    fem::kLocalEdgeVertices[static_cast<std::size_t>(e)][1] == node.a)))
+            ++e;
+          c[k] = positions[static_cast<std::size_t>(4 + e)];
+        } else {
+          c[k] = positions[static_cast<std::size_t>(node.a)];
+        }
+        if (node.kind == SnappedNodeKind::vertex) {
+          above = above || side[static_cast<std::size_t>(node.a)] > 0;
+          below = below || side[static_cast<std::size_t>(node.a)] < 0;
+        }
+      }
+      const double v = fem::tet_quality(c[0], c[1], c[2], c[3]).signed_volume;
+      ASSERT_GT(v, 0.0) << "trial " << trial;
+      sum += v;
+    }
+    // Rounding only (a handful of sub-tets); 1e-12 as the cutters' volume checks.
+    EXPECT_NEAR(sum, volume, 1e-12 * volume) << "trial " << trial;
+    const bool separated = std::count(side.begin(), side.end(), 1) && std::count(side.begin(), side.end(), -1);
+    EXPECT_EQ(above && below, separated) << "trial " << trial;
+    if (separated) {
+      ++split;
+      // One vertex on the cut: 3 sub-tets (a tet and a pyramid's two), or 2 + 2 when the plane
+      // cuts the opposite face's edges to two vertices; two on the cut: 2.
+      EXPECT_EQ(pattern.tets.size(), on_cut == 2 ? 2u : (std::count(side.begin(), side.end(), 1) == 1 ||
+                                                         std::count(side.begin(), side.end(), -1) == 1 ? 3u : 4u))
+          << "trial " << trial;
+    } else {
+      ++whole;
+      EXPECT_EQ(pattern.tets.size(), 1u);
+    }
+  }
+  EXPECT_GT(split, 1000);
+  EXPECT_GT(whole, 100);
+}
+
+fem::TetMesh box_6() {
+  fem::BoxMeshSpec spec;
+  spec.cells = {6, 6, 6};
+  return fem::make_box_mesh(spec);
+}
+
+void expect_valid_mesh(const fem::TetMesh& mesh, const std::string& context) {
+  const auto violations = mesh.validate();
+  ASSERT_TRUE(violations.empty()) << context << ": " << violations.front().message;
+  mesh.for_each_tet([&](fem::TetId t, const fem::TetNodes&) {
+    ASSERT_GT(mesh.signed_volume(t), 0.0) << context << " tet " << t;
+  });
+}
+
+double min_mean_ratio(const fem::TetMesh& mesh) {
+  double worst = 1.0;
+  mesh.for_each_tet([&](fem::TetId, const fem::TetNodes& n) {
+    const auto p = [&](int k) { return mesh.rest_position(n[static_cast<std::size_t>(k)]); };
+    worst = std::min(worst, fem::tet_quality(p(0), p(1), p(2), p(3)).mean_ratio);
+  });
+  return worst;
+}
+
+// The same 40-step cut with 0 %, 5 % and 15 % snapping: valid after every step, two pieces;
+// snapping leaves fewer tets and a better worst tet, more so at 15 %.
+TEST(Snapping, FewerAndBetterTetsWithAGrowingThreshold) {
+  const int steps = 40;
+  std::size_t tets[3] = {0, 0, 0};
+  double worst[3] = {0, 0, 0};
+  int snapped[3] = {0, 0, 0};
+  const double thresholds[3] = {0.0, 0.05, 0.15};
+  for (int k = 0; k < 3; ++k) {
+    fem::TetMesh mesh = box_6();
+    const double volume = mesh.total_volume();
+    NonProgressiveCutter cutter(mesh, {}, thresholds[k]);
+    for (int s = 0; s < steps; ++s) {
+      const std::string context = "delta " + std::to_string(thresholds[k]) + " step " + std::to_string(s);
+      const auto report = cutter.step(tilted_blade(-0.45 + 1.95 * s / steps),
+                                      tilted_blade(-0.45 + 1.95 * (s + 1) / steps));
+      expect_valid_mesh(mesh, context);
+      const auto problems = fem::check_topology_change(mesh, to_fem_change(report.change, mesh));
+      ASSERT_TRUE(problems.empty()) << context << ": " << problems.front();
+    }
+    EXPECT_EQ(mesh.connected_components().count, 2);
+    // The tilted plane crosses the box's faces too, so boundary vertices move onto it: the volume
+    // changes by the slivers moved across, bounded by delta times a cell's volume per vertex.
+    EXPECT_NEAR(mesh.total_volume(), volume, 0.01 * volume);
+    tets[k] = mesh.num_tets();
+    worst[k] = min_mean_ratio(mesh);
+    snapped[k] = cutter.totals().snapped_vertices;
+  }
+  EXPECT_EQ(snapped[0], 0);
+  EXPECT_GT(snapped[1], 0);
+  EXPECT_GT(snapped[2], snapped[1]);
+  EXPECT_LT(tets[1], tets[0]);
+  EXPECT_LT(tets[2], tets[1]);
+  EXPECT_GE(worst[1], worst[0]);
+  EXPECT_GE(worst[2], std::min(worst[1], NonProgressiveCutter::kSnapQualityFloor));
+  RecordProperty("tets_0_5_15", std::to_string(tets[0]) + " " + std::to_string(tets[1]) + " " + std::to_string(tets[2]));
+  RecordProperty("worst_mean_ratio_0_5_15", std::to_string(worst[0]) + " " + std::to_string(worst[1]) + " " +
+                                                std::to_string(worst[2]));
+}
+
+// Random sweeps with snapping, through or withdrawn midway: valid after every step. A failure
+// prints its seed.
+TEST(Snapping, RandomSweepsKeepTheMeshValid) {
+  int refused = 0, snapped = 0;
+  for (unsigned seed = 1; seed <= 40; ++seed) {
+    std::mt19937 random(seed);
+    std::uniform_real_distribution<double> uniform(0.0, 1.0);
+    fem::BoxMeshSpec spec;
+    spec.cells = {5, 4, 5};
+    const fem::Vec3 centre(0.2 + 0.6 * uniform(random), 0.2 + 0.6 * uniform(random),
+                           0.2 + 0.6 * uniform(random));
+    std::normal_distribution<double> gaussian;
+    const fem::Vec3 normal =
+        fem::Vec3(gaussian(random), gaussian(random), gaussian(random)).normalized();
+    const fem::Vec3 along = normal.unitOrthogonal(), across = normal.cross(along);
+    const double reach = std::sqrt(3.0);
+    const double stop = uniform(random) < 0.5 ? 1.2 * reach : (uniform(random) * 0.6 - 0.3) * reach;
+    const int steps = 4 + static_cast<int>(uniform(random) * 16);
+    auto pose = [&](int k) {
+      const double s = -1.2 * reach + (stop + 1.2 * reach) * k / steps;
+      return BladePose{{centre + s * across - reach * along, centre + s * across + reach * along}};
+    };
+    fem::TetMesh mesh = fem::make_box_mesh(spec);
+    NonProgressiveCutter cutter(mesh, {}, seed % 2 ? 0.15 : 0.05);
+    try {
+      for (int k = 0; k < steps; ++k) {
+        const CutStepReport report = cutter.step(pose(k), pose(k + 1));
+        const std::string context = "seed " + std::to_string(seed) + " step " + std::to_string(k);
+        expect_valid_mesh(mesh, context);
+        const auto problems = fem::check_topology_change(mesh, to_fem_change(report.change, mesh));
+        ASSERT_TRUE(problems.empty()) << context << ": " << problems.front();
+      }
+      const auto report = cutter.withdraw();
+      expect_valid_mesh(mesh, "seed " + std::to_string(seed) + " withdrawn");
+      ASSERT_TRUE(fem::check_topology_change(mesh, to_fem_change(report.change, mesh)).empty());
+    } catch (const std::runtime_error& error) {
+      ++refused;
+      EXPECT_NE(std::string(error.what()).find("degenerate"), std::string::npos)
+          << "seed " << seed << ": " << error.what();
+    }
+    snapped += cutter.totals().snapped_vertices;
+  }
+  EXPECT_LE(refused, 2);
+  EXPECT_GT(snapped, 0);
+}
+
+TEST(Snapping, OnlyMesSnapsAndThresholdsAreChecked) {
+  fem::TetMesh mesh = box_6();
+  EXPECT_THROW(Cutter(CutterVariant::hybrid, mesh, {}, 0.05), std::invalid_argument);
+  EXPECT_THROW(Cutter(CutterVariant::mes, mesh, {}, 0.5), std::invalid_argument);
+  EXPECT_THROW(Cutter(CutterVariant::mes, mesh, {}, -0.1), std::invalid_argument);
+  EXPECT_NO_THROW(Cutter(CutterVariant::mes, mesh, {}, 0.15));
+}
+
+}  // namespace
+}  // namespace softcut::cutting
