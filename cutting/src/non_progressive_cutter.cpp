@@ -80,6 +80,14 @@ CutStepReport NonProgressiveCutter::step(const BladePose& from, const BladePose&
           "NonProgressiveCutter::step: the blade crosses tet " + std::to_string(tet.ordinary) +
           ", a piece of a cut whose edge points have not all opened yet (a recursive cut needs "
           "the first cut finished: withdraw the blade first)");
+    if (tet.record < 0)
+      for (fem::NodeId n : tet.nodes)
+        if (snapped_copy_.count(n))
+          throw std::runtime_error(
+              "NonProgressiveCutter::step: the blade comes back to " + detail::tet_text(tet.nodes) +
+              " around vertex " + std::to_string(n) +
+              ", which already snapped onto the cut and was duplicated (a blade path that "
+              "returns to a finished part of the cut; use a smaller snap threshold or 0)");
     plans.push_back({tet.record, tet.ordinary, tet.nodes, *id});
   }
 

@@ -32,6 +32,8 @@
 // included, stays positive in the rest and the current shape and the smallest mean ratio does not
 // fall below min(kSnapQualityFloor, the smallest before); refused for a vertex of a partial cut
 // (withdrawn: no pattern has a vertex on a crack front). Counters snapped_vertices, snaps_refused.
+// A blade that later comes back into a tet around a snapped, duplicated vertex is refused
+// (std::runtime_error, mesh untouched): a monotone blade path never does.
 //
 // Limits: as ProgressiveCutter (degenerate contacts refused with std::runtime_error and the mesh
 // untouched, no blade tip inside a tet), and a blade crossing a cut whose edges have not all
