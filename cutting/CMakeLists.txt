@@ -19,6 +19,7 @@ softcut_library(cutting
     src/cut_geometry.cpp
     src/mes_through_cut.cpp
     src/edge_refinement.cpp
+    src/incision.cpp
     src/snapped_cut_pattern.cpp
     src/step_observation.cpp
     src/progressive_cutter.cpp

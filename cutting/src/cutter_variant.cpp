@@ -44,7 +44,7 @@ Cutter::Cutter(CutterVariant variant, fem::TetMesh& mesh,
     : variant_(variant) {
   if (snap_threshold != 0.0 && !snaps(variant))
     throw std::invalid_argument("cutter variant '" + std::string(to_string(variant)) +
-                                "' has no snapping (built for mes); snap threshold must be 0");
+                                "' has no snapping (built for mes and hybrid); snap threshold must be 0");
   switch (variant) {
     case CutterVariant::progressive_ss:
       cutter_ = std::make_unique<ProgressiveCutter>(mesh, ShortcutMode::off, current_positions);
@@ -53,8 +53,8 @@ Cutter::Cutter(CutterVariant variant, fem::TetMesh& mesh,
       cutter_ = std::make_unique<ProgressiveCutter>(mesh, ShortcutMode::on, current_positions);
       return;
     case CutterVariant::hybrid:
-      cutter_ = std::make_unique<ProgressiveCutter>(mesh, ShortcutMode::on, current_positions,
-                                                    CoreFronts::frozen);
+      cutter_ = std::make_unique<NonProgressiveCutter>(mesh, current_positions, snap_threshold,
+                                                       HullCutting::progressive);
       return;
     case CutterVariant::mes:
       cutter_ = std::make_unique<NonProgressiveCutter>(mesh, current_positions, snap_threshold);

@@ -8,6 +8,16 @@ namespace softcut::cutting {
 
 std::vector<fem::TetNodes> refine_at_edge_points(const fem::TetNodes& tet,
                                                  std::span<const EdgeSplit> splits) {
+  return refine_at_points(tet, {}, splits);
+}
+
+std::vector<fem::TetNodes> refine_at_points(const fem::TetNodes& tet,
+                                            std::span<const FaceSplit> face_splits,
+                                            std::span<const EdgeSplit> splits) {
+  for (const FaceSplit& split : face_splits)
+    for (fem::NodeId n : split.face.nodes)
+      if (std::count(tet.begin(), tet.end(), n) != 1)
+        throw std::invalid_argument("refine_at_points: a split face is not a face of the tet");
   std::vector<EdgeSplit> order(splits.begin(), splits.end());
   for (const EdgeSplit& split : order) {
     const auto [a, b] = split.edge.nodes;
@@ -28,6 +38,25 @@ std::vector<fem::TetNodes> refine_at_edge_points(const fem::TetNodes& tet,
       throw std::invalid_argument("refine_at_edge_points: an edge is split twice");
 
   std::vector<fem::TetNodes> pieces{tet};
+  for (const FaceSplit& split : face_splits) {
+    std::vector<fem::TetNodes> next;
+    for (const fem::TetNodes& piece : pieces) {
+      const bool holds = std::all_of(split.face.nodes.begin(), split.face.nodes.end(), [&](fem::NodeId n) {
+        return std::count(piece.begin(), piece.end(), n) == 1;
+      });
+      if (!holds) {
+        next.push_back(piece);
+        continue;
+      }
+      // Each face corner replaced by the face point in turn: three pieces, same orientation.
+      for (fem::NodeId corner : split.face.nodes) {
+        fem::TetNodes part = piece;
+        *std::find(part.begin(), part.end(), corner) = split.point;
+        next.push_back(part);
+      }
+    }
+    pieces.swap(next);
+  }
   for (const EdgeSplit& split : order) {
     const auto [a, b] = split.edge.nodes;
     std::vector<fem::TetNodes> next;

@@ -15,13 +15,14 @@ namespace softcut::cutting {
 
 NonProgressiveCutter::NonProgressiveCutter(fem::TetMesh& mesh,
                                            std::span<const fem::Vec3> current_positions,
-                                           double snap_threshold)
+                                           double snap_threshold, HullCutting hull)
     : mesh_(mesh),
       grid_(mesh, current_positions.empty() ? mesh.rest_positions() : current_positions),
       grid_at_rest_(current_positions.empty()),
       machine_(cut_state_machine()),
       original_surface_(mesh.surface_node_flags()),
-      snap_threshold_(snap_threshold) {
+      snap_threshold_(snap_threshold),
+      hull_cutting_(hull) {
   if (!(snap_threshold >= 0.0 && snap_threshold < 0.5))
     throw std::invalid_argument("NonProgressiveCutter: snap threshold " +
                                 std::to_string(snap_threshold) + " is not in [0, 0.5)");
@@ -29,13 +30,9 @@ NonProgressiveCutter::NonProgressiveCutter(fem::TetMesh& mesh,
 
 std::vector<IncisionPoint> NonProgressiveCutter::open_incision() const {
   std::vector<IncisionPoint> points;
-  for (const auto& [key, node] : edge_copies_) {
-    bool hull = false;
-    for (fem::NodeId n : key.first.nodes)
-      hull = hull || static_cast<std::size_t>(n) >= original_surface_.size() ||
-             original_surface_[static_cast<std::size_t>(n)];
-    points.push_back({node, hull});
-  }
+  for (const auto& [face, node] : front_nodes_) points.push_back({node, face.nodes});
+  for (const auto& [key, node] : edge_copies_)
+    points.push_back({node, {key.first.nodes[0], key.first.nodes[1], fem::kInvalidNode}});
   return points;
 }
 
@@ -88,7 +85,7 @@ CutStepReport NonProgressiveCutter::step(const BladePose& from, const BladePose&
               " around vertex " + std::to_string(n) +
               ", which already snapped onto the cut and was duplicated (a blade path that "
               "returns to a finished part of the cut; use a smaller snap threshold or 0)");
-    plans.push_back({tet.record, tet.ordinary, tet.nodes, *id});
+    plans.push_back({tet.record, tet.ordinary, tet.nodes, tet.from, *id});
   }
 
   CutStepReport report;
@@ -98,12 +95,19 @@ CutStepReport NonProgressiveCutter::step(const BladePose& from, const BladePose&
     if (snapped_.count(a) || snapped_.count(b)) {
       cut_at_vertex_.insert(edge);  // the cut already passes through that end
     } else if (snap_threshold_ > 0.0) {
-      if (t < snap_threshold_) snap_candidates_[a].emplace_back(edge, t);
-      if (1.0 - t < snap_threshold_) snap_candidates_[b].emplace_back(edge, 1.0 - t);
+      // The hybrid snaps in the core only (paper §2.1): not a vertex of the original surface.
+      const auto may_snap = [&](fem::NodeId v) {
+        return hull_cutting_ == HullCutting::non_progressive || !is_hull(std::span(&v, 1));
+      };
+      // A vertex of a tet whose cut is finished (pieces no longer tracked) cannot move onto
+      // the cut: that tet's edge points at it could not be taken back.
+      const auto open_to_snap = [&](fem::NodeId v) { return may_snap(v) && !finished_.count(v); };
+      if (t < snap_threshold_ && open_to_snap(a)) snap_candidates_[a].emplace_back(edge, t);
+      if (1.0 - t < snap_threshold_ && open_to_snap(b)) snap_candidates_[b].emplace_back(edge, 1.0 - t);
     }
   }
   for (const auto& [face, point] : observation.fronts) last_fronts_[face] = point.weights;
-  apply(plans, report, start_time);
+  apply(plans, report, start_time, &observation.fronts);
   return report;
 }
 
@@ -119,7 +123,7 @@ CutStepReport NonProgressiveCutter::withdraw() {
     if (!id)
       throw std::logic_error("NonProgressiveCutter::withdraw: no frozen state for " +
                              to_string(frozen));
-    plans.push_back({key, fem::kInvalidTet, tet.nodes, *id});
+    plans.push_back({key, fem::kInvalidTet, tet.nodes, tet.state, *id});
   }
   // The front points of the partial classes become nodes (shared by the tets on both sides).
   const std::span<const fem::Vec3> current = grid_.positions();
@@ -138,36 +142,56 @@ CutStepReport NonProgressiveCutter::withdraw() {
                          detail::interpolate(current, face.nodes, weights), report));
     }
   }
-  apply(plans, report, start_time);
+  apply(plans, report, start_time, nullptr);
   front_nodes_.clear();  // crack tips now, no longer temporary
   last_fronts_.clear();
   return report;
 }
 
 void NonProgressiveCutter::apply(const std::vector<Plan>& plans, CutStepReport& report,
-                                 std::chrono::steady_clock::time_point start_time) {
+                                 std::chrono::steady_clock::time_point start_time,
+                                 const std::map<fem::FaceKey, detail::FrontPoint>* fronts) {
   const StateCatalog& catalog = machine_.catalog();
   // 1. Who waits after this step and who is cut now.
   std::vector<CutTet> cut_now;
+  std::set<int> hull_rebuild;  // hull tets of the hybrid whose SS pattern changes
+  CutterCounters& counters = report.counters;
   for (const Plan& plan : plans) {
     const CutPhase phase = catalog.class_of(plan.to).phase;
+    const bool changed = plan.from != plan.to;
     if (phase == CutPhase::cutting) {
-      if (plan.waiting >= 0) {
-        waiting_.at(plan.waiting).state = plan.to;
-      } else {
-        const int key = next_key_++;
-        waiting_[key] = {plan.nodes, plan.to, 0, {plan.ordinary}};
+      int key = plan.waiting;
+      if (key < 0) {
+        key = next_key_++;
+        const bool progressive = hull_cutting_ == HullCutting::progressive && is_hull(plan.nodes);
+        waiting_[key] = {plan.nodes, plan.to, 0, 0, progressive, {plan.ordinary}};
         waiting_of_piece_[plan.ordinary] = key;
+      }
+      WaitingTet& tet = waiting_.at(key);
+      tet.state = plan.to;
+      if (tet.progressive) {
+        if (changed) {
+          hull_rebuild.insert(key);
+          counters.transitions +=
+              static_cast<int>(machine_.shortest_transitions(plan.from, plan.to)->size());
+        } else {
+          ++counters.temporary_updates;
+        }
       }
       continue;
     }
     std::vector<fem::TetId> pieces{plan.ordinary};
     if (plan.waiting >= 0) {
-      pieces = waiting_.at(plan.waiting).pieces;
+      const WaitingTet& tet = waiting_.at(plan.waiting);
+      if (tet.progressive && catalog.at(plan.from).state.cut_edges != 0)
+        ++counters.temporary_deletions;  // its temporary SS sub-tets give way to the end pattern
+      pieces = tet.pieces;
       for (fem::TetId t : pieces) waiting_of_piece_.erase(t);
       waiting_.erase(plan.waiting);
     }
     if (phase == CutPhase::start) continue;  // withdrawn before any edge was cut: still whole
+    if (plan.waiting < 0 && hull_cutting_ == HullCutting::progressive && is_hull(plan.nodes))
+      ++counters.shortcuts;  // a hull tet from start to end within one step: MES at once
     cut_now.push_back({plan.nodes, plan.to, pieces});
   }
 
@@ -175,8 +199,9 @@ void NonProgressiveCutter::apply(const std::vector<Plan>& plans, CutStepReport& 
   // open now: cut edges no waiting tet holds any more.
   std::set<int> relabel;  // cut tets to build again: a point opened or a vertex snapped
   if (snap_threshold_ > 0.0) decide_snaps(cut_now, relabel, report);
-  std::set<fem::EdgeKey> held;
+  std::set<fem::EdgeKey> held;  // edges a waiting (non-progressive) tet holds joined
   for (const auto& [key, tet] : waiting_) {
+    if (tet.progressive) continue;
     const CutState& state = catalog.at(tet.state).state;
     for (int e = 0; e < 6; ++e)
       if (state.edge_is_cut(e)) held.insert(fem::edge_key_of(tet.nodes, e));
@@ -215,6 +240,15 @@ void NonProgressiveCutter::apply(const std::vector<Plan>& plans, CutStepReport& 
     for (int e = 0; e < 6; ++e)
       if (state.edge_is_cut(e) && opening.count(fem::edge_key_of(tet.nodes, e))) relabel.insert(key);
   }
+  for (const auto& [key, tet] : waiting_) {
+    if (!tet.progressive) continue;
+    const CutState& state = catalog.at(tet.state).state;
+    for (int e = 0; e < 6; ++e)
+      if (state.edge_is_cut(e) && opening.count(fem::edge_key_of(tet.nodes, e)))
+        hull_rebuild.insert(key);
+  }
+  // The hull's front nodes follow the blade (hybrid; not on withdrawal: they become crack tips).
+  if (fronts && hull_cutting_ == HullCutting::progressive) update_hull_fronts(*fronts, report);
 
   // 3. Re-label the cut tets whose points opened (same sub-tets, the other side's copies).
   for (int key : relabel) {
@@ -228,7 +262,23 @@ void NonProgressiveCutter::apply(const std::vector<Plan>& plans, CutStepReport& 
     tet.pieces = replace(tet.pieces, mes_pieces(tet.nodes, tet.state, report), report);
     keep_if_unopened(tet);
   }
-  // 5. Waiting tets split where cut neighbours split their edges.
+  // 5. Hull tets of the hybrid under a new SS pattern, then waiting core tets split where cut
+  // neighbours split their edges and hull neighbours their faces.
+  for (int key : hull_rebuild) {
+    WaitingTet& tet = waiting_.at(key);
+    const SubdivisionPattern pattern = ss_pattern(catalog.at(tet.state).state, tet.nodes);
+    std::vector<fem::TetNodes> pieces;
+    for (const auto& sub_tet : pattern.tets) {
+      fem::TetNodes ids{};
+      for (std::size_t k = 0; k < 4; ++k) ids[k] = node_for(mesh_node(sub_tet[k], tet.nodes), report);
+      pieces.push_back(ids);
+    }
+    if (pieces.size() == 1 && pieces.front() == tet.nodes && tet.pieces.size() == 1 &&
+        mesh_.tet(tet.pieces.front()) == tet.nodes)
+      continue;  // still whole (a notch within one face)
+    tet.pieces = replace(tet.pieces, pieces, report);
+    for (fem::TetId t : tet.pieces) waiting_of_piece_[t] = key;
+  }
   refine_waiting_tets(report);
 
   report.counters.seconds =
@@ -236,10 +286,65 @@ void NonProgressiveCutter::apply(const std::vector<Plan>& plans, CutStepReport& 
   totals_ += report.counters;
 }
 
+bool NonProgressiveCutter::is_hull(std::span<const fem::NodeId> nodes) const {
+  for (fem::NodeId n : nodes)
+    if (static_cast<std::size_t>(n) >= original_surface_.size() ||
+        original_surface_[static_cast<std::size_t>(n)])
+      return true;
+  return false;
+}
+
+// The front nodes the hull tets' SS patterns use: made where new, moved with the blade where they
+// exist, dropped where no hull tet uses them any more (left unused, as ProgressiveCutter does).
+void NonProgressiveCutter::update_hull_fronts(const std::map<fem::FaceKey, detail::FrontPoint>& fronts,
+                                              CutStepReport& report) {
+  const StateCatalog& catalog = machine_.catalog();
+  std::set<fem::FaceKey> needed;
+  for (const auto& [key, tet] : waiting_) {
+    if (!tet.progressive) continue;
+    for (const auto& sub_tet : ss_pattern(catalog.at(tet.state).state, tet.nodes).tets)
+      for (const PatternNode& node : sub_tet)
+        if (node.kind == PatternNodeKind::face_point) needed.insert(mesh_node(node, tet.nodes).face);
+  }
+  std::map<fem::FaceKey, fem::NodeId> kept;
+  for (const fem::FaceKey& face : needed) {
+    const auto front = fronts.find(face);
+    const auto existing = front_nodes_.find(face);
+    std::array<double, 3> weights{};
+    fem::Vec3 current_point;
+    if (front != fronts.end()) {
+      weights = front->second.weights;
+      current_point = front->second.position;
+    } else {
+      // A tet the tissue moved off the blade keeps its last front.
+      weights = last_fronts_.at(face);
+      current_point = detail::interpolate(grid_.positions(), face.nodes, weights);
+    }
+    const fem::Vec3 rest = detail::interpolate(mesh_.rest_positions(), face.nodes, weights);
+    const auto& [a, b, c] = face.nodes;
+    CutNode placed{fem::kInvalidNode, PatternNodeKind::face_point, {a, b, c}, weights,
+                   fem::kInvalidNode};
+    if (existing != front_nodes_.end()) {
+      kept.emplace(face, existing->second);
+      if (front == fronts.end()) continue;
+      mesh_.set_rest_position(existing->second, rest);
+      grid_.move_node(mesh_, existing->second, current_point);
+      placed.node = existing->second;
+      report.change.moved_nodes.push_back(placed);
+    } else {
+      kept.emplace(face, add_node(placed, rest, current_point, report));
+    }
+  }
+  front_nodes_.swap(kept);
+}
+
 void NonProgressiveCutter::keep_if_unopened(const CutTet& tet) {
   bool pending = has_joined_edge(tet.nodes, tet.state);
   for (fem::NodeId n : tet.nodes) pending = pending || snap_candidates_.count(n) > 0;
-  if (!pending) return;  // finished: its pieces are ordinary
+  if (!pending) {  // finished: its pieces are ordinary
+    if (snap_threshold_ > 0.0) finished_.insert(tet.nodes.begin(), tet.nodes.end());
+    return;
+  }
   const int key = next_key_++;
   unopened_.emplace(key, tet);
   for (fem::TetId t : tet.pieces) unopened_of_piece_[t] = key;
@@ -255,9 +360,11 @@ bool NonProgressiveCutter::has_joined_edge(const fem::TetNodes& nodes, StateId s
 void NonProgressiveCutter::refine_waiting_tets(CutStepReport& report) {
   const StateCatalog& catalog = machine_.catalog();
   for (auto& [key, tet] : waiting_) {
+    if (tet.progressive) continue;
     const CutState& state = catalog.at(tet.state).state;
-    std::uint8_t mask = 0;
+    std::uint8_t mask = 0, face_mask = 0;
     std::vector<EdgeSplit> splits;
+    std::vector<FaceSplit> face_splits;
     for (int e = 0; e < 6; ++e) {
       const fem::EdgeKey edge = fem::edge_key_of(tet.nodes, e);
       const auto joined = joined_.find(edge);
@@ -265,12 +372,20 @@ void NonProgressiveCutter::refine_waiting_tets(CutStepReport& report) {
       mask = static_cast<std::uint8_t>(mask | 1u << e);
       splits.push_back({edge, joined->second});
     }
-    if (mask == tet.refined_edges) continue;
-    if (tet.refined_edges != 0) ++report.counters.temporary_deletions;
+    for (int f = 0; f < 4; ++f) {
+      const fem::FaceKey face = fem::face_key_of(tet.nodes, f);
+      const auto front = front_nodes_.find(face);
+      if (front == front_nodes_.end()) continue;
+      face_mask = static_cast<std::uint8_t>(face_mask | 1u << f);
+      face_splits.push_back({face, front->second});
+    }
+    if (mask == tet.refined_edges && face_mask == tet.refined_faces) continue;
+    if (tet.refined_edges != 0 || tet.refined_faces != 0) ++report.counters.temporary_deletions;
     ++report.counters.conformity_refinements;
-    tet.pieces = replace(tet.pieces, refine_at_edge_points(tet.nodes, splits), report);
+    tet.pieces = replace(tet.pieces, refine_at_points(tet.nodes, face_splits, splits), report);
     for (fem::TetId t : tet.pieces) waiting_of_piece_[t] = key;
     tet.refined_edges = mask;
+    tet.refined_faces = face_mask;
   }
 }
 

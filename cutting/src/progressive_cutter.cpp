@@ -61,8 +61,9 @@ bool ProgressiveCutter::is_hull(std::span<const fem::NodeId> nodes) const {
 
 std::vector<IncisionPoint> ProgressiveCutter::open_incision() const {
   std::vector<IncisionPoint> points;
-  for (const auto& [key, node] : edge_copies_) points.push_back({node, is_hull(key.first.nodes)});
-  for (const auto& [face, node] : front_nodes_) points.push_back({node, is_hull(face.nodes)});
+  for (const auto& [key, node] : edge_copies_)
+    points.push_back({node, {key.first.nodes[0], key.first.nodes[1], fem::kInvalidNode}});
+  for (const auto& [face, node] : front_nodes_) points.push_back({node, face.nodes});
   // Crack tips a withdrawal or the tissue's motion left behind are not tracked (their faces are
   // forgotten); they lie behind the blade, so the farthest open point is still found.
   return points;

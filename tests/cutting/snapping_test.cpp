@@ -224,7 +224,7 @@ TEST(Snapping, RandomSweepsKeepTheMeshValid) {
 
 TEST(Snapping, OnlyMesSnapsAndThresholdsAreChecked) {
   fem::TetMesh mesh = box_6();
-  EXPECT_THROW(Cutter(CutterVariant::hybrid, mesh, {}, 0.05), std::invalid_argument);
+  EXPECT_THROW(Cutter(CutterVariant::progressive_ss, mesh, {}, 0.05), std::invalid_argument);
   EXPECT_THROW(Cutter(CutterVariant::mes, mesh, {}, 0.5), std::invalid_argument);
   EXPECT_THROW(Cutter(CutterVariant::mes, mesh, {}, -0.1), std::invalid_argument);
   EXPECT_NO_THROW(Cutter(CutterVariant::mes, mesh, {}, 0.15));

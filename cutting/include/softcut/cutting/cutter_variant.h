@@ -5,8 +5,9 @@
 //
 //   progressive-ss           ProgressiveCutter, shortcuts off
 //   progressive-ss-shortcut  ProgressiveCutter, shortcuts on
-//   hybrid                   ProgressiveCutter, shortcuts on, core front nodes frozen
-//                            (CoreFronts::frozen; README "Hybrid")
+//   hybrid                   NonProgressiveCutter with HullCutting::progressive: the paper's
+//                            hybrid, the hull progressive, the core non-progressive (README
+//                            "Hybrid"); snapping in the core
 //   mes                      NonProgressiveCutter: every tet cut once with its MES pattern after
 //                            the blade has left it (README "Non-progressive")
 //   element-deletion         ElementDeletionCutter (the baseline)
@@ -35,13 +36,15 @@ std::vector<CutterVariant> all_cutter_variants();
 class Cutter {
  public:
   // The mesh must outlive the cutter and be edited only through it. `snap_threshold` (a fraction
-  // of the edge length, 0 = off) is built for mes only: std::invalid_argument for another
+  // of the edge length, 0 = off) is built for mes and hybrid: std::invalid_argument for another
   // variant with a threshold > 0, or a threshold outside [0, 0.5).
   Cutter(CutterVariant variant, fem::TetMesh& mesh,
          std::span<const fem::Vec3> current_positions = {}, double snap_threshold = 0.0);
 
   // Whether `variant` supports snapping.
-  static bool snaps(CutterVariant variant) { return variant == CutterVariant::mes; }
+  static bool snaps(CutterVariant variant) {
+    return variant == CutterVariant::mes || variant == CutterVariant::hybrid;
+  }
 
   CutStepReport step(const BladePose& from, const BladePose& to,
                      std::span<const fem::Vec3> current_positions = {});

@@ -32,9 +32,24 @@ struct EdgeSplit {
   fem::NodeId point;    // the node inside it
 };
 
+// A point inside a face of the tet (a crack-front node a progressively cut neighbour made, in the
+// hybrid): the face is split into three from it before any edge is bisected, so that a face
+// holding it and one edge point becomes the fan of four triangles from the face point, the SS
+// patterns' rule for such a face (subdivision_pattern.h).
+struct FaceSplit {
+  fem::FaceKey face;
+  fem::NodeId point;
+};
+
 // The pieces (global ids) of `tet` split at `splits` (edges of the tet, each at most once; empty
 // gives the tet itself). Throws std::invalid_argument for an edge not of the tet or repeated.
 std::vector<fem::TetNodes> refine_at_edge_points(const fem::TetNodes& tet,
                                                  std::span<const EdgeSplit> splits);
+
+// Face points first (each piece holding the face split in three), then the edge points as above.
+// Throws std::invalid_argument for a face not of the tet.
+std::vector<fem::TetNodes> refine_at_points(const fem::TetNodes& tet,
+                                            std::span<const FaceSplit> face_splits,
+                                            std::span<const EdgeSplit> edge_splits);
 
 }  // namespace softcut::cutting

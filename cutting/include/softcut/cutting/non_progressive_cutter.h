@@ -56,6 +56,19 @@
 
 namespace softcut::cutting {
 
+namespace detail {
+struct FrontPoint;  // cut_geometry.h
+}
+
+// How the hull (tets with a vertex on the original surface, Zhang et al. 2009 Fig. 4) is cut:
+//   non_progressive: like the core (the mes variant);
+//   progressive:     the paper's hybrid: hull tets are cut progressively (their SS pattern while
+//                    the blade is in them, front nodes following the blade, edge points opened at
+//                    once where no core tet waits), the core non-progressively. A waiting core tet
+//                    beside a hull tet is refined, unopened, at the hull tet's front node on their
+//                    shared face as well (refine_at_points), so the mesh conforms after every step.
+enum class HullCutting { non_progressive, progressive };
+
 class NonProgressiveCutter {
  public:
   // Cuts `mesh` in place; the mesh must outlive the cutter and be edited only through it.
@@ -63,7 +76,8 @@ class NonProgressiveCutter {
   // Throws std::invalid_argument for a snap threshold outside [0, 0.5).
   explicit NonProgressiveCutter(fem::TetMesh& mesh,
                                 std::span<const fem::Vec3> current_positions = {},
-                                double snap_threshold = 0.0);
+                                double snap_threshold = 0.0,
+                                HullCutting hull = HullCutting::non_progressive);
 
   // Mean ratio below which a snap may not push a tet (unless it was already lower): Sandia's
   // krino uses 0.2 for the same decision.
@@ -91,6 +105,8 @@ class NonProgressiveCutter {
     fem::TetNodes nodes{};
     StateId state = -1;
     std::uint8_t refined_edges = 0;  // local edges it is refined at (cut and split elsewhere)
+    std::uint8_t refined_faces = 0;  // local faces it is refined at (a hull neighbour's front)
+    bool progressive = false;        // a hull tet of the hybrid: its SS pattern
     std::vector<fem::TetId> pieces;  // the tet itself while unrefined
   };
   struct CutTet {
@@ -104,11 +120,16 @@ class NonProgressiveCutter {
     int waiting = -1;                        // key into waiting_, or -1 for an ordinary tet
     fem::TetId ordinary = fem::kInvalidTet;  // the ordinary tet, if waiting == -1
     fem::TetNodes nodes{};
+    StateId from = -1;
     StateId to = -1;
   };
 
   void apply(const std::vector<Plan>& plans, CutStepReport& report,
-             std::chrono::steady_clock::time_point start_time);
+             std::chrono::steady_clock::time_point start_time,
+             const std::map<fem::FaceKey, detail::FrontPoint>* fronts);
+  void update_hull_fronts(const std::map<fem::FaceKey, detail::FrontPoint>& fronts,
+                          CutStepReport& report);
+  bool is_hull(std::span<const fem::NodeId> nodes) const;
   fem::NodeId add_node(const CutNode& placement, fem::Vec3 rest, fem::Vec3 current,
                        CutStepReport& report);
   fem::NodeId node_for(const MeshPatternNode& node, CutStepReport& report);
@@ -142,13 +163,15 @@ class NonProgressiveCutter {
   std::set<fem::EdgeKey> opened_;               // edges whose point is two nodes
   std::map<std::pair<fem::EdgeKey, fem::NodeId>, fem::NodeId> edge_copies_;  // opened edges
   std::map<fem::FaceKey, std::array<double, 3>> last_fronts_;  // weights, for withdraw()
-  std::map<fem::FaceKey, fem::NodeId> front_nodes_;            // made by withdraw()
+  std::map<fem::FaceKey, fem::NodeId> front_nodes_;  // hull fronts (hybrid), and withdraw()'s
   double snap_threshold_ = 0.0;
+  HullCutting hull_cutting_ = HullCutting::non_progressive;
   // Snap candidates: vertex -> crossed edges at it and the crossing's distance from it (fraction).
   std::map<fem::NodeId, std::vector<std::pair<fem::EdgeKey, double>>> snap_candidates_;
   std::set<fem::NodeId> snapped_;                  // vertices on the cut
   std::map<fem::NodeId, fem::NodeId> snapped_copy_;  // their copy for the side across the cut
   std::set<fem::EdgeKey> cut_at_vertex_;           // crossed edges whose crossing is a snapped end
+  std::set<fem::NodeId> finished_;                 // vertices of cut tets no longer tracked
   CutterCounters totals_;
 };
 

@@ -1,0 +1,149 @@
+// The paper's hybrid (NonProgressiveCutter with HullCutting::progressive): hull tets cut
+// progressively, core tets once after the blade has left them. Valid after every step, the
+// progressive cut's tets at the end, fewer during the cut, and a lag in the core only (Fig. 12c).
+#include <gtest/gtest.h>
+
+#include "cut_checks.h"
+
+#include <random>
+#include <string>
+
+#include "softcut/cutting/element_deletion.h"
+#include "softcut/cutting/non_progressive_cutter.h"
+#include "softcut/cutting/progressive_cutter.h"
+#include "softcut/fem/mesh_generators.h"
+#include "softcut/fem/topology_change.h"
+
+namespace softcut::cutting {
+namespace {
+
+using testing::expect_valid;
+using testing::tilted_blade;
+
+fem::TetMesh box_6() {
+  fem::BoxMeshSpec spec;
+  spec.cells = {6, 6, 6};
+  return fem::make_box_mesh(spec);
+}
+
+TEST(Hybrid, HullProgressiveCoreNonProgressiveValidAfterEveryStep) {
+  const int steps = 40;
+  const auto y_at = [&](int k) { return -0.45 + 1.95 * k / steps; };
+  fem::TetMesh reference = box_6();
+  ProgressiveCutter progressive(reference, ShortcutMode::on);
+  fem::TetMesh mesh = box_6();
+  const double volume = mesh.total_volume();
+  NonProgressiveCutter hybrid(mesh, {}, 0.0, HullCutting::progressive);
+  long long tets_progressive = 0, tets_hybrid = 0;
+  double worst_hull_lag = 0.0, worst_core_lag = 0.0;
+  // Surface points: on an edge or face with a boundary node; core points: two edges deep or more.
+  const std::vector<int> depth = surface_depth(mesh, 2);
+  const auto farthest = [&](const fem::TetMesh& m, const std::vector<IncisionPoint>& points, bool surface) {
+    double y = -1e9;
+    for (const IncisionPoint& p : points)
+      if ((depth_of(p, depth) == 0) == surface && (surface || depth_of(p, depth) >= 2))
+        y = std::max(y, m.rest_position(p.node).y());
+    return y;
+  };
+  for (int k = 0; k < steps; ++k) {
+    const std::string context = "step " + std::to_string(k);
+    progressive.step(tilted_blade(y_at(k)), tilted_blade(y_at(k + 1)));
+    const CutStepReport report = hybrid.step(tilted_blade(y_at(k)), tilted_blade(y_at(k + 1)));
+    expect_valid(mesh, volume, context);
+    const auto problems = fem::check_topology_change(mesh, to_fem_change(report.change, mesh));
+    ASSERT_TRUE(problems.empty()) << context << ": " << problems.front();
+    tets_progressive += static_cast<long long>(reference.num_tets());
+    tets_hybrid += static_cast<long long>(mesh.num_tets());
+    // While the blade is inside (y in [0.2, 0.8]): the hull incision keeps up with the blade, the
+    // core's lags.
+    if (y_at(k + 1) > 0.2 && y_at(k + 1) < 0.8) {
+      const auto points = hybrid.open_incision();
+      worst_hull_lag = std::max(worst_hull_lag, y_at(k + 1) - farthest(mesh, points, true));
+      worst_core_lag = std::max(worst_core_lag, y_at(k + 1) - farthest(mesh, points, false));
+    }
+  }
+  EXPECT_EQ(mesh.connected_components().count, 2);
+  EXPECT_EQ(mesh.num_tets(), reference.num_tets());
+  EXPECT_LT(tets_hybrid, tets_progressive);
+  EXPECT_GT(hybrid.totals().temporary_updates, 0);  // hull front nodes followed the blade
+  EXPECT_GT(hybrid.totals().conformity_refinements, 0);
+  // The blade's tilt (0.1 per unit across the box) bounds the hull lag; the core lags by at
+  // least a third of a 1/6 cell at its worst.
+  EXPECT_LT(worst_hull_lag, 0.1);
+  EXPECT_GT(worst_core_lag, worst_hull_lag + 1.0 / 18.0);
+  RecordProperty("worst_hull_lag_x1000", static_cast<int>(1000 * worst_hull_lag));
+  RecordProperty("worst_core_lag_x1000", static_cast<int>(1000 * worst_core_lag));
+}
+
+// Random sweeps, through or withdrawn, with and without core snapping: valid after every step,
+// and without snapping the progressive cut's tets at the end. A failure prints its seed.
+TEST(Hybrid, RandomSweepsKeepTheMeshValid) {
+  int refused = 0, compared = 0, pinched = 0;
+  for (unsigned seed = 1; seed <= 40; ++seed) {
+    std::mt19937 random(seed);
+    std::uniform_real_distribution<double> uniform(0.0, 1.0);
+    fem::BoxMeshSpec spec;
+    spec.cells = {5, 4, 5};
+    const fem::Vec3 centre(0.2 + 0.6 * uniform(random), 0.2 + 0.6 * uniform(random),
+                           0.2 + 0.6 * uniform(random));
+    std::normal_distribution<double> gaussian;
+    const fem::Vec3 normal =
+        fem::Vec3(gaussian(random), gaussian(random), gaussian(random)).normalized();
+    const fem::Vec3 along = normal.unitOrthogonal(), across = normal.cross(along);
+    const double reach = std::sqrt(3.0);
+    const double stop = uniform(random) < 0.5 ? 1.2 * reach : (uniform(random) * 0.6 - 0.3) * reach;
+    const int steps = 4 + static_cast<int>(uniform(random) * 16);
+    auto pose = [&](int k) {
+      const double s = -1.2 * reach + (stop + 1.2 * reach) * k / steps;
+      return BladePose{{centre + s * across - reach * along, centre + s * across + reach * along}};
+    };
+    const double snap = seed % 3 == 0 ? 0.15 : 0.0;
+    fem::TetMesh mesh = fem::make_box_mesh(spec);
+    fem::TetMesh reference = mesh;
+    const double volume = mesh.total_volume();
+    NonProgressiveCutter hybrid(mesh, {}, snap, HullCutting::progressive);
+    ProgressiveCutter progressive(reference, ShortcutMode::on);
+    try {
+      for (int k = 0; k < steps; ++k) {
+        progressive.step(pose(k), pose(k + 1));
+        const CutStepReport report = hybrid.step(pose(k), pose(k + 1));
+        const std::string context = "seed " + std::to_string(seed) + " step " + std::to_string(k);
+        // While a core tet waits beside an opened hull crack, the crack may be pinched along a
+        // seam (non-manifold boundary, README "Hybrid"); nothing else may be wrong.
+        for (const auto& violation : mesh.validate()) {
+          ASSERT_TRUE(is_acceptable_after_deletion(violation)) << context << ": " << violation.message;
+          ++pinched;
+        }
+        if (snap == 0.0) {
+          EXPECT_NEAR(mesh.total_volume(), volume, 1e-12 * volume) << context;
+        }
+        const auto problems = fem::check_topology_change(mesh, to_fem_change(report.change, mesh));
+        ASSERT_TRUE(problems.empty()) << context << ": " << problems.front();
+      }
+      progressive.withdraw();
+      const auto report = hybrid.withdraw();
+      const auto violations = mesh.validate();
+      ASSERT_TRUE(violations.empty()) << "seed " << seed << " withdrawn: " << violations.front().message;
+      ASSERT_TRUE(fem::check_topology_change(mesh, to_fem_change(report.change, mesh)).empty());
+      mesh.for_each_tet([&](fem::TetId t, const fem::TetNodes&) {
+        ASSERT_GT(mesh.signed_volume(t), 0.0) << "seed " << seed << " tet " << t;
+      });
+      EXPECT_EQ(mesh.connected_components().count, reference.connected_components().count)
+          << "seed " << seed;
+      if (snap == 0.0) {
+        EXPECT_EQ(mesh.num_tets(), reference.num_tets()) << "seed " << seed;
+        ++compared;
+      }
+    } catch (const std::runtime_error& error) {
+      ++refused;
+      EXPECT_NE(std::string(error.what()).find("degenerate"), std::string::npos)
+          << "seed " << seed << ": " << error.what();
+    }
+  }
+  EXPECT_LE(refused, 2);
+  EXPECT_GE(compared, 24);
+  RecordProperty("pinched_seams_seen", pinched);
+}
+
+}  // namespace
+}  // namespace softcut::cutting
