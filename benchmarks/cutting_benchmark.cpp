@@ -17,8 +17,7 @@
 #include <span>
 #include <vector>
 
-#include "softcut/cutting/element_deletion.h"
-#include "softcut/cutting/progressive_cutter.h"
+#include "softcut/cutting/cutter_variant.h"
 #include "softcut/cutting/tracking_grid.h"
 #include "softcut/fem/mesh_generators.h"
 
@@ -45,27 +44,22 @@ BladePose blade_at(int n, double y) {
   return BladePose{{on_plane(-0.5 * kCell), on_plane(3.6 * kCell)}};
 }
 
-enum class Variant { progressive, progressive_shortcut, progressive_deformed, element_deletion };
+// Every named variant (cutter_variant.h), and progressive-ss given the current positions every
+// step (the deformed-configuration path: a copy and a scan of all nodes).
+enum class Mode { named, deformed };
 
-template <Variant variant>
+template <softcut::cutting::CutterVariant variant, Mode mode = Mode::named>
 void cutter_step(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   softcut::fem::TetMesh mesh;
-  std::unique_ptr<softcut::cutting::ProgressiveCutter> progressive;
-  std::unique_ptr<softcut::cutting::ElementDeletionCutter> deletion;
+  std::unique_ptr<softcut::cutting::Cutter> cutter;
   std::vector<Vec3> current;  // the "deformed" positions: the rest ones, copied per step
   double y = 0;
   auto reset = [&] {
-    progressive.reset();
-    deletion.reset();
+    cutter.reset();
     mesh = slab(n);
     y = -0.2 * kCell;  // the blade starts outside the slab
-    if constexpr (variant == Variant::element_deletion)
-      deletion = std::make_unique<softcut::cutting::ElementDeletionCutter>(mesh);
-    else
-      progressive = std::make_unique<softcut::cutting::ProgressiveCutter>(
-          mesh, variant == Variant::progressive_shortcut ? softcut::cutting::ShortcutMode::on
-                                                         : softcut::cutting::ShortcutMode::off);
+    cutter = std::make_unique<softcut::cutting::Cutter>(variant, mesh);
   };
   reset();
   double added = 0, removed = 0, steps = 0;
@@ -76,13 +70,11 @@ void cutter_step(benchmark::State& state) {
       state.ResumeTiming();
     }
     CutStepReport report;
-    if constexpr (variant == Variant::element_deletion) {
-      report = deletion->step(blade_at(n, y), blade_at(n, y + kAdvance));
-    } else if constexpr (variant == Variant::progressive_deformed) {
+    if constexpr (mode == Mode::deformed) {
       current.assign(mesh.rest_positions().begin(), mesh.rest_positions().end());
-      report = progressive->step(blade_at(n, y), blade_at(n, y + kAdvance), current);
+      report = cutter->step(blade_at(n, y), blade_at(n, y + kAdvance), current);
     } else {
-      report = progressive->step(blade_at(n, y), blade_at(n, y + kAdvance));
+      report = cutter->step(blade_at(n, y), blade_at(n, y + kAdvance));
     }
     benchmark::DoNotOptimize(report);
     y += kAdvance;
@@ -98,10 +90,13 @@ void cutter_step(benchmark::State& state) {
 // 18 n^2 tets: 1 152, 10 368, 41 472, 101 250.
 #define SOFTCUT_CUTTER_SIZES ->Arg(8)->Arg(24)->Arg(48)->Arg(75)->Unit(benchmark::kMicrosecond)
 
-BENCHMARK(cutter_step<Variant::progressive>) SOFTCUT_CUTTER_SIZES;
-BENCHMARK(cutter_step<Variant::progressive_shortcut>) SOFTCUT_CUTTER_SIZES;
-BENCHMARK(cutter_step<Variant::progressive_deformed>) SOFTCUT_CUTTER_SIZES;
-BENCHMARK(cutter_step<Variant::element_deletion>) SOFTCUT_CUTTER_SIZES;
+using softcut::cutting::CutterVariant;
+BENCHMARK(cutter_step<CutterVariant::progressive_ss>) SOFTCUT_CUTTER_SIZES;
+BENCHMARK(cutter_step<CutterVariant::progressive_ss_shortcut>) SOFTCUT_CUTTER_SIZES;
+BENCHMARK(cutter_step<CutterVariant::progressive_ss, Mode::deformed>) SOFTCUT_CUTTER_SIZES;
+BENCHMARK(cutter_step<CutterVariant::hybrid>) SOFTCUT_CUTTER_SIZES;
+BENCHMARK(cutter_step<CutterVariant::mes>) SOFTCUT_CUTTER_SIZES;
+BENCHMARK(cutter_step<CutterVariant::element_deletion>) SOFTCUT_CUTTER_SIZES;
 
 // Keeping the candidate grid on the current positions, per step, at 18 n^2 tets: following a
 // small motion (under the margin: a scan, no refit), following a motion of every node beyond the

@@ -25,6 +25,7 @@ softcut_library(cutting
     src/progressive_cutter.cpp
     src/non_progressive_cutter.cpp
     src/element_deletion.cpp
+    src/nearest_node_cutter.cpp
     src/cutter_variant.cpp
     src/node_positions.cpp
     src/topology_change.cpp

@@ -7,12 +7,13 @@
 namespace softcut::cutting {
 namespace {
 
-constexpr std::array<std::pair<CutterVariant, std::string_view>, 5> kNames{{
+constexpr std::array<std::pair<CutterVariant, std::string_view>, 6> kNames{{
     {CutterVariant::progressive_ss, "progressive-ss"},
     {CutterVariant::progressive_ss_shortcut, "progressive-ss-shortcut"},
     {CutterVariant::hybrid, "hybrid"},
     {CutterVariant::mes, "mes"},
     {CutterVariant::element_deletion, "element-deletion"},
+    {CutterVariant::nearest_node, "nearest-node"},
 }};
 
 }  // namespace
@@ -22,9 +23,7 @@ CutterVariant parse_cutter_variant(std::string_view name) {
     if (text == name) return variant;
   std::string known;
   for (const auto& [variant, text] : kNames) known += (known.empty() ? "" : ", ") + std::string(text);
-  const bool unbuilt = name == "nearest-node";
-  throw std::invalid_argument("cutter variant '" + std::string(name) + "' " +
-                              (unbuilt ? "is not built" : "is unknown") + "; known: " + known);
+  throw std::invalid_argument("cutter variant '" + std::string(name) + "' is unknown; known: " + known);
 }
 
 std::string_view to_string(CutterVariant variant) {
@@ -61,6 +60,9 @@ Cutter::Cutter(CutterVariant variant, fem::TetMesh& mesh,
       return;
     case CutterVariant::element_deletion:
       cutter_ = std::make_unique<ElementDeletionCutter>(mesh, current_positions);
+      return;
+    case CutterVariant::nearest_node:
+      cutter_ = std::make_unique<NearestNodeCutter>(mesh, current_positions);
       return;
   }
   throw std::invalid_argument("Cutter: bad CutterVariant");

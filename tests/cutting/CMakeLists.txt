@@ -23,6 +23,7 @@ softcut_add_test(cutting_geometry_tests
     spatial_grid_test.cpp
     mes_through_cut_test.cpp
     element_deletion_test.cpp
+    nearest_node_test.cpp
     cutter_variant_test.cpp
   LIBS softcut::cutting)
 

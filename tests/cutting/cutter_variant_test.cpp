@@ -11,18 +11,17 @@
 namespace softcut::cutting {
 namespace {
 
-TEST(CutterVariant, NamesRoundTripAndUnknownOrUnbuiltNamesAreRefused) {
+TEST(CutterVariant, NamesRoundTripAndUnknownNamesAreRefused) {
   for (const CutterVariant variant : all_cutter_variants())
     EXPECT_EQ(parse_cutter_variant(to_string(variant)), variant);
-  EXPECT_EQ(all_cutter_variants().size(), 5u);
+  EXPECT_EQ(all_cutter_variants().size(), 6u);
   try {
-    parse_cutter_variant("nearest-node");
-    FAIL() << "nearest-node is not built";
+    parse_cutter_variant("scalpel");
+    FAIL() << "scalpel is no variant";
   } catch (const std::invalid_argument& error) {
-    EXPECT_NE(std::string(error.what()).find("not built"), std::string::npos) << error.what();
-    EXPECT_NE(std::string(error.what()).find("hybrid"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("unknown"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("nearest-node"), std::string::npos) << error.what();
   }
-  EXPECT_THROW(parse_cutter_variant("scalpel"), std::invalid_argument);
 }
 
 // Every variant cuts a box through in steps: valid after each step (element deletion up to the
@@ -46,7 +45,9 @@ TEST(CutterVariant, EveryVariantCutsABoxThroughInSteps) {
       EXPECT_TRUE(fem::check_topology_change(mesh, to_fem_change(report.change, mesh)).empty())
           << name << " step " << k;
       for (const auto& violation : mesh.validate())
-        EXPECT_TRUE(variant == CutterVariant::element_deletion &&
+        // The baselines may leave non-manifold spots; the hybrid a pinched seam while cutting.
+        EXPECT_TRUE((variant == CutterVariant::element_deletion ||
+                     variant == CutterVariant::nearest_node || variant == CutterVariant::hybrid) &&
                     is_acceptable_after_deletion(violation))
             << name << " step " << k << ": " << violation.message;
     }

@@ -11,7 +11,7 @@
 //   mes                      NonProgressiveCutter: every tet cut once with its MES pattern after
 //                            the blade has left it (README "Non-progressive")
 //   element-deletion         ElementDeletionCutter (the baseline)
-// Not built (parse_cutter_variant says so): nearest-node (baseline).
+//   nearest-node             NearestNodeCutter (the baseline separating along existing faces)
 
 #include <memory>
 #include <span>
@@ -21,14 +21,22 @@
 #include <vector>
 
 #include "softcut/cutting/element_deletion.h"
+#include "softcut/cutting/nearest_node_cutter.h"
 #include "softcut/cutting/non_progressive_cutter.h"
 #include "softcut/cutting/progressive_cutter.h"
 
 namespace softcut::cutting {
 
-enum class CutterVariant { progressive_ss, progressive_ss_shortcut, hybrid, mes, element_deletion };
+enum class CutterVariant {
+  progressive_ss,
+  progressive_ss_shortcut,
+  hybrid,
+  mes,
+  element_deletion,
+  nearest_node
+};
 
-// Throws std::invalid_argument naming the known variants for an unknown or unbuilt name.
+// Throws std::invalid_argument naming the known variants for an unknown name.
 CutterVariant parse_cutter_variant(std::string_view name);
 std::string_view to_string(CutterVariant variant);
 std::vector<CutterVariant> all_cutter_variants();
@@ -58,7 +66,7 @@ class Cutter {
   CutterVariant variant_;
   // unique_ptr: the cutters hold a reference to the mesh and are not movable.
   std::variant<std::unique_ptr<ProgressiveCutter>, std::unique_ptr<NonProgressiveCutter>,
-               std::unique_ptr<ElementDeletionCutter>>
+               std::unique_ptr<ElementDeletionCutter>, std::unique_ptr<NearestNodeCutter>>
       cutter_;
 };
 
