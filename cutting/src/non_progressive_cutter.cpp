@@ -195,6 +195,10 @@ void NonProgressiveCutter::apply(const std::vector<Plan>& plans, CutStepReport& 
     cut_now.push_back({plan.nodes, plan.to, pieces});
   }
 
+  // 1b. A crack through a face between two progressive tets must open there: a core tet holding
+  // a cut edge of such a face (front point on it) is cut progressively too, or the crack would be
+  // pinched along the slit from the joined edge point to the front point (README "Hybrid").
+  if (hull_cutting_ == HullCutting::progressive) promote_core_tets(hull_rebuild);
   // 2. Vertices that snap now (their crossed edges lose their points), then the edge points that
   // open now: cut edges no waiting tet holds any more.
   std::set<int> relabel;  // cut tets to build again: a point opened or a vertex snapped
@@ -209,15 +213,20 @@ void NonProgressiveCutter::apply(const std::vector<Plan>& plans, CutStepReport& 
   std::set<fem::EdgeKey> opening;
   for (const auto& [edge, node] : joined_)
     if (!held.count(edge)) opening.insert(edge);
-  for (const CutTet& tet : cut_now) {
-    const CutState& state = catalog.at(tet.state).state;
+  // Edges the cut tets, and the progressive (hull) tets of the hybrid, cut that no waiting core
+  // tet holds open at once.
+  const auto open_unheld = [&](const fem::TetNodes& nodes, StateId id) {
+    const CutState& state = catalog.at(id).state;
     for (int e = 0; e < 6; ++e) {
-      const fem::EdgeKey edge = fem::edge_key_of(tet.nodes, e);
+      const fem::EdgeKey edge = fem::edge_key_of(nodes, e);
       if (state.edge_is_cut(e) && !held.count(edge) && !opened_.count(edge) &&
           !cut_at_vertex_.count(edge))
         opening.insert(edge);
     }
-  }
+  };
+  for (const CutTet& tet : cut_now) open_unheld(tet.nodes, tet.state);
+  for (const auto& [key, tet] : waiting_)
+    if (tet.progressive) open_unheld(tet.nodes, tet.state);
   for (const fem::EdgeKey& edge : opening) {
     opened_.insert(edge);
     ++report.counters.edges_opened;
@@ -284,6 +293,45 @@ void NonProgressiveCutter::apply(const std::vector<Plan>& plans, CutStepReport& 
   report.counters.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
   totals_ += report.counters;
+}
+
+void NonProgressiveCutter::promote_core_tets(std::set<int>& hull_rebuild) {
+  const StateCatalog& catalog = machine_.catalog();
+  for (bool changed = true; changed;) {
+    changed = false;
+    std::map<fem::FaceKey, std::vector<int>> tets_of_face;
+    std::map<fem::EdgeKey, std::vector<int>> core_tets_of_edge;
+    for (const auto& [key, tet] : waiting_) {
+      const CutState& state = catalog.at(tet.state).state;
+      for (int f = 0; f < 4; ++f) tets_of_face[fem::face_key_of(tet.nodes, f)].push_back(key);
+      if (!tet.progressive)
+        for (int e = 0; e < 6; ++e)
+          if (state.edge_is_cut(e)) core_tets_of_edge[fem::edge_key_of(tet.nodes, e)].push_back(key);
+    }
+    for (const auto& [face, keys] : tets_of_face) {
+      if (keys.size() != 2 || !waiting_.at(keys[0]).progressive || !waiting_.at(keys[1]).progressive)
+        continue;
+      const WaitingTet& tet = waiting_.at(keys[0]);
+      const CutState& state = catalog.at(tet.state).state;
+      int local_face = 0;
+      while (fem::face_key_of(tet.nodes, local_face) != face) ++local_face;
+      if (!state.front_points[static_cast<std::size_t>(local_face)]) continue;
+      for (int e = 0; e < 6; ++e) {
+        const auto [a, b] = fem::kLocalEdgeVertices[static_cast<std::size_t>(e)];
+        if (a == local_face || b == local_face || !state.edge_is_cut(e)) continue;  // not on the face
+        const auto holders = core_tets_of_edge.find(fem::edge_key_of(tet.nodes, e));
+        if (holders == core_tets_of_edge.end()) continue;
+        for (int key : holders->second) {
+          WaitingTet& core = waiting_.at(key);
+          if (core.progressive) continue;
+          core.progressive = true;
+          hull_rebuild.insert(key);
+          ++promoted_;
+          changed = true;
+        }
+      }
+    }
+  }
 }
 
 bool NonProgressiveCutter::is_hull(std::span<const fem::NodeId> nodes) const {

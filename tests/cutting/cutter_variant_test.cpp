@@ -45,9 +45,9 @@ TEST(CutterVariant, EveryVariantCutsABoxThroughInSteps) {
       EXPECT_TRUE(fem::check_topology_change(mesh, to_fem_change(report.change, mesh)).empty())
           << name << " step " << k;
       for (const auto& violation : mesh.validate())
-        // The baselines may leave non-manifold spots; the hybrid a pinched seam while cutting.
+        // The baselines may leave non-manifold spots.
         EXPECT_TRUE((variant == CutterVariant::element_deletion ||
-                     variant == CutterVariant::nearest_node || variant == CutterVariant::hybrid) &&
+                     variant == CutterVariant::nearest_node) &&
                     is_acceptable_after_deletion(violation))
             << name << " step " << k << ": " << violation.message;
     }

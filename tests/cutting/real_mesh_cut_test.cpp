@@ -165,18 +165,15 @@ TEST_P(RealMeshCut, HybridDeformedAndElementDeletionVariants) {
   EXPECT_EQ(non_progressive.num_tets(), reference.num_tets()) << GetParam();
   EXPECT_EQ(non_progressive.connected_components().count, pieces) << GetParam();
 
-  // The paper's hybrid (hull progressive, core non-progressive): conforming after every step (a
-  // crack may be pinched at a seam beside a waiting core tet: non-manifold boundary only), clean
-  // once the blade has left, with the progressive cut's tets and pieces.
+  // The paper's hybrid (hull progressive, core non-progressive): valid after every step, with
+  // the progressive cut's tets and pieces at the end.
   fem::TetMesh paper_hybrid = original;
   NonProgressiveCutter true_hybrid(paper_hybrid, {}, 0.0, HullCutting::progressive);
   for (int k = 0; k < steps; ++k) {
     const auto report = true_hybrid.step(blade.at(s_at(k)), blade.at(s_at(k + 1)));
-    for (const auto& violation : paper_hybrid.validate())
-      ASSERT_TRUE(is_acceptable_after_deletion(violation)) << GetParam() << " hybrid step " << k << ": " << violation.message;
+    expect_valid(paper_hybrid, volume, GetParam() + " paper hybrid step " + std::to_string(k));
     ASSERT_TRUE(fem::check_topology_change(paper_hybrid, to_fem_change(report.change, paper_hybrid)).empty());
   }
-  expect_valid(paper_hybrid, volume, GetParam() + " hybrid after the cut");
   EXPECT_EQ(paper_hybrid.num_tets(), reference.num_tets()) << GetParam();
   EXPECT_EQ(paper_hybrid.connected_components().count, pieces) << GetParam();
 

@@ -8,7 +8,6 @@
 #include <random>
 #include <string>
 
-#include "softcut/cutting/element_deletion.h"
 #include "softcut/cutting/non_progressive_cutter.h"
 #include "softcut/cutting/progressive_cutter.h"
 #include "softcut/fem/mesh_generators.h"
@@ -78,7 +77,7 @@ TEST(Hybrid, HullProgressiveCoreNonProgressiveValidAfterEveryStep) {
 // Random sweeps, through or withdrawn, with and without core snapping: valid after every step,
 // and without snapping the progressive cut's tets at the end. A failure prints its seed.
 TEST(Hybrid, RandomSweepsKeepTheMeshValid) {
-  int refused = 0, compared = 0, pinched = 0;
+  int refused = 0, compared = 0, invalid = 0, promoted = 0;
   for (unsigned seed = 1; seed <= 40; ++seed) {
     std::mt19937 random(seed);
     std::uniform_real_distribution<double> uniform(0.0, 1.0);
@@ -108,11 +107,9 @@ TEST(Hybrid, RandomSweepsKeepTheMeshValid) {
         progressive.step(pose(k), pose(k + 1));
         const CutStepReport report = hybrid.step(pose(k), pose(k + 1));
         const std::string context = "seed " + std::to_string(seed) + " step " + std::to_string(k);
-        // While a core tet waits beside an opened hull crack, the crack may be pinched along a
-        // seam (non-manifold boundary, README "Hybrid"); nothing else may be wrong.
         for (const auto& violation : mesh.validate()) {
-          ASSERT_TRUE(is_acceptable_after_deletion(violation)) << context << ": " << violation.message;
-          ++pinched;
+          ADD_FAILURE() << context << ": " << violation.message;
+          ++invalid;
         }
         if (snap == 0.0) {
           EXPECT_NEAR(mesh.total_volume(), volume, 1e-12 * volume) << context;
@@ -139,10 +136,12 @@ TEST(Hybrid, RandomSweepsKeepTheMeshValid) {
       EXPECT_NE(std::string(error.what()).find("degenerate"), std::string::npos)
           << "seed " << seed << ": " << error.what();
     }
+    promoted += hybrid.promoted_core_tets();
   }
   EXPECT_LE(refused, 2);
   EXPECT_GE(compared, 24);
-  RecordProperty("pinched_seams_seen", pinched);
+  EXPECT_EQ(invalid, 0);
+  RecordProperty("promoted_core_tets", promoted);
 }
 
 }  // namespace

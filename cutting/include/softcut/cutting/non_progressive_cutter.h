@@ -97,6 +97,8 @@ class NonProgressiveCutter {
   std::size_t unopened_count() const { return unopened_.size(); }
   // Cut edges whose point is still one node.
   std::size_t joined_edge_count() const { return joined_.size(); }
+  // Hybrid: core tets cut progressively because a hull crack had to open through their edge.
+  int promoted_core_tets() const { return promoted_; }
   // The open incision (incision.h): the copies of opened edge points (joined ones are not open).
   std::vector<IncisionPoint> open_incision() const;
 
@@ -130,6 +132,7 @@ class NonProgressiveCutter {
   void update_hull_fronts(const std::map<fem::FaceKey, detail::FrontPoint>& fronts,
                           CutStepReport& report);
   bool is_hull(std::span<const fem::NodeId> nodes) const;
+  void promote_core_tets(std::set<int>& hull_rebuild);
   fem::NodeId add_node(const CutNode& placement, fem::Vec3 rest, fem::Vec3 current,
                        CutStepReport& report);
   fem::NodeId node_for(const MeshPatternNode& node, CutStepReport& report);
@@ -172,6 +175,7 @@ class NonProgressiveCutter {
   std::map<fem::NodeId, fem::NodeId> snapped_copy_;  // their copy for the side across the cut
   std::set<fem::EdgeKey> cut_at_vertex_;           // crossed edges whose crossing is a snapped end
   std::set<fem::NodeId> finished_;                 // vertices of cut tets no longer tracked
+  int promoted_ = 0;
   CutterCounters totals_;
 };
 
