@@ -1,6 +1,7 @@
 // FEM benchmarks (issue 3): element kernel ns/tet, global assembly ms, and one backward Euler
-// step per linear solver; and (issue 4) the local update after a cut step against a rebuild
-// (see the last section). Issue 3's are on make_beam_mesh(n) cantilevers: n = 4, 8, 12 give 3840, 30720 and
+// step per linear solver; and (issue 4) the local update after a cut step against a rebuild,
+// and the linear solver's factor after a cut step, modified in place or refactorised (see the
+// last two sections). Issue 3's are on make_beam_mesh(n) cantilevers: n = 4, 8, 12 give 3840, 30720 and
 // 103680 tets (the issue's ~3.4k / 25k / 100k). Setup as in the issue: E = 1e4 Pa, nu = 0.45,
 // rho = 1000 kg/m^3, dt = 0.01 s, the x = 0 end fixed, gravity, PCG tolerance 1e-6.
 //
@@ -12,6 +13,8 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cstdint>
 #include <memory>
 #include <random>
 #include <string>
@@ -22,6 +25,7 @@
 #include "softcut/fem/fem_state.h"
 #include "softcut/fem/fem_system.h"
 #include "softcut/fem/integrator.h"
+#include "softcut/fem/linear_solver.h"
 #include "softcut/fem/mesh_generators.h"
 
 namespace softcut::fem {
@@ -202,6 +206,91 @@ void BM_RebuildAfterCutStep(benchmark::State& state) {
 }
 BENCHMARK(BM_RebuildAfterCutStep)->Arg(12)->Arg(20)->Arg(32)->ArgName("cells")
     ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
+
+
+// ---- The solver's factor after a cut step: in-place modification vs full refactorisation ----
+// (issue 4). On the same box meshes as above (~11k, 50k and 203k tets), a cut step of
+// `bisections` edge bisections near the centre (1: 27 changed rows; 16: about 130-190); the
+// factor of the constant matrix A = M + h^2 K0 (lumped M, K at rest, h = 0.01 s) is set up
+// before the cut (untimed); the timed part is notify_topology_change (with the changed rows the
+// system reports) + setup() of the new A, what a simulation pays once per cut:
+//   mode = 0  full factorisation (modify_factor_in_place = false): symbolic analysis, as the
+//             pattern changed, and supernodal numeric factorisation;
+//   mode = 1  the default: the cost model picks modification or full factorisation (counters
+//             factor_modifications / full_refactorizations tell which);
+//   mode = 2  modification forced (cholmod_rowdel / cholmod_rowadd of the changed rows; the
+//             first one also converts the supernodal factor to simplicial LDL').
+// `cholmod` is the direct solver with a matrix constant between cuts (what a linear-stiffness
+// system would give it); `pcg_factor` is pcg-factor's preconditioner. Counter solve_ms: one
+// solve with the resulting factor (a modified factor is simplicial LDL').
+SparseMatrix rest_system_matrix(const FemSystem& system, double h) {
+  const StiffnessPattern& pattern = system.assembler().pattern();
+  SparseMatrix stiffness = pattern.make_matrix(), matrix = pattern.make_matrix();
+  ElasticForces forces;
+  system.assembler().assemble_tangent(make_rest_state(system.mesh()).positions, StiffnessMode::warped, forces,
+                                      stiffness);
+  for (int e = 0; e < matrix.nonZeros(); ++e) matrix.valuePtr()[e] = h * h * stiffness.valuePtr()[e];
+  for (int dof = 0; dof < pattern.num_dofs(); ++dof) {
+    double& diagonal = matrix.valuePtr()[pattern.diagonal_entry(dof)];
+    diagonal += system.mass().lumped()(dof);
+    if (diagonal == 0.0) diagonal = 1.0;  // a node no tet uses any more
+  }
+  return matrix;
+}
+
+void factor_after_cut_step(benchmark::State& state, const std::string& solver_name) {
+  const TetMesh original = cut_benchmark_mesh(static_cast<int>(state.range(0)));
+  const int mode = static_cast<int>(state.range(2));
+  LinearSolverCounters counters;
+  std::size_t changed_rows = 0, rows = 0;
+  double solve_seconds = 0.0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    auto mesh = std::make_unique<TetMesh>(original);
+    auto system = std::make_unique<FemSystem>(*mesh, cut_benchmark_options());
+    auto solver = make_linear_solver(solver_name, LinearSolverOptions{.relative_tolerance = 1e-6,
+                                                                      .modify_factor_in_place = mode != 0,
+                                                                      .max_modification_cost_ratio = mode == 2 ? 1e9 : 1.0});
+    const SparseMatrix before = rest_system_matrix(*system, 0.01);
+    solver->setup(before);
+    const std::uint64_t revision = system->topology_revision();
+    const TopologyUpdateReport report =
+        system->apply_topology_change(bisect_edges_near_centre(*mesh, static_cast<int>(state.range(1))));
+    LinearSystemChange change;
+    change.pattern_changed = report.pattern_changed;
+    change.changed_rows = system->dofs_changed_since(revision);
+    change.num_rows = static_cast<int>(system->num_dofs());
+    const SparseMatrix after = rest_system_matrix(*system, 0.01);
+    changed_rows = change.changed_rows.size();
+    rows = static_cast<std::size_t>(after.rows());
+    state.ResumeTiming();
+    solver->notify_topology_change(change);
+    solver->setup(after);
+    state.PauseTiming();
+    const Eigen::VectorXd rhs = Eigen::VectorXd::Ones(after.rows());
+    Eigen::VectorXd solution;
+    const auto start = std::chrono::steady_clock::now();
+    solver->solve(rhs, solution);
+    solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    counters = solver->counters();
+    solver.reset();
+    system.reset();
+    mesh.reset();
+    state.ResumeTiming();
+  }
+  state.counters["tets"] = static_cast<double>(original.num_tets());
+  state.counters["rows"] = static_cast<double>(rows);
+  state.counters["changed_rows"] = static_cast<double>(changed_rows);
+  state.counters["factor_modifications"] = counters.factor_modifications;
+  state.counters["full_refactorizations"] = counters.full_refactorizations;
+  state.counters["solve_ms"] = 1e3 * solve_seconds;
+}
+BENCHMARK_CAPTURE(factor_after_cut_step, cholmod, std::string("cholmod"))
+    ->ArgsProduct({{12, 20, 32}, {1, 16}, {0, 1, 2}})->ArgNames({"cells", "bisections", "mode"})
+    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+BENCHMARK_CAPTURE(factor_after_cut_step, pcg_factor, std::string("pcg-factor"))
+    ->ArgsProduct({{12, 20, 32}, {1, 16}, {0, 1, 2}})->ArgNames({"cells", "bisections", "mode"})
+    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
 }  // namespace
 }  // namespace softcut::fem

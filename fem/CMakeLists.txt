@@ -23,6 +23,7 @@ set(fem_sources
   src/fem_system.cpp
   src/linear_solver.cpp
   src/cholmod_solver.cpp
+  src/cholmod_factor_update.cpp
   src/eigen_ldlt_solver.cpp
   src/pcg_solver.cpp
   src/system_matrix.cpp

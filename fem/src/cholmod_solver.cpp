@@ -1,28 +1,23 @@
-// The "cholmod" linear solver: CHOLMOD supernodal LL^T with symbolic-analysis reuse.
+// The "cholmod" linear solver: CHOLMOD supernodal LL^T with symbolic-analysis reuse, no
+// refactorisation of an unchanged matrix, and in-place modification of the factor after a
+// topology change that leaves the other rows unchanged (cholmod_factor_update.h).
 
-#include <cholmod.h>
+#include <algorithm>
+#include <iterator>
 
-#include <sstream>
-
+#include "cholmod_factor_update.h"
 #include "linear_solver_backends.h"
 
 namespace softcut::fem::detail {
 namespace {
 
+// Entries of rows a change did not list may differ by the rounding of a re-ordered assembly
+// (the thread partition is redone after a cut): up to this times the largest diagonal entry.
+constexpr double kUnchangedEntryTolerance = 1e-14;
+
 class CholmodSolver final : public LinearSolver {
  public:
-  CholmodSolver() {
-    cholmod_start(&common_);
-    common_.supernodal = CHOLMOD_SUPERNODAL;
-    common_.final_ll = 1;  // keep LL^T (the supernodal factor is LL^T anyway)
-    common_.print = 0;     // errors come back as status codes, reported by us
-  }
-  ~CholmodSolver() override {
-    if (factor_ != nullptr) cholmod_free_factor(&factor_, &common_);
-    cholmod_finish(&common_);
-  }
-  CholmodSolver(const CholmodSolver&) = delete;
-  CholmodSolver& operator=(const CholmodSolver&) = delete;
+  explicit CholmodSolver(const LinearSolverOptions& options) : options_(options) {}
 
   std::string_view name() const override { return "cholmod"; }
 
@@ -30,99 +25,106 @@ class CholmodSolver final : public LinearSolver {
     if (!matrix.isCompressed() || matrix.rows() != matrix.cols())
       throw std::invalid_argument("cholmod: need a square compressed matrix");
     matrix_ = &matrix;
-    cholmod_sparse view = as_cholmod(matrix);
     // changed() also records the new pattern, so it is evaluated first.
-    if (pattern_.changed(matrix) || factor_ == nullptr || analysis_outdated_) {
-      analysis_outdated_ = false;
-      if (factor_ != nullptr) cholmod_free_factor(&factor_, &common_);
-      factor_ = cholmod_analyze(&view, &common_);
-      if (factor_ == nullptr || common_.status < CHOLMOD_OK)
-        throw LinearSolverError("cholmod: symbolic analysis failed (status " +
-                                std::to_string(common_.status) + ")");
-      ++counters_.symbolic_analyses;
+    const bool same_pattern = !pattern_.changed(matrix) && !analysis_outdated_;
+    if (pending_change_) {
+      pending_change_ = false;
+      if (modify_factor_for(matrix)) return;
+      ++counters_.full_refactorizations;
+    } else if (same_pattern && factor_.valid() && same_values(matrix)) {
+      ++counters_.unchanged_matrix_reuses;
+      return;
     }
-    const int ok = cholmod_factorize(&view, factor_, &common_);
-    ++counters_.numeric_factorizations;
-    if (common_.status == CHOLMOD_NOT_POSDEF || factor_->minor < factor_->n) {
-      std::ostringstream message;
-      message << "cholmod: matrix is not positive definite (pivot " << factor_->minor << " of "
-              << factor_->n << " failed)";
-      factorized_ = false;
-      throw LinearSolverError(message.str());
-    }
-    if (!ok || common_.status < CHOLMOD_OK)
-      throw LinearSolverError("cholmod: numeric factorisation failed (status " +
-                              std::to_string(common_.status) + ")");
-    rcond_ = cholmod_rcond(factor_, &common_);
-    factorized_ = true;
+    factorize(matrix, same_pattern);
   }
 
   LinearSolveReport solve(const Eigen::VectorXd& rhs, Eigen::VectorXd& solution) override {
-    if (!factorized_) throw LinearSolverError("cholmod: solve() without a successful setup()");
+    if (!factor_.valid() || matrix_ == nullptr)
+      throw LinearSolverError("cholmod: solve() without a successful setup()");
     if (rhs.size() != matrix_->rows()) throw std::invalid_argument("cholmod: rhs has the wrong size");
     if (!rhs.allFinite()) throw LinearSolverError("cholmod: the right-hand side is not finite");
-    Eigen::VectorXd rhs_copy = rhs;
-    cholmod_dense rhs_view{};
-    rhs_view.nrow = static_cast<std::size_t>(rhs.size());
-    rhs_view.ncol = 1;
-    rhs_view.nzmax = rhs_view.nrow;
-    rhs_view.d = rhs_view.nrow;
-    rhs_view.x = rhs_copy.data();
-    rhs_view.xtype = CHOLMOD_REAL;
-    rhs_view.dtype = CHOLMOD_DOUBLE;
-    cholmod_dense* result = cholmod_solve(CHOLMOD_A, factor_, &rhs_view, &common_);
-    if (result == nullptr) throw LinearSolverError("cholmod: solve failed");
-    solution = Eigen::Map<const Eigen::VectorXd>(static_cast<const double*>(result->x), rhs.size());
-    cholmod_free_dense(&result, &common_);
+    factor_.solve(rhs, solution);
     ++counters_.solves;
     const double residual = checked_relative_residual("cholmod", *matrix_, rhs, solution);
     return {.converged = true, .iterations = 1, .relative_residual = residual};
   }
 
   void notify_topology_change(bool pattern_changed) override {
-    LinearSolver::notify_topology_change(pattern_changed);
-    analysis_outdated_ = analysis_outdated_ || pattern_changed;
-    factorized_ = false;
+    notify_topology_change(LinearSystemChange::everything(pattern_changed));
+  }
+
+  void notify_topology_change(const LinearSystemChange& change) override {
+    LinearSolver::notify_topology_change(change.pattern_changed);
+    analysis_outdated_ = analysis_outdated_ || change.pattern_changed;
+    // Several changes before a setup add up; one that says nothing of its rows spoils the list.
+    if (!pending_change_) {
+      change_ = change;
+    } else {
+      change_.pattern_changed = change_.pattern_changed || change.pattern_changed;
+      change_.all_rows_changed = change_.all_rows_changed || change.all_rows_changed;
+      std::vector<int> merged;
+      std::set_union(change_.changed_rows.begin(), change_.changed_rows.end(), change.changed_rows.begin(),
+                     change.changed_rows.end(), std::back_inserter(merged));
+      change_.changed_rows = std::move(merged);
+    }
+    pending_change_ = true;
+    matrix_ = nullptr;
   }
 
   std::optional<double> reciprocal_condition_estimate() const override {
-    if (!factorized_) return std::nullopt;
-    return rcond_;
+    if (!factor_.valid() || matrix_ == nullptr) return std::nullopt;
+    return factor_.reciprocal_condition();
   }
 
  private:
-  // A view of the CSR arrays as CHOLMOD CSC. The matrix is symmetric and stored in full, so the
-  // CSR of A is the CSC of A^T = A; stype = -1 makes CHOLMOD read only the lower triangle.
-  static cholmod_sparse as_cholmod(const SparseMatrix& matrix) {
-    cholmod_sparse view{};
-    view.nrow = static_cast<std::size_t>(matrix.rows());
-    view.ncol = static_cast<std::size_t>(matrix.cols());
-    view.nzmax = static_cast<std::size_t>(matrix.nonZeros());
-    view.p = const_cast<int*>(matrix.outerIndexPtr());
-    view.i = const_cast<int*>(matrix.innerIndexPtr());
-    view.x = const_cast<double*>(matrix.valuePtr());
-    view.stype = -1;
-    view.itype = CHOLMOD_INT;
-    view.xtype = CHOLMOD_REAL;
-    view.dtype = CHOLMOD_DOUBLE;
-    view.sorted = 1;
-    view.packed = 1;
-    return view;
+  // After a topology change: if `matrix` equals the factorised one outside the changed rows, the
+  // factor is modified in place; false if a full factorisation is needed instead.
+  bool modify_factor_for(const SparseMatrix& matrix) {
+    if (!options_.modify_factor_in_place || change_.all_rows_changed || !factor_.valid()) return false;
+    const double tolerance = kUnchangedEntryTolerance * factorised_.diagonal().cwiseAbs().maxCoeff();
+    if (!equal_outside_rows(factorised_, matrix, change_.changed_rows, tolerance)) return false;
+    if (factor_.modify(matrix, change_.changed_rows) != FactorModification::modified) return false;
+    ++counters_.factor_modifications;
+    counters_.rows_modified += static_cast<int>(change_.changed_rows.size());
+    factorised_ = matrix;
+    analysis_outdated_ = false;  // the next full factorisation re-analyses (the factor was modified)
+    return true;
   }
 
-  cholmod_common common_{};
-  cholmod_factor* factor_ = nullptr;
+  void factorize(const SparseMatrix& matrix, bool same_pattern) {
+    analysis_outdated_ = false;
+    const int analyses_before = factor_.symbolic_analyses();
+    ++counters_.numeric_factorizations;
+    try {
+      factor_.factorize(matrix, ModifiableCholmodFactor::default_spare_rows(static_cast<int>(matrix.rows())),
+                        same_pattern);
+    } catch (const LinearSolverError&) {
+      counters_.symbolic_analyses += factor_.symbolic_analyses() - analyses_before;
+      throw;
+    }
+    counters_.symbolic_analyses += factor_.symbolic_analyses() - analyses_before;
+    factorised_ = matrix;
+  }
+
+  bool same_values(const SparseMatrix& matrix) const {
+    return factorised_.nonZeros() == matrix.nonZeros() &&
+           std::equal(matrix.valuePtr(), matrix.valuePtr() + matrix.nonZeros(), factorised_.valuePtr());
+  }
+
+  LinearSolverOptions options_;
+  ModifiableCholmodFactor factor_{"cholmod", FactorModificationLimits{.max_cost_ratio = options_.max_modification_cost_ratio}};
+  SparseMatrix factorised_;  // the matrix the factor is of (compared with the next ones)
   const SparseMatrix* matrix_ = nullptr;
   PatternMemory pattern_;
-  bool factorized_ = false;
   bool analysis_outdated_ = false;
-  double rcond_ = 0.0;
+  bool pending_change_ = false;
+  LinearSystemChange change_;  // the changes since the last setup, if pending_change_
 };
 
 }  // namespace
 
-std::unique_ptr<LinearSolver> make_cholmod_solver(const LinearSolverOptions&) {
-  return std::make_unique<CholmodSolver>();
+std::unique_ptr<LinearSolver> make_cholmod_solver(const LinearSolverOptions& options) {
+  return std::make_unique<CholmodSolver>(options);
 }
 
 }  // namespace softcut::fem::detail

@@ -39,6 +39,7 @@ FemSystem::FemSystem(const TetMesh& mesh, const FemSystemOptions& options)
     nodal_forces_.segment<3>(3 * static_cast<Eigen::Index>(node)) += force;
   }
   external_forces_ = gravity_forces_ + nodal_forces_;
+  node_change_revision_.assign(mesh.num_nodes(), 0);
 }
 
 TopologyUpdateReport FemSystem::apply_topology_change(const TopologyChange& change) {
@@ -92,8 +93,21 @@ TopologyUpdateReport FemSystem::apply_topology_change(const TopologyChange& chan
     external_forces_.segment<3>(3 * i) = gravity_forces_.segment<3>(3 * i) + nodal_forces_.segment<3>(3 * i);
   }
   constraints_.grow_to(mesh.num_nodes());
+  ++topology_revision_;
+  node_change_revision_.resize(mesh.num_nodes(), 0);
+  for (NodeId node : touched) node_change_revision_[static_cast<std::size_t>(node)] = topology_revision_;
+  for (const NodePlacement& moved : change.moved_nodes)
+    node_change_revision_[static_cast<std::size_t>(moved.node)] = topology_revision_;
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;
+}
+
+std::vector<int> FemSystem::dofs_changed_since(std::uint64_t revision) const {
+  std::vector<int> dofs;
+  for (std::size_t node = 0; node < node_change_revision_.size(); ++node)
+    if (node_change_revision_[node] > revision)
+      for (int k = 0; k < 3; ++k) dofs.push_back(3 * static_cast<int>(node) + k);
+  return dofs;
 }
 
 Eigen::VectorXd FemSystem::free_inverse_lumped_mass() const {

@@ -1,6 +1,8 @@
 // backward-euler (linearised), backward-euler-newton and quasi-static.
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <cstdint>
 #include <sstream>
 
@@ -10,6 +12,56 @@
 
 namespace softcut::fem::detail {
 namespace {
+
+// Passes topology changes on to the linear solver with the rows they altered, so that it can
+// modify its factor in place. Integrators hear of a change without the system
+// (Integrator::notify_topology_change(bool)), so the news waits for the next step, which reads
+// from the system the dofs the changes since the last step touched (FemSystem::
+// dofs_changed_since) and adds the dofs whose Dirichlet state changed (new constrained nodes
+// are new dofs anyway). Several changes between two steps reach the solver as one.
+class TopologyChangeForwarder {
+ public:
+  void note(bool pattern_changed) {
+    pending_ = true;
+    pattern_changed_ = pattern_changed_ || pattern_changed;
+  }
+
+  // Call at the start of each step, before the first LinearSolver::setup().
+  void forward(const FemSystem& system, const std::vector<int>& constrained, LinearSolver& solver) {
+    if (pending_) {
+      LinearSystemChange change;
+      change.pattern_changed = pattern_changed_;
+      change.num_rows = static_cast<int>(system.num_dofs());
+      // Without a step on this system since the last change, or without a change the system
+      // recorded, nothing is known of the rows.
+      if (&system != system_ || system.topology_revision() == revision_) {
+        change.all_rows_changed = true;
+      } else {
+        change.changed_rows = system.dofs_changed_since(revision_);
+        std::vector<int> dirichlet_changed;
+        std::set_symmetric_difference(constrained_.begin(), constrained_.end(), constrained.begin(),
+                                      constrained.end(), std::back_inserter(dirichlet_changed));
+        std::vector<int> rows;
+        std::set_union(change.changed_rows.begin(), change.changed_rows.end(), dirichlet_changed.begin(),
+                       dirichlet_changed.end(), std::back_inserter(rows));
+        change.changed_rows = std::move(rows);
+      }
+      solver.notify_topology_change(change);
+    }
+    pending_ = false;
+    pattern_changed_ = false;
+    system_ = &system;
+    revision_ = system.topology_revision();
+    constrained_ = constrained;
+  }
+
+ private:
+  bool pending_ = false;
+  bool pattern_changed_ = false;
+  const FemSystem* system_ = nullptr;  // identity only: the system of the last step
+  std::uint64_t revision_ = 0;         // its topology revision then
+  std::vector<int> constrained_;       // its constrained dofs then (sorted)
+};
 
 void record(const LinearSolveReport& solve, StepReport& report) {
   report.linear_iterations += solve.iterations;
@@ -28,7 +80,7 @@ class LinearizedBackwardEuler final : public Integrator {
 
   std::string_view name() const override { return "backward-euler"; }
   void notify_topology_change(bool pattern_changed) override {
-    solver_->notify_topology_change(pattern_changed);
+    topology_changes_.note(pattern_changed);
     pattern_id_ = 0;
     stiffness_ = SparseMatrix();
     matrix_ = SparseMatrix();
@@ -62,6 +114,7 @@ class LinearizedBackwardEuler final : public Integrator {
     combine_mass_and_stiffness(system, 1.0 + h * alpha, stiffness_, h * beta + h * h, matrix_);
 
     const std::vector<int> constrained = system.constraints().constrained_dofs();
+    topology_changes_.forward(system, constrained, *solver_);
     Eigen::VectorXd prescribed = Eigen::VectorXd::Zero(rhs.size());
     if (!constrained.empty()) {
       Eigen::VectorXd target = state.positions;
@@ -86,6 +139,7 @@ class LinearizedBackwardEuler final : public Integrator {
 
  private:
   std::unique_ptr<LinearSolver> solver_;
+  TopologyChangeForwarder topology_changes_;
   SparseMatrix stiffness_, matrix_;
   std::uint64_t pattern_id_ = 0;     // pattern the matrices were made for
   Eigen::VectorXd velocity_change_;  // warm start of iterative solvers
@@ -106,7 +160,7 @@ class NewtonIntegrator final : public Integrator {
 
   std::string_view name() const override { return dynamic_ ? "backward-euler-newton" : "quasi-static"; }
   void notify_topology_change(bool pattern_changed) override {
-    solver_->notify_topology_change(pattern_changed);
+    topology_changes_.note(pattern_changed);
     pattern_id_ = 0;
     stiffness_ = SparseMatrix();
     damping_stiffness_ = SparseMatrix();
@@ -134,6 +188,7 @@ class NewtonIntegrator final : public Integrator {
     const Eigen::VectorXd& x_n = state.positions;
     const Eigen::VectorXd inertial_target = dynamic_ ? Eigen::VectorXd(x_n + h * state.velocities) : x_n;
     const std::vector<int> constrained = system.constraints().constrained_dofs();
+    topology_changes_.forward(system, constrained, *solver_);
     const Eigen::VectorXd free_mask = Eigen::VectorXd::Ones(x_n.size()) - system.constrained_dof_mask();
     ElasticForces forces;
     if (beta > 0.0) system.assembler().assemble_tangent(x_n, StiffnessMode::warped, forces, damping_stiffness_);
@@ -261,6 +316,7 @@ class NewtonIntegrator final : public Integrator {
   IntegratorOptions options_;
   bool dynamic_;
   std::unique_ptr<LinearSolver> solver_;
+  TopologyChangeForwarder topology_changes_;
   SparseMatrix stiffness_, damping_stiffness_, matrix_;
   std::uint64_t pattern_id_ = 0;  // pattern the matrices were made for
 };

@@ -3,9 +3,12 @@
 
 #include <Eigen/IterativeLinearSolvers>
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <sstream>
 
+#include "cholmod_factor_update.h"
 #include "linear_solver_backends.h"
 
 namespace softcut::fem::detail {
@@ -15,17 +18,18 @@ namespace {
 class Preconditioner {
  public:
   virtual ~Preconditioner() = default;
-  virtual void compute(const SparseMatrix& matrix) = 0;
-  virtual void apply(const Eigen::VectorXd& residual, Eigen::VectorXd& result) const = 0;
-  // How many times compute() actually built the preconditioner (-1: every call does).
-  virtual int builds() const { return -1; }
-  // The system changed (a cut): anything kept across compute() calls is out of date.
-  virtual void invalidate() {}
+  // Prepares P for `matrix` and records the work in `counters` (numeric_factorizations counts
+  // the builds; a preconditioner kept across setups adds its modifications).
+  virtual void compute(const SparseMatrix& matrix, LinearSolverCounters& counters) = 0;
+  virtual void apply(const Eigen::VectorXd& residual, Eigen::VectorXd& result) = 0;
+  // The system changed (a cut): anything kept across compute() calls is out of date in the
+  // rows the change names.
+  virtual void invalidate(const LinearSystemChange& change) { (void)change; }
 };
 
 class JacobiPreconditioner final : public Preconditioner {
  public:
-  void compute(const SparseMatrix& matrix) override {
+  void compute(const SparseMatrix& matrix, LinearSolverCounters& counters) override {
     inverse_diagonal_ = matrix.diagonal();
     for (Eigen::Index i = 0; i < inverse_diagonal_.size(); ++i) {
       if (!(inverse_diagonal_(i) > 0.0)) {
@@ -36,8 +40,9 @@ class JacobiPreconditioner final : public Preconditioner {
       }
       inverse_diagonal_(i) = 1.0 / inverse_diagonal_(i);
     }
+    ++counters.numeric_factorizations;
   }
-  void apply(const Eigen::VectorXd& residual, Eigen::VectorXd& result) const override {
+  void apply(const Eigen::VectorXd& residual, Eigen::VectorXd& result) override {
     result = inverse_diagonal_.cwiseProduct(residual);
   }
 
@@ -49,12 +54,13 @@ class JacobiPreconditioner final : public Preconditioner {
 // ordering, and a diagonal shift that Eigen raises until the factorisation succeeds.
 class IncompleteCholeskyPreconditioner final : public Preconditioner {
  public:
-  void compute(const SparseMatrix& matrix) override {
+  void compute(const SparseMatrix& matrix, LinearSolverCounters& counters) override {
     factor_.compute(as_column_major(matrix));
     if (factor_.info() != Eigen::Success)
       throw LinearSolverError("pcg-ic: incomplete Cholesky factorisation failed");
+    ++counters.numeric_factorizations;
   }
-  void apply(const Eigen::VectorXd& residual, Eigen::VectorXd& result) const override {
+  void apply(const Eigen::VectorXd& residual, Eigen::VectorXd& result) override {
     result = factor_.solve(residual);
   }
 
@@ -62,36 +68,116 @@ class IncompleteCholeskyPreconditioner final : public Preconditioner {
   Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::AMDOrdering<int>> factor_;
 };
 
-// The factor of a constant matrix: the first matrix seen (e.g. M + h^2 K0 at rest) is factorised
-// by CHOLMOD and kept while the pattern is unchanged, so later solves with the corotated matrix
-// cost one factor solve per iteration and no refactorisation. A new pattern (a cut) refactorises.
+// The factor of a constant matrix C: the first matrix seen (e.g. M + h^2 K0 at rest) is
+// factorised by CHOLMOD and kept, so later solves with the corotated matrix cost one factor
+// solve per iteration and no refactorisation. After a topology change C takes the changed rows
+// and columns from the next matrix and keeps its other entries (those of the rows no tet change
+// reached, equal in the rebuilt C), and the factor is modified in place in those rows
+// (cholmod_factor_update.h) unless the change is too large or the capacity is exhausted; then,
+// or if the change names no rows, C is factorised from scratch.
 class ConstantFactorPreconditioner final : public Preconditioner {
  public:
-  void compute(const SparseMatrix& matrix) override {
+  explicit ConstantFactorPreconditioner(const LinearSolverOptions& options) : options_(options) {}
+
+  void compute(const SparseMatrix& matrix, LinearSolverCounters& counters) override {
     // changed() also records the pattern, so it is evaluated first.
-    if (!pattern_.changed(matrix) && !outdated_) return;
-    outdated_ = false;
-    try {
-      factor_->setup(matrix);
-    } catch (const LinearSolverError& error) {
-      throw LinearSolverError(std::string("pcg-factor: ") + error.what());
+    const bool pattern_changed = pattern_.changed(matrix);
+    if (pending_change_) {
+      pending_change_ = false;
+      update_after_change(matrix, counters);
+    } else if (pattern_changed || !factor_.valid()) {
+      // The first matrix, or another system without notice (another mesh).
+      constant_ = matrix;
+      factorize(/*same_pattern=*/false, counters);
     }
-    ++builds_;
   }
-  void apply(const Eigen::VectorXd& residual, Eigen::VectorXd& result) const override {
-    factor_->solve(residual, result);
+  void apply(const Eigen::VectorXd& residual, Eigen::VectorXd& result) override {
+    factor_.solve(residual, result);
   }
-  int builds() const override { return builds_; }
-  // The constant matrix itself changed (added, removed or re-shaped tets): the next compute()
-  // factorises the matrix it is given. The CHOLMOD solver inside re-analyses only if the pattern
-  // differs.
-  void invalidate() override { outdated_ = true; }
+  void invalidate(const LinearSystemChange& change) override {
+    if (!pending_change_) {
+      change_ = change;
+    } else {
+      change_.all_rows_changed = change_.all_rows_changed || change.all_rows_changed;
+      std::vector<int> merged;
+      std::set_union(change_.changed_rows.begin(), change_.changed_rows.end(), change.changed_rows.begin(),
+                     change.changed_rows.end(), std::back_inserter(merged));
+      change_.changed_rows = std::move(merged);
+    }
+    pending_change_ = true;
+  }
 
  private:
-  bool outdated_ = false;
-  std::unique_ptr<LinearSolver> factor_ = make_cholmod_solver(LinearSolverOptions{});
+  void update_after_change(const SparseMatrix& matrix, LinearSolverCounters& counters) {
+    if (change_.all_rows_changed || !factor_.valid() || !take_changed_rows(matrix)) {
+      constant_ = matrix;
+      ++counters.full_refactorizations;
+      factorize(/*same_pattern=*/false, counters);
+      return;
+    }
+    if (options_.modify_factor_in_place) {
+      try {
+        if (factor_.modify(constant_, change_.changed_rows) == FactorModification::modified) {
+          ++counters.factor_modifications;
+          counters.rows_modified += static_cast<int>(change_.changed_rows.size());
+          return;
+        }
+      } catch (const LinearSolverError&) {
+        // The kept entries and the new rows make an indefinite C (the new rows are corotated,
+        // the kept ones are not): handled below.
+      }
+    }
+    ++counters.full_refactorizations;
+    try {
+      factorize(/*same_pattern=*/false, counters);
+    } catch (const LinearSolverError&) {
+      // The merged C is indefinite (a large rotation in the changed rows against rest entries
+      // elsewhere, e.g. beam-cut's drooping end): take the whole current matrix instead, which
+      // is positive definite whenever the system is (the behaviour before in-place updates).
+      constant_ = matrix;
+      factorize(/*same_pattern=*/false, counters);
+    }
+  }
+
+  // C <- C with rows and columns change_.changed_rows taken from `matrix`. False if `matrix`
+  // differs from C in the pattern of an unchanged row (the change did not say everything).
+  bool take_changed_rows(const SparseMatrix& matrix) {
+    const int old_rows = static_cast<int>(constant_.rows());
+    const int new_rows = static_cast<int>(matrix.rows());
+    if (new_rows < old_rows) return false;
+    std::vector<char> changed(static_cast<std::size_t>(new_rows), 0);
+    for (int row : change_.changed_rows)
+      if (row >= 0 && row < new_rows) changed[static_cast<std::size_t>(row)] = 1;
+    SparseMatrix merged = matrix;
+    for (int row = 0; row < new_rows; ++row) {
+      if (changed[static_cast<std::size_t>(row)]) continue;
+      if (row >= old_rows) return false;
+      const int begin = matrix.outerIndexPtr()[row], end = matrix.outerIndexPtr()[row + 1];
+      const int kept_begin = constant_.outerIndexPtr()[row];
+      if (constant_.outerIndexPtr()[row + 1] - kept_begin != end - begin) return false;
+      for (int k = 0; k < end - begin; ++k) {
+        const int column = matrix.innerIndexPtr()[begin + k];
+        if (constant_.innerIndexPtr()[kept_begin + k] != column) return false;
+        if (!changed[static_cast<std::size_t>(column)])
+          merged.valuePtr()[begin + k] = constant_.valuePtr()[kept_begin + k];
+      }
+    }
+    constant_ = std::move(merged);
+    return true;
+  }
+
+  void factorize(bool same_pattern, LinearSolverCounters& counters) {
+    ++counters.numeric_factorizations;
+    factor_.factorize(constant_, ModifiableCholmodFactor::default_spare_rows(static_cast<int>(constant_.rows())),
+                      same_pattern);
+  }
+
+  LinearSolverOptions options_;
+  ModifiableCholmodFactor factor_{"pcg-factor", FactorModificationLimits{.max_cost_ratio = options_.max_modification_cost_ratio}};
+  SparseMatrix constant_;  // C, the matrix the factor is of
   PatternMemory pattern_;
-  int builds_ = 0;
+  bool pending_change_ = false;
+  LinearSystemChange change_;  // the changes since the last compute(), if pending_change_
 };
 
 class PcgSolver final : public LinearSolver {
@@ -106,14 +192,15 @@ class PcgSolver final : public LinearSolver {
     if (matrix.rows() != matrix.cols()) throw std::invalid_argument(name_ + ": matrix is not square");
     matrix_ = &matrix;
     if (pattern_.changed(matrix)) ++counters_.symbolic_analyses;
-    preconditioner_->compute(matrix);
-    const int builds = preconditioner_->builds();
-    counters_.numeric_factorizations = builds >= 0 ? builds : counters_.numeric_factorizations + 1;
+    preconditioner_->compute(matrix, counters_);
   }
 
   void notify_topology_change(bool pattern_changed) override {
-    LinearSolver::notify_topology_change(pattern_changed);
-    preconditioner_->invalidate();
+    notify_topology_change(LinearSystemChange::everything(pattern_changed));
+  }
+  void notify_topology_change(const LinearSystemChange& change) override {
+    LinearSolver::notify_topology_change(change.pattern_changed);
+    preconditioner_->invalidate(change);
     matrix_ = nullptr;
   }
 
@@ -184,7 +271,7 @@ std::unique_ptr<LinearSolver> make_pcg_jacobi_solver(const LinearSolverOptions& 
 }
 
 std::unique_ptr<LinearSolver> make_pcg_constant_factor_solver(const LinearSolverOptions& options) {
-  return std::make_unique<PcgSolver>("pcg-factor", std::make_unique<ConstantFactorPreconditioner>(),
+  return std::make_unique<PcgSolver>("pcg-factor", std::make_unique<ConstantFactorPreconditioner>(options),
                                      options);
 }
 

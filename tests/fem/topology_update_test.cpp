@@ -72,6 +72,9 @@ class LocallyUpdated {
     IntegratorOptions options;
     options.linear_solver = solver_;
     options.linear_solver_options.relative_tolerance = 1e-11;
+    // Modify factors in place whenever the change allows it (on these small meshes the cost
+    // model would mostly refactorise), so that the comparisons with a rebuild check that path.
+    options.linear_solver_options.max_modification_cost_ratio = 1e9;
     return options;
   }
 
@@ -289,6 +292,12 @@ TEST_P(RandomEdits, LocallyUpdatedSystemEqualsARebuildAfterEveryEdit) {
   }
   EXPECT_GE(pattern_changes, 12);  // every bisection at least
   EXPECT_EQ(sim.integrator().linear_solver()->counters().topology_changes, 24);
+  // cholmod and pcg-factor answer every change with an in-place modification or a full
+  // factorisation (on this small box most changes touch more than 10% of the rows).
+  if (GetParam().solver == "cholmod" || GetParam().solver == "pcg-factor") {
+    const LinearSolverCounters& counters = sim.integrator().linear_solver()->counters();
+    EXPECT_EQ(counters.factor_modifications + counters.full_refactorizations, 24);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Solvers, RandomEdits,
@@ -304,9 +313,11 @@ INSTANTIATE_TEST_SUITE_P(Solvers, RandomEdits,
                          });
 
 // pcg-factor keeps the factor of its first matrix; after a change that keeps the pattern (a
-// moved node) it must still refactor, since the matrix values changed.
-TEST(TopologyUpdate, PcgFactorRebuildsItsPreconditionerAfterAChangeThatKeepsThePattern) {
-  TetMesh mesh = small_box();
+// moved node) the values of the touched rows changed, and it modifies its factor in those rows
+// in place instead of refactorising (the change touches a few nodes of the 225, under the 10%
+// limit past which it would refactorise).
+TEST(TopologyUpdate, PcgFactorModifiesItsPreconditionerAfterAChangeThatKeepsThePattern) {
+  TetMesh mesh = make_box_mesh(BoxMeshSpec{.max_corner = Vec3(2.0, 1.0, 1.0), .cells = {8, 4, 4}});
   LocallyUpdated sim(mesh, soft_tissue(MassModel::lumped), nodes_near_low_x(mesh, 0.0), "pcg-factor");
   sim.step();
   sim.step();
@@ -318,7 +329,10 @@ TEST(TopologyUpdate, PcgFactorRebuildsItsPreconditionerAfterAChangeThatKeepsTheP
   sim.step();
   sim.step();
   const LinearSolverCounters after = sim.integrator().linear_solver()->counters();
-  EXPECT_EQ(after.numeric_factorizations, 2);
+  EXPECT_EQ(after.numeric_factorizations, 1);
+  EXPECT_EQ(after.factor_modifications, 1);
+  EXPECT_EQ(after.full_refactorizations, 0);
+  EXPECT_GT(after.rows_modified, 0);
   EXPECT_EQ(after.symbolic_analyses, before.symbolic_analyses);
 }
 

@@ -4,6 +4,7 @@
 // with f the corotational elastic force, D = alpha M + beta K Rayleigh damping, and f_ext gravity
 // plus constant nodal forces. Integrators advance a FemState of this system.
 
+#include <cstdint>
 #include <utility>
 #include <vector>
 
@@ -86,6 +87,15 @@ class FemSystem {
   // On an exception (e.g. an added tet is degenerate) the system is left unusable.
   TopologyUpdateReport apply_topology_change(const TopologyChange& change);
 
+  // Counts the apply_topology_change() calls. With dofs_changed_since() it tells the implicit
+  // integrators which rows of their matrices the changes since their last step reached, so that
+  // a linear solver can modify its factor in place (LinearSolver::notify_topology_change).
+  std::uint64_t topology_revision() const { return topology_revision_; }
+  // The dofs (3 per node, sorted) of the nodes whose matrix rows the changes after `revision`
+  // may have altered: nodes of removed, added and re-shaped tets, moved nodes and new nodes.
+  // Every other row of M, K and the system matrices is unchanged by those changes.
+  std::vector<int> dofs_changed_since(std::uint64_t revision) const;
+
   DirichletConstraints& constraints() { return constraints_; }
   const DirichletConstraints& constraints() const { return constraints_; }
 
@@ -109,6 +119,8 @@ class FemSystem {
   Eigen::VectorXd gravity_forces_;  // m_i g per node (lumped masses)
   Eigen::VectorXd nodal_forces_;    // the constant nodal forces
   Eigen::VectorXd external_forces_;  // their sum
+  std::uint64_t topology_revision_ = 0;
+  std::vector<std::uint64_t> node_change_revision_;  // per node: the last change that touched it (0: none)
 };
 
 }  // namespace softcut::fem

@@ -5,14 +5,27 @@
 //
 // Built-in names:
 //   cholmod     CHOLMOD supernodal LL^T; the symbolic analysis (ordering + elimination tree) is
-//               reused while the matrix pattern stays the same, and only refactorised numerically.
+//               reused while the matrix pattern stays the same, and only refactorised numerically;
+//               a matrix equal to the factorised one (bit for bit) is not refactorised at all.
 //   eigen-ldlt  Eigen's SimplicialLDLT (AMD ordering), symbolic analysis reused the same way.
 //   pcg-jacobi  preconditioned conjugate gradients, Jacobi (diagonal) preconditioner.
 //   pcg-ic      PCG with Eigen's IncompleteCholesky (zero fill-in beyond the pattern, AMD order).
 //   pcg-factor  PCG preconditioned by the CHOLMOD factor of a constant matrix: the first matrix
-//               set up (e.g. M + h^2 K0 at rest) is factorised and kept until the pattern changes
-//               or notify_topology_change() says the mesh changed.
+//               set up (e.g. M + h^2 K0 at rest) is factorised and kept across setups.
 // Iterative solvers start from the `solution` passed in (warm start).
+//
+// After a cut (notify_topology_change with a LinearSystemChange naming the changed rows), cholmod
+// and pcg-factor modify their CHOLMOD factor in place (rows deleted and added again, CHOLMOD's
+// Modify module; cholmod_factor_update.h) instead of factorising from scratch:
+//   cholmod     when the next matrix differs from the factorised one only in the changed rows
+//               (a system matrix constant between cuts; a corotated one changes everywhere and
+//               is refactorised as before);
+//   pcg-factor  its constant matrix takes the changed rows and columns from the next setup()
+//               matrix and keeps its other entries, and its factor follows.
+// Both fall back to a full factorisation when the modification would take longer (estimated;
+// LinearSolverOptions::max_modification_cost_ratio), when the change is large (> 10% of the
+// rows), when the new rows exceed the spare capacity kept in the factor, or when the fill of the
+// modified factor has grown by half; the counters tell which happened.
 //
 // Errors: a matrix that is not positive definite (a non-positive pivot, or p^T A p <= 0 in PCG),
 // a breakdown, or a non-finite value throws LinearSolverError; no NaN is ever returned. An
@@ -40,6 +53,15 @@ class LinearSolverError : public std::runtime_error {
 struct LinearSolverOptions {
   double relative_tolerance = 1e-8;  // iterative: stop when |b - A x| <= tol |b|
   int max_iterations = 0;            // iterative: 0 means the number of unknowns
+  // cholmod, pcg-factor: modify the factor in place after a topology change when they can
+  // (false: always factorise from scratch, the reference the in-place path is tested against).
+  bool modify_factor_in_place = true;
+  // ... but only when the estimated time of the modification is below this fraction of that of a
+  // full factorisation (the model, calibrated on this machine, is in cholmod_factor_update.cpp:
+  // each changed row costs a pass over the columns of L on its path to the root of the
+  // elimination tree, which in 3D crosses the large top separators). Tests raise it to force the
+  // in-place path on small meshes, where refactorising is cheap.
+  double max_modification_cost_ratio = 1.0;
 };
 
 struct LinearSolveReport {
@@ -51,9 +73,33 @@ struct LinearSolveReport {
 // How much work the solver has done (tests use these to prove reuse).
 struct LinearSolverCounters {
   int symbolic_analyses = 0;
-  int numeric_factorizations = 0;  // or preconditioner builds
+  int numeric_factorizations = 0;  // full ones, or preconditioner builds
   int solves = 0;
   int topology_changes = 0;        // notify_topology_change() calls
+  // How the factor followed topology changes (cholmod, pcg-factor):
+  int factor_modifications = 0;    // changes absorbed by modifying the factor in place
+  int rows_modified = 0;           // rows deleted and re-added (or added) by those modifications
+  int full_refactorizations = 0;   // changes answered by a full factorisation instead
+  int unchanged_matrix_reuses = 0; // cholmod: setups whose matrix equalled the factorised one
+};
+
+// What a topology change did to the linear systems (LinearSolver::notify_topology_change).
+// Rows keep their numbers across a change; new rows are appended. The rows not listed keep
+// their entries: every entry A_ij with neither i nor j listed is the same before and after.
+struct LinearSystemChange {
+  bool pattern_changed = false;  // the sparsity pattern differs (new rows, or new or lost entries)
+  // The rows (= columns, the matrices are symmetric) whose entries may differ, sorted, without
+  // duplicates, each < num_rows; rows >= the old size are new. Ignored if all_rows_changed.
+  std::vector<int> changed_rows;
+  bool all_rows_changed = false;  // nothing is known (the bool overload says this)
+  int num_rows = 0;               // the size of the matrices from now on (0: unknown)
+
+  static LinearSystemChange everything(bool pattern_changed) {
+    LinearSystemChange change;
+    change.pattern_changed = pattern_changed;
+    change.all_rows_changed = true;
+    return change;
+  }
 };
 
 class LinearSolver {
@@ -72,9 +118,16 @@ class LinearSolver {
   // The next setup() redoes the symbolic analysis only if `pattern_changed` (cholmod,
   // eigen-ldlt; they also detect a different pattern themselves), and rebuilds what it keeps
   // across setups in any case (pcg-factor's constant factor, whose matrix has changed values).
+  // The bool overload says nothing of which rows changed (everything may have).
   virtual void notify_topology_change(bool pattern_changed) {
     (void)pattern_changed;
     ++counters_.topology_changes;
+  }
+  // The same news with the changed rows, so that a solver can modify what it keeps instead of
+  // rebuilding it. A solver that does not override this treats it as the bool overload, which
+  // is always correct.
+  virtual void notify_topology_change(const LinearSystemChange& change) {
+    notify_topology_change(change.pattern_changed);
   }
 
   // Reciprocal condition estimate of the last factorised matrix, if the backend has one.
