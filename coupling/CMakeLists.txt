@@ -4,5 +4,6 @@ softcut_library(coupling
   SOURCES
     src/simulation.cpp
     src/blade_trajectory.cpp
+    src/rebuild_verification.cpp
   PUBLIC_DEPENDS softcut::fem softcut::cutting
 )

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 #include <limits>
 #include <stdexcept>
 #include <unordered_set>
@@ -13,6 +15,16 @@ namespace softcut::coupling {
 namespace {
 
 constexpr double kNotMeasured = std::numeric_limits<double>::quiet_NaN();
+
+// `into` = max(into, value), where a NaN `into` means nothing measured yet.
+void fold_max(double& into, double value) { into = std::isnan(into) ? value : std::max(into, value); }
+
+// 3 significant digits in scientific notation, for differences and limits in messages.
+std::string scientific(double value) {
+  std::ostringstream text;
+  text << std::scientific << std::setprecision(2) << value;
+  return text.str();
+}
 
 double milliseconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -37,13 +49,21 @@ const std::vector<std::string>& cutter_variants() {
   return names;
 }
 
+std::string snapping_variant_names() {
+  std::string names;
+  for (cutting::CutterVariant variant : cutting::all_cutter_variants())
+    if (cutting::Cutter::snaps(variant)) names += (names.empty() ? "" : ", ") + std::string(cutting::to_string(variant));
+  return names;
+}
+
 const std::vector<std::string>& StepMetrics::columns() {
   static const std::vector<std::string> names = {
       "step", "time", "nodes", "tets", "AvgD", "QAR", "min_dihedral_deg", "inverted",
       "kinetic_energy", "elastic_energy", "potential_energy", "energy_drift", "newton_iterations",
       "solver_iterations", "residual", "condition_estimate", "lambda_max", "critical_dt",
       "step_ms", "cut_ms", "update_ms", "solve_ms", "tets_added", "tets_removed",
-      "temporary_deletions", "temporary_updates", "tets_recomputed", "rows_patched", "reanalysis"};
+      "temporary_deletions", "temporary_updates", "tets_recomputed", "rows_patched", "reanalysis",
+      "rebuild_ms", "rebuild_solve_ms", "verify_max_rel_diff", "verify_solution_rel_diff"};
   return names;
 }
 
@@ -52,7 +72,8 @@ std::vector<double> StepMetrics::values() const {
           qar, min_dihedral_deg, inverted, kinetic_energy, elastic_energy, potential_energy, energy_drift,
           newton_iterations, solver_iterations, residual, condition_estimate, lambda_max, critical_dt,
           step_ms, cut_ms, update_ms, solve_ms, tets_added, tets_removed, temporary_deletions,
-          temporary_updates, tets_recomputed, rows_patched, reanalysis};
+          temporary_updates, tets_recomputed, rows_patched, reanalysis, rebuild_ms, rebuild_solve_ms,
+          verify_max_rel_diff, verify_solution_rel_diff};
 }
 
 Simulation::Simulation(fem::TetMesh mesh, const SimulationSetup& setup)
@@ -66,17 +87,21 @@ Simulation::Simulation(fem::TetMesh mesh, const SimulationSetup& setup)
   state_ = fem::make_rest_state(*mesh_);
   system_->constraints().apply_positions(*mesh_, 0.0, state_.positions);
   if (setup.cutter) {
-    if (setup.cutter->snap_threshold != 0.0)
-      throw std::invalid_argument("cutter snapping is not available yet (snap threshold must be 0)");
     const auto known = std::find(cutter_variants().begin(), cutter_variants().end(), setup.cutter->variant);
     if (known == cutter_variants().end()) {
       std::string names;
       for (const std::string& name : cutter_variants()) names += (names.empty() ? "" : ", ") + name;
-      throw std::invalid_argument("cutter variant '" + setup.cutter->variant + "' is not available yet; available: " + names);
+      throw std::invalid_argument("cutter variant '" + setup.cutter->variant + "' is not available; available: " + names);
     }
+    const cutting::CutterVariant variant = cutting::parse_cutter_variant(setup.cutter->variant);
+    if (setup.cutter->snap_threshold != 0.0 && !cutting::Cutter::snaps(variant))
+      throw std::invalid_argument("cutter snapping is not available yet for the '" + setup.cutter->variant +
+                                  "' variant (snap threshold must be 0; snapping variants: " +
+                                  snapping_variant_names() + ")");
     cutter_ = std::make_unique<cutting::Cutter>(
-        cutting::parse_cutter_variant(setup.cutter->variant), *mesh_,
-        setup.cutter->cut_current_shape ? cutting::node_positions(state_.positions) : std::vector<fem::Vec3>{});
+        variant, *mesh_,
+        setup.cutter->cut_current_shape ? cutting::node_positions(state_.positions) : std::vector<fem::Vec3>{},
+        setup.cutter->snap_threshold);
     trajectory_.emplace(setup.cutter->blade_edge, setup.cutter->keyframes);
   }
 }
@@ -86,7 +111,7 @@ void Simulation::cut(StepMetrics& metrics) {
   const double t0 = state_.time, t1 = state_.time + setup_.dt;
   cutting::CutterCounters counters;
   const auto cut_start = std::chrono::steady_clock::now();
-  double update_ms = 0.0;
+  double update_ms = 0.0, verify_ms = 0.0;
   const auto apply = [&](auto&& cutter_call) {
     const UpdateReport update = apply_topology_change([&](fem::TetMesh& mesh) {
       const cutting::CutStepReport report = cutter_call();
@@ -94,12 +119,17 @@ void Simulation::cut(StepMetrics& metrics) {
       return cutting::to_fem_change(report.change, mesh);
     });
     update_ms += update.update_ms;
+    if (!std::isnan(update.rebuild_ms))
+      metrics.rebuild_ms = (std::isnan(metrics.rebuild_ms) ? 0.0 : metrics.rebuild_ms) + update.rebuild_ms;
+    // Verify mode: the rebuild and the comparison are neither the cut's time nor the update's.
+    if (!std::isnan(update.verify_ms)) verify_ms += update.verify_ms;
+    if (!std::isnan(update.verify_max_rel_diff)) fold_max(metrics.verify_max_rel_diff, update.verify_max_rel_diff);
     metrics.tets_recomputed += static_cast<double>(update.tets_recomputed);
     metrics.rows_patched += update.rows_patched;
     if (update.pattern_changed) metrics.reanalysis = 1.0;
   };
   // A blade exactly through a vertex, edge or face is refused by the cutter (mesh untouched) and
-  // stops the run; snapping, which the cutter will take care of, is the cure, not a nudge here.
+  // stops the run; snapping (cutter.snap_threshold, built for mes) is the cure, not a nudge here.
   if (const auto interval = trajectory_->active_interval(t0, t1))
     apply([&] {
       return cutter_->step(trajectory_->pose(interval->first), trajectory_->pose(interval->second),
@@ -110,7 +140,7 @@ void Simulation::cut(StepMetrics& metrics) {
     apply([&] { return cutter_->withdraw(); });
     blade_withdrawn_ = true;
   }
-  metrics.cut_ms = milliseconds_since(cut_start) - update_ms;
+  metrics.cut_ms = milliseconds_since(cut_start) - update_ms - verify_ms;
   metrics.update_ms = update_ms;
   metrics.tets_added = counters.tets_added;
   metrics.tets_removed = counters.tets_removed;
@@ -118,33 +148,95 @@ void Simulation::cut(StepMetrics& metrics) {
   metrics.temporary_updates = counters.temporary_updates;
 }
 
-void Simulation::build_fem() {
-  system_ = std::make_unique<fem::FemSystem>(*mesh_, setup_.system);
+std::unique_ptr<fem::FemSystem> Simulation::make_system() const {
+  auto system = std::make_unique<fem::FemSystem>(*mesh_, setup_.system);
   for (const ConstraintSet& set : setup_.constraints) {
     if (!set.velocity) {
-      system_->constraints().fix(*mesh_, set.nodes);
+      system->constraints().fix(*mesh_, set.nodes);
     } else {
       const fem::Vec3 velocity = *set.velocity;
-      system_->constraints().prescribe(
+      system->constraints().prescribe(
           *mesh_, set.nodes, [velocity](const fem::Vec3& rest, double time) { return fem::Vec3(rest + time * velocity); });
     }
   }
+  return system;
+}
+
+void Simulation::build_fem() {
+  system_ = make_system();
   // A new integrator: its linear solver's symbolic analysis belongs to the old pattern.
   integrator_ = fem::make_integrator(setup_.integrator, setup_.integrator_options);
 }
 
+void Simulation::verify_update(UpdateReport& report) {
+  const auto start = std::chrono::steady_clock::now();
+  rebuilt_system_ = make_system();
+  rebuilt_integrator_ = fem::make_integrator(setup_.integrator, setup_.integrator_options);
+  report.rebuild_ms = milliseconds_since(start);
+  const std::vector<QuantityDifference> differences = compare_systems(*system_, *rebuilt_system_, state_, setup_.dt);
+  const QuantityDifference worst = largest_difference(differences);
+  report.verify_max_rel_diff = worst.relative_difference;
+  report.verify_worst_quantity = worst.quantity;
+  report.verify_ms = milliseconds_since(start);
+  if (!(worst.relative_difference <= kVerifyMatrixTolerance)) {
+    rebuilt_system_.reset();
+    rebuilt_integrator_.reset();
+    throw FemUpdateMismatch("verification of the local FEM update after the mesh edit before step " +
+                            std::to_string(steps_taken_ + 1) + ": the " + worst.quantity +
+                            " differs from a rebuild from scratch by " + scientific(worst.relative_difference) +
+                            " relative (limit " + scientific(kVerifyMatrixTolerance) + ")");
+  }
+}
+
+void Simulation::verify_step(const fem::FemState& start, StepMetrics& metrics) {
+  fem::FemState rebuilt_state = start;
+  const auto solve_start = std::chrono::steady_clock::now();
+  rebuilt_integrator_->step(*rebuilt_system_, rebuilt_state, setup_.dt);
+  metrics.rebuild_solve_ms = milliseconds_since(solve_start);
+  // The linearised backward Euler makes one solve, with the matrix at the start state: both paths'
+  // system matrices (M + h D + h^2 K, Dirichlet rows imposed) must agree like the other matrices.
+  // (Newton and ODE integrators end at iterates that differ by their tolerance.)
+  if (setup_.integrator == "backward-euler" && integrator_->last_system_matrix() &&
+      rebuilt_integrator_->last_system_matrix()) {
+    const double matrix_difference =
+        matrix_relative_difference(*integrator_->last_system_matrix(), *rebuilt_integrator_->last_system_matrix());
+    fold_max(metrics.verify_max_rel_diff, matrix_difference);
+    if (!(matrix_difference <= kVerifyMatrixTolerance)) {
+      rebuilt_system_.reset();
+      rebuilt_integrator_.reset();
+      throw FemUpdateMismatch("verification of step " + std::to_string(steps_taken_) +
+                              " after a mesh edit: the system matrix M + h D + h^2 K of the local FEM update " +
+                              "differs from a rebuild from scratch by " + scientific(matrix_difference) +
+                              " relative (limit " + scientific(kVerifyMatrixTolerance) + ")");
+    }
+  }
+  const std::vector<QuantityDifference> differences = compare_solutions(start, state_, rebuilt_state);
+  const QuantityDifference worst = largest_difference(differences);
+  metrics.verify_solution_rel_diff = worst.relative_difference;
+  rebuilt_system_.reset();
+  rebuilt_integrator_.reset();
+  const double limit = solution_tolerance(setup_.integrator_options.linear_solver, setup_.integrator_options,
+                                          setup_.integrator);
+  if (!(worst.relative_difference <= limit))
+    throw FemUpdateMismatch("verification of step " + std::to_string(steps_taken_) + " after a mesh edit: the " +
+                            worst.quantity + " of the local FEM update differ from those of a rebuild from " +
+                            "scratch by " + scientific(worst.relative_difference) +
+                            " relative to the step's change (limit " + scientific(limit) + ")");
+}
+
 Simulation::UpdateReport Simulation::apply_topology_change(
     const std::function<fem::TopologyChange(fem::TetMesh&)>& edit) {
-  const auto start = std::chrono::steady_clock::now();
   const fem::TopologyChange change = edit(*mesh_);
   if (change.empty()) return UpdateReport{};
+  const auto start = std::chrono::steady_clock::now();
+  const bool local_update = setup_.fem_update != FemUpdate::rebuild;
   if (const auto problems = fem::check_topology_change(*mesh_, change); !problems.empty()) {
     std::string message = "the cutter's TopologyChange breaks its contract (" + std::to_string(problems.size()) +
                           " problems); first: " + problems.front();
     throw std::logic_error(message);
   }
   fem::TopologyUpdateReport local;
-  if (setup_.fem_update == FemUpdate::local) local = system_->apply_topology_change(change);
+  if (local_update) local = system_->apply_topology_change(change);
   fem::carry_node_vector(change, state_.positions);
   fem::carry_node_vector(change, state_.velocities);
   // A new node joins a Dirichlet set when all its parents are in it (a point on an edge or face
@@ -156,23 +248,25 @@ Simulation::UpdateReport Simulation::apply_topology_change(
       for (int i = 0; i < p.num_parents; ++i) all_parents = all_parents && members.contains(p.parents[static_cast<std::size_t>(i)]);
       if (!all_parents) continue;
       set.nodes.push_back(p.node);
-      if (setup_.fem_update == FemUpdate::local) system_->constraints().constrain_like(*mesh_, p.node, p.parents[0]);
+      if (local_update) system_->constraints().constrain_like(*mesh_, p.node, p.parents[0]);
     }
   }
-  if (setup_.fem_update == FemUpdate::local)
+  if (local_update)
     integrator_->notify_topology_change(local.pattern_changed);
   else
     build_fem();
   // Constrained nodes sit exactly where their motion puts them, new ones included.
   system_->constraints().apply_positions(*mesh_, state_.time, state_.positions);
   UpdateReport report;
+  report.update_ms = milliseconds_since(start);
+  if (setup_.fem_update == FemUpdate::rebuild) report.rebuild_ms = report.update_ms;
   report.new_nodes = change.new_nodes.size();
   report.tets_added = change.added_tets.size();
   report.tets_removed = change.removed_tets.size();
   report.tets_recomputed = local.tets_recomputed;
   report.rows_patched = local.rows_patched;
   report.pattern_changed = local.pattern_changed;
-  report.update_ms = milliseconds_since(start);
+  if (setup_.fem_update == FemUpdate::verify) verify_update(report);
   return report;
 }
 
@@ -184,6 +278,8 @@ StepMetrics Simulation::step(bool force_probes) {
   // cut the FEM cannot take (a degenerate new tet) throws with the mesh edited and the state
   // carried over, so the run must stop there.
   StepMetrics cut_metrics;
+  cut_metrics.rebuild_ms = cut_metrics.rebuild_solve_ms = kNotMeasured;
+  cut_metrics.verify_max_rel_diff = cut_metrics.verify_solution_rel_diff = kNotMeasured;
   cut(cut_metrics);
   // The probes may reject a state the integrator produced (runaway energy): keep the last good
   // state to return to, so that a failed step never leaves a bad state behind.
@@ -196,6 +292,8 @@ StepMetrics Simulation::step(bool force_probes) {
     const fem::StepReport report = integrator_->step(*system_, state_, setup_.dt);
     solve_ms = milliseconds_since(solve_start);
     ++steps_taken_;
+    // Verify mode after a mesh edit: the rebuilt path takes the same step from the same state.
+    if (rebuilt_integrator_) verify_step(last_good, cut_metrics);
     const bool probe = force_probes || steps_taken_ % setup_.probe_every == 0;
     metrics = measure(report, probe);
   } catch (...) {
@@ -213,6 +311,10 @@ StepMetrics Simulation::step(bool force_probes) {
   metrics.tets_recomputed = cut_metrics.tets_recomputed;
   metrics.rows_patched = cut_metrics.rows_patched;
   metrics.reanalysis = cut_metrics.reanalysis;
+  metrics.rebuild_ms = cut_metrics.rebuild_ms;
+  metrics.verify_max_rel_diff = cut_metrics.verify_max_rel_diff;
+  metrics.rebuild_solve_ms = cut_metrics.rebuild_solve_ms;
+  metrics.verify_solution_rel_diff = cut_metrics.verify_solution_rel_diff;
   metrics.step_ms = milliseconds_since(start);
   return metrics;
 }
@@ -230,6 +332,7 @@ StepMetrics Simulation::measure(const fem::StepReport& report, bool probe) {
   m.avg_d = m.qar = m.min_dihedral_deg = kNotMeasured;
   m.kinetic_energy = m.elastic_energy = m.potential_energy = m.energy_drift = kNotMeasured;
   m.condition_estimate = m.lambda_max = m.critical_dt = kNotMeasured;
+  m.rebuild_ms = m.rebuild_solve_ms = m.verify_max_rel_diff = m.verify_solution_rel_diff = kNotMeasured;
   if (probe && setup_.probe_quality) {
     const std::vector<fem::Vec3> x = positions();
     const fem::MeshQualityReport quality = fem::measure_mesh_quality(*mesh_, x);

@@ -29,6 +29,9 @@ constexpr std::array<std::pair<std::string_view, Pictures>, 3> kPictures = {
 
 constexpr std::array<std::pair<std::string_view, bool>, 2> kCutShapes = {{{"rest", false}, {"current", true}}};
 
+constexpr std::array<std::pair<std::string_view, FemUpdate>, 3> kFemUpdates = {
+    {{"local", FemUpdate::local}, {"rebuild", FemUpdate::rebuild}, {"verify", FemUpdate::verify}}};
+
 constexpr long long kMaxSteps = 100'000'000;
 
 Vec3 vec3(JsonObject& object, std::string_view key) {
@@ -185,6 +188,10 @@ Scene read_scene(const nlohmann::json& document, const std::string& source,
     damping->finish();
   }
   if (root.has("gravity")) scene.gravity = vec3(root, "gravity");
+  if (auto fem = root.optional_object("fem")) {
+    scene.fem_update = fem->enumeration_or<FemUpdate>("update", FemUpdate::local, kFemUpdates);
+    fem->finish();
+  }
 
   if (root.has("constraints"))
     for (JsonObject& constraint : root.objects("constraints")) {

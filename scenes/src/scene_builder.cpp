@@ -5,6 +5,7 @@
 #include <string>
 #include <utility>
 
+#include "softcut/cutting/cutter_variant.h"
 #include "softcut/fem/dirichlet_constraints.h"
 #include "softcut/fem/mesh_generators.h"
 #include "softcut/scenes/input_error.h"
@@ -102,6 +103,11 @@ std::unique_ptr<coupling::Simulation> build_simulation(const Scene& scene) {
   setup.system.stiffness_mode = scene.stiffness;
   if (scene.damping) setup.system.damping = fem::RayleighDamping{(*scene.damping)[0], (*scene.damping)[1]};
   setup.system.loads.gravity = scene.gravity;
+  switch (scene.fem_update) {
+    case FemUpdate::local: setup.fem_update = coupling::FemUpdate::local; break;
+    case FemUpdate::rebuild: setup.fem_update = coupling::FemUpdate::rebuild; break;
+    case FemUpdate::verify: setup.fem_update = coupling::FemUpdate::verify; break;
+  }
   for (const LoadSpec& load : scene.loads)
     for (fem::NodeId node : select_nodes(scene, loaded, load.select, load.path))
       setup.system.loads.nodal_forces.emplace_back(node, load.force);
@@ -136,9 +142,10 @@ std::unique_ptr<coupling::Simulation> build_simulation(const Scene& scene) {
                        "the '" + variant + "' cutter is not built yet; the variants that run today are " + names +
                            " (e.g. --set cutter.variant=progressive-ss-shortcut)");
     }
-    if (spec.snap_threshold != 0.0)
+    if (spec.snap_threshold != 0.0 && !cutting::Cutter::snaps(cutting::parse_cutter_variant(variant)))
       throw InputError(source_of(scene), "cutter.snap_threshold",
-                       "snapping is not built yet; use 0 (e.g. --set cutter.snap_threshold=0)");
+                       "snapping is not built yet for the '" + variant + "' cutter (it is for: " +
+                           coupling::snapping_variant_names() + "); use 0 (e.g. --set cutter.snap_threshold=0)");
     coupling::CutterSetup cutter;
     cutter.variant = variant;
     cutter.snap_threshold = spec.snap_threshold;

@@ -126,7 +126,8 @@ TEST(Cli, ValidateAcceptsTheShippedSceneAndAppliesOverrides) {
   const auto ok = run_softcut("validate " + quoted(scene) + " --set cutter.variant=mes --set time.dt=0.01");
   ASSERT_EQ(ok.exit_code, 0) << ok.output;
   EXPECT_NE(ok.output.find("valid scene 'kidney-hybrid-cut'"), std::string::npos) << ok.output;
-  EXPECT_NE(ok.output.find("100 steps of 0.01 s"), std::string::npos) << ok.output;
+  // The scene lasts 0.75 s: 75 steps of the overridden dt.
+  EXPECT_NE(ok.output.find("75 steps of 0.01 s"), std::string::npos) << ok.output;
   EXPECT_NE(ok.output.find("cutter      mes"), std::string::npos) << ok.output;
 }
 

@@ -11,7 +11,10 @@
 #include <fstream>
 #include <iterator>
 #include <sstream>
+#include <cmath>
+#include <map>
 #include <string>
+#include <vector>
 
 #include "test_data.h"
 
@@ -161,18 +164,190 @@ TEST_F(RunCommand, BeamCutEndsInTwoValidPieces) {
   EXPECT_EQ(json["valid"], true);
 }
 
-TEST_F(RunCommand, AVariantThatIsNotBuiltIsBadInputNamingIt) {
-  const auto result = run_shell("\"$SOFTCUT\" run " + scene("kidney-hybrid-cut.json") + " --out " + out() +
-                                " --set cutter.variant=mes");
-  EXPECT_EQ(result.exit_code, 2);
-  EXPECT_NE(result.output.find("kidney-hybrid-cut.json:cutter.variant: the 'mes' cutter is not built yet"),
-            std::string::npos)
-      << result.output;
+// pcg-factor keeps a factor of the rest matrix and modifies it after the cut: beam-cut's drooping
+// end makes the merged matrix indefinite, and the solver must fall back to the current matrix.
+TEST_F(RunCommand, BeamCutRunsWithTheConstantFactorPreconditioner) {
+  const auto result = run_shell("\"$SOFTCUT\" run " + scene("beam-cut.json") + " --out " + out() +
+                                " --set time.duration=0.4 --set solver.type=pcg-factor --quiet");
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const auto summary = nlohmann::json::parse(read_text(out_ / "summary.json"));
+  EXPECT_EQ(summary["status"], "completed");
+  EXPECT_GT(summary["tets"].get<int>(), 480) << "the cut subdivided tets";
+}
+
+TEST_F(RunCommand, SnappingForAVariantThatCannotSnapIsBadInputNamingIt) {
+  // Element deletion removes tets whole: it has nothing to snap.
   const auto snapping = run_shell("\"$SOFTCUT\" run " + scene("kidney-hybrid-cut.json") + " --out " + out() +
-                                  " --set cutter.snap_threshold=0.15");
+                                  " --set cutter.variant=element-deletion --set cutter.snap_threshold=0.15");
   EXPECT_EQ(snapping.exit_code, 2);
-  EXPECT_NE(snapping.output.find("cutter.snap_threshold: snapping is not built yet"), std::string::npos)
+  EXPECT_NE(snapping.output.find("cutter.snap_threshold: snapping is not built yet for the 'element-deletion' cutter"),
+            std::string::npos)
       << snapping.output;
+}
+
+// ---- The extreme scenes (scenes/extreme-*.json) and the verification mode ----
+
+// metrics.csv as columns by name; empty fields (not measured) are NaN.
+std::map<std::string, std::vector<double>> read_metrics(const std::filesystem::path& file) {
+  std::istringstream rows(read_text(file));
+  std::string line, name;
+  std::getline(rows, line);
+  std::vector<std::string> names;
+  std::istringstream header(line);
+  while (std::getline(header, name, ',')) names.push_back(name);
+  std::map<std::string, std::vector<double>> columns;
+  while (std::getline(rows, line)) {
+    std::istringstream fields(line);
+    std::string field;
+    for (const std::string& column : names) {
+      if (!std::getline(fields, field, ',')) field.clear();
+      columns[column].push_back(field.empty() ? std::nan("") : std::stod(field));
+    }
+  }
+  return columns;
+}
+
+// Total energy (kinetic + elastic + potential) of each row that measured it.
+std::vector<double> total_energies(std::map<std::string, std::vector<double>>& metrics) {
+  std::vector<double> totals;
+  for (std::size_t row = 0; row < metrics["step"].size(); ++row) {
+    const double total = metrics["kinetic_energy"][row] + metrics["elastic_energy"][row] + metrics["potential_energy"][row];
+    if (!std::isnan(total)) totals.push_back(total);
+  }
+  return totals;
+}
+
+class ExtremeScene : public RunCommand {
+ protected:
+  // Runs a shipped scene for `duration` seconds and expects it to complete.
+  void run_to_completion(const char* name, const std::string& duration) {
+    const auto result = run_shell("\"$SOFTCUT\" run " + scene(name) + " --out " + out() + " --set time.duration=" +
+                                  duration + " --set output.frames_every=1000 --quiet");
+    ASSERT_EQ(result.exit_code, 0) << result.output;
+    const auto summary = nlohmann::json::parse(read_text(out_ / "summary.json"));
+    EXPECT_EQ(summary["status"], "completed");
+    EXPECT_GT(summary["tets"].get<int>(), 480) << "the cut subdivided tets";
+  }
+  // The last frame (frame 1: frames_every is beyond the run), read back by softcut info.
+  nlohmann::json last_frame_info() {
+    const auto info = run_shell("\"$SOFTCUT\" info " + shell_quoted(out_ / "frames" / "000001.vtu") + " --json");
+    EXPECT_EQ(info.exit_code, 0) << info.output;
+    return nlohmann::json::parse(info.output);
+  }
+  // Every cutting step was verified against a rebuild within the limits Simulation enforces
+  // (1e-12 for matrices and right-hand side; 1e-9 of the step's change for CHOLMOD's solution),
+  // and the verified steps are those with FEM update work.
+  void expect_verified_cuts(std::map<std::string, std::vector<double>>& metrics) {
+    int verified = 0;
+    for (std::size_t row = 0; row < metrics["step"].size(); ++row) {
+      const bool edited = metrics["tets_recomputed"][row] > 0 || metrics["rows_patched"][row] > 0;
+      EXPECT_EQ(edited, !std::isnan(metrics["verify_max_rel_diff"][row])) << "row " << row;
+      if (!edited) continue;
+      ++verified;
+      EXPECT_GT(metrics["rebuild_ms"][row], 0.0) << "row " << row;
+      EXPECT_LE(metrics["verify_max_rel_diff"][row], 1e-12) << "row " << row;
+      EXPECT_LE(metrics["verify_solution_rel_diff"][row], 1e-9) << "row " << row;
+    }
+    EXPECT_GE(verified, 3) << "the blade crossed the beam over several steps";
+  }
+  // Energy stays bounded: the damped beam under gravity never gains total energy beyond
+  // rounding (1e-9 of the initial potential energy), however extreme the material.
+  void expect_energy_bounded(std::map<std::string, std::vector<double>>& metrics) {
+    const std::vector<double> totals = total_energies(metrics);
+    ASSERT_GT(totals.size(), 2u);
+    for (std::size_t i = 1; i < totals.size(); ++i)
+      EXPECT_LE(totals[i], totals[0] + 1e-9 * std::abs(totals[0])) << "probe " << i;
+  }
+};
+
+TEST_F(ExtremeScene, NearlyIncompressibleTissueIsCutThroughIntoTwoValidPieces) {
+  run_to_completion("extreme-nu0499.json", "1.1");
+  auto metrics = read_metrics(out_ / "metrics.csv");
+  expect_verified_cuts(metrics);
+  expect_energy_bounded(metrics);
+  for (double inverted : metrics["inverted"]) EXPECT_EQ(inverted, 0.0);
+  const auto info = last_frame_info();
+  EXPECT_EQ(info["valid"], true);
+  EXPECT_EQ(info["components"], 2);
+}
+
+TEST_F(ExtremeScene, SteelStiffTissueIsCutThroughWithAnIllConditionedButFiniteStep) {
+  run_to_completion("extreme-stiff.json", "1.1");
+  auto metrics = read_metrics(out_ / "metrics.csv");
+  expect_verified_cuts(metrics);
+  expect_energy_bounded(metrics);
+  // h^2 K dominates M + h^2 K: the condition estimate is far above that of soft tissue, and the
+  // explicit critical step far below dt. Bounds with a wide margin around the measured 4e7 and 6e-5 s.
+  double largest_condition = 0.0, smallest_critical_dt = 1.0;
+  for (std::size_t row = 0; row < metrics["step"].size(); ++row) {
+    if (!std::isnan(metrics["condition_estimate"][row]))
+      largest_condition = std::max(largest_condition, metrics["condition_estimate"][row]);
+    if (!std::isnan(metrics["critical_dt"][row])) smallest_critical_dt = std::min(smallest_critical_dt, metrics["critical_dt"][row]);
+  }
+  EXPECT_GT(largest_condition, 1e6);
+  EXPECT_LT(smallest_critical_dt, 1e-3);
+  const auto info = last_frame_info();
+  EXPECT_EQ(info["valid"], true);
+  EXPECT_EQ(info["components"], 2);
+}
+
+TEST_F(ExtremeScene, AnExactlyGrazingBladeIsRefusedNamingTheStepAndTheEdge) {
+  const auto result = run_shell("\"$SOFTCUT\" run " + scene("extreme-grazing-cut.json") + " --out " + out() + " --quiet");
+  ASSERT_EQ(result.exit_code, 3) << result.output;
+  // The blade's edge reaches the beam's top (z = 1) at t = 0.257 s: step 26 is the first contact.
+  EXPECT_NE(result.output.find("step 26 (t = 0.26"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("degenerate contact"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("edge ("), std::string::npos) << result.output;
+  const auto summary = nlohmann::json::parse(read_text(out_ / "summary.json"));
+  EXPECT_EQ(summary["status"], "failed");
+  EXPECT_EQ(summary["steps"], 25) << "the last good step";
+  EXPECT_EQ(summary["tets"], 480) << "a refused cut leaves the mesh untouched";
+  // The last good frame is kept: finite, and a valid uncut mesh.
+  const std::string pvd = read_text(out_ / "scene.pvd");
+  const auto last_frame = out_ / "frames" / pvd.substr(pvd.rfind("frames/") + 7, 10);
+  const std::string bytes = read_text(last_frame);
+  EXPECT_EQ(bytes.find("nan"), std::string::npos);
+  const auto info = run_shell("\"$SOFTCUT\" info " + shell_quoted(last_frame) + " --json");
+  ASSERT_EQ(info.exit_code, 0) << info.output;
+  const auto json = nlohmann::json::parse(info.output);
+  EXPECT_EQ(json["valid"], true);
+  EXPECT_EQ(json["components"], 1);
+}
+
+TEST_F(ExtremeScene, ABladeOneMicrometreOffTheNodeLayerCutsThroughWithSlivers) {
+  run_to_completion("extreme-near-grazing-cut.json", "1.1");
+  auto metrics = read_metrics(out_ / "metrics.csv");
+  expect_verified_cuts(metrics);
+  expect_energy_bounded(metrics);
+  // The sub-tets beside the layer are slivers (measured: 1e-4 degrees), yet none inverts.
+  const std::vector<double>& dihedral = metrics["min_dihedral_deg"];
+  EXPECT_LT(dihedral.back(), 0.01);
+  EXPECT_GT(dihedral.back(), 0.0);
+  for (double inverted : metrics["inverted"]) EXPECT_TRUE(std::isnan(inverted) || inverted == 0.0);
+  const auto info = last_frame_info();
+  EXPECT_EQ(info["valid"], true);
+  EXPECT_EQ(info["components"], 2);
+}
+
+// The scene flag reaches the simulation: fem.update=verify on beam-cut fills the verification
+// columns; the default (local) leaves them empty.
+TEST_F(RunCommand, TheFemUpdateFlagSelectsVerification) {
+  const auto verified = run_shell("\"$SOFTCUT\" run " + scene("beam-cut.json") + " --out " + out() +
+                                  " --set time.duration=0.6 --set fem.update=verify --set output.frames_every=1000 --quiet");
+  ASSERT_EQ(verified.exit_code, 0) << verified.output;
+  auto metrics = read_metrics(out_ / "metrics.csv");
+  int verified_rows = 0;
+  for (double d : metrics["verify_max_rel_diff"]) verified_rows += !std::isnan(d);
+  EXPECT_GT(verified_rows, 0);
+  std::filesystem::remove_all(out_);
+  const auto local = run_shell("\"$SOFTCUT\" run " + scene("beam-cut.json") + " --out " + out() +
+                               " --set time.duration=0.6 --set output.frames_every=1000 --quiet");
+  ASSERT_EQ(local.exit_code, 0) << local.output;
+  metrics = read_metrics(out_ / "metrics.csv");
+  for (double d : metrics["verify_max_rel_diff"]) EXPECT_TRUE(std::isnan(d));
+  const auto bad = run_shell("\"$SOFTCUT\" run " + scene("beam-cut.json") + " --out " + out() + " --set fem.update=check");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("fem.update:"), std::string::npos) << bad.output;
 }
 
 }  // namespace

@@ -7,8 +7,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
+#include "softcut/coupling/rebuild_verification.h"
 #include "softcut/coupling/simulation.h"
+#include "softcut/cutting/cutter_variant.h"
 #include "softcut/fem/dirichlet_constraints.h"
 #include "softcut/fem/edge_bisection.h"
 #include "softcut/fem/mesh_generators.h"
@@ -184,12 +188,21 @@ TEST(Simulation, LocalUpdateFollowsTheRebuildThroughACut) {
   rebuild_setup.fem_update = FemUpdate::rebuild;
   Simulation local(fem::make_beam_mesh(1), setup);
   Simulation rebuilt(fem::make_beam_mesh(1), rebuild_setup);
+  int rebuilds = 0;
   for (int i = 0; i < 25; ++i) {
     const StepMetrics a = local.step();
     const StepMetrics b = rebuilt.step();
     ASSERT_EQ(a.tets, b.tets) << "step " << i;
     ASSERT_EQ(a.nodes, b.nodes) << "step " << i;
+    // The rebuild's time is reported on the rebuilding path only; neither path verifies.
+    EXPECT_TRUE(std::isnan(a.rebuild_ms)) << "step " << i;
+    if (!std::isnan(b.rebuild_ms)) {
+      ++rebuilds;
+      EXPECT_GT(b.rebuild_ms, 0.0) << "step " << i;
+    }
+    EXPECT_TRUE(std::isnan(a.verify_max_rel_diff) && std::isnan(b.verify_max_rel_diff)) << "step " << i;
   }
+  EXPECT_GT(rebuilds, 0);
   ASSERT_GT(local.mesh().num_tets(), 60u) << "the blade cut nothing";
   // Both solve the same systems with CHOLMOD; assembly order may differ by the rows' layout, so
   // states agree to rounding amplified by 25 steps: 1e-9 relative to the largest displacement.
@@ -203,11 +216,11 @@ TEST(Simulation, LocalUpdateFollowsTheRebuildThroughACut) {
             1e-9 * (1.0 + rebuilt.state().velocities.cwiseAbs().maxCoeff()));
 }
 
-TEST(Simulation, UnavailableCutterVariantsAreRefused) {
+TEST(Simulation, UnknownCutterVariantsAreRefused) {
   const fem::TetMesh reference_mesh = fem::make_beam_mesh(1);
   SimulationSetup setup = beam_setup(reference_mesh);
   CutterSetup cutter;
-  cutter.variant = "mes";
+  cutter.variant = "scalpel";
   cutter.blade_edge = {fem::Vec3(5, -1, 0), fem::Vec3(5, 2, 0)};
   cutter.keyframes = {BladeKeyframe{0.0, fem::Vec3(0, 0, 2), Eigen::Quaterniond::Identity()},
                       BladeKeyframe{1.0, fem::Vec3(0, 0, -1), Eigen::Quaterniond::Identity()}};
@@ -216,8 +229,43 @@ TEST(Simulation, UnavailableCutterVariantsAreRefused) {
     Simulation simulation(fem::make_beam_mesh(1), setup);
     ADD_FAILURE() << "no error";
   } catch (const std::invalid_argument& error) {
-    EXPECT_NE(std::string(error.what()).find("'mes' is not available yet"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("'scalpel' is not available"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("nearest-node"), std::string::npos) << error.what();
   }
+}
+
+// A snap threshold reaches the cutter for the variants that snap, and is refused, naming them,
+// for the others (whichever they are today: the cutter says, Cutter::snaps).
+TEST(Simulation, SnappingIsPassedOnOnlyForVariantsThatSnap) {
+  const fem::TetMesh reference_mesh = fem::make_beam_mesh(1);
+  SimulationSetup setup = beam_setup(reference_mesh);
+  CutterSetup cutter;
+  cutter.blade_edge = {fem::Vec3(5.03, -0.5, 0), fem::Vec3(5.03, 1.5, 0)};
+  cutter.keyframes = {BladeKeyframe{0.0, fem::Vec3(0, 0, 1.37), Eigen::Quaterniond::Identity()},
+                      BladeKeyframe{0.2, fem::Vec3(0, 0, -0.41), Eigen::Quaterniond::Identity()}};
+  cutter.snap_threshold = 0.2;
+  setup.cutter = cutter;
+  int snapping = 0, refused = 0;
+  for (const std::string& variant : cutter_variants()) {
+    SCOPED_TRACE(variant);
+    setup.cutter->variant = variant;
+    if (cutting::Cutter::snaps(cutting::parse_cutter_variant(variant))) {
+      ++snapping;
+      EXPECT_NO_THROW(Simulation(fem::make_beam_mesh(1), setup));
+      continue;
+    }
+    ++refused;
+    try {
+      Simulation simulation(fem::make_beam_mesh(1), setup);
+      ADD_FAILURE() << "no error";
+    } catch (const std::invalid_argument& error) {
+      const std::string message = error.what();
+      EXPECT_NE(message.find("not available yet for the '" + variant + "' variant"), std::string::npos) << message;
+      EXPECT_NE(message.find("snapping variants: " + snapping_variant_names()), std::string::npos) << message;
+    }
+  }
+  EXPECT_GT(snapping, 0) << "mes snaps";
+  EXPECT_GT(refused, 0) << "element deletion has nothing to snap";
 }
 
 TEST(BladeTrajectory, InterpolatesPositionAndRotation) {
@@ -240,6 +288,119 @@ TEST(BladeTrajectory, InterpolatesPositionAndRotation) {
                std::invalid_argument);
   EXPECT_THROW(BladeTrajectory({fem::Vec3(0, 0, 0), fem::Vec3(1, 0, 0)}, {BladeKeyframe{1}, BladeKeyframe{1}}),
                std::invalid_argument);
+}
+
+// ---- Verification mode (FemUpdate::verify) ----
+
+SimulationSetup beam_cut_setup(FemUpdate update) {
+  const fem::TetMesh reference_mesh = fem::make_beam_mesh(1);
+  SimulationSetup setup = beam_setup(reference_mesh);
+  setup.system.material.youngs_modulus = 5e7;
+  CutterSetup cutter;
+  cutter.variant = "progressive-ss-shortcut";
+  cutter.blade_edge = {fem::Vec3(5.03, -0.5, 0), fem::Vec3(5.03, 1.5, 0)};
+  cutter.keyframes = {BladeKeyframe{0.0, fem::Vec3(0, 0, 1.37), Eigen::Quaterniond::Identity()},
+                      BladeKeyframe{0.2, fem::Vec3(0, 0, -0.41), Eigen::Quaterniond::Identity()}};
+  setup.cutter = cutter;
+  setup.fem_update = update;
+  return setup;
+}
+
+// Every cutting step is checked against a rebuild and reports it; steps without a cut report
+// nothing; and checking does not change the local path: the run equals a plain local one
+// bitwise (the rebuilt system is stepped on a copy of the state).
+TEST(SimulationVerify, EveryCutIsComparedWithARebuildAndReported) {
+  Simulation verified(fem::make_beam_mesh(1), beam_cut_setup(FemUpdate::verify));
+  Simulation local(fem::make_beam_mesh(1), beam_cut_setup(FemUpdate::local));
+  int verified_steps = 0;
+  for (int i = 0; i < 25; ++i) {
+    StepMetrics m;
+    ASSERT_NO_THROW(m = verified.step()) << "step " << i + 1;
+    local.step();
+    // A step edited the mesh when the FEM recomputed rest data or patched rows for it.
+    const bool edited = m.tets_recomputed > 0 || m.rows_patched > 0;
+    if (!edited) {
+      EXPECT_TRUE(std::isnan(m.rebuild_ms) && std::isnan(m.verify_max_rel_diff) &&
+                  std::isnan(m.verify_solution_rel_diff))
+          << "step " << m.step << " edited nothing but reports a verification";
+      continue;
+    }
+    ++verified_steps;
+    EXPECT_GT(m.rebuild_ms, 0.0) << m.step;
+    EXPECT_GT(m.rebuild_solve_ms, 0.0) << m.step;
+    EXPECT_GE(m.update_ms, 0.0) << m.step;
+    // The limits the simulation enforces (it would have thrown): 1e-12 for matrices and
+    // right-hand side, 1e-9 of the step's change for CHOLMOD's solution.
+    EXPECT_LE(m.verify_max_rel_diff, 1e-12) << m.step;
+    EXPECT_LE(m.verify_solution_rel_diff, 1e-9) << m.step;
+  }
+  EXPECT_GE(verified_steps, 3) << "the blade crossed the beam over several steps";
+  EXPECT_EQ(verified.mesh().num_tets(), local.mesh().num_tets());
+  EXPECT_EQ(verified.state().positions, local.state().positions);
+  EXPECT_EQ(verified.state().velocities, local.state().velocities);
+  // The columns exist by these names (the CSV header).
+  const std::vector<std::string>& columns = StepMetrics::columns();
+  for (const char* name : {"rebuild_ms", "rebuild_solve_ms", "verify_max_rel_diff", "verify_solution_rel_diff"})
+    EXPECT_NE(std::find(columns.begin(), columns.end(), name), columns.end()) << name;
+}
+
+// A local update that misses part of an edit is caught. The edit below bisects an edge (which it
+// declares) and also moves a far node's rest position (which it hides), so the local update keeps
+// stale rest data there while the rebuild sees the moved node.
+TEST(SimulationVerify, AnEditTheLocalUpdateMissesIsAMismatchNamingTheQuantity) {
+  const fem::TetMesh reference_mesh = fem::make_beam_mesh(1);
+  SimulationSetup setup = beam_setup(reference_mesh);
+  setup.fem_update = FemUpdate::verify;
+  Simulation simulation(fem::make_beam_mesh(1), setup);
+  for (int i = 0; i < 3; ++i) simulation.step();
+  // A declared edit alone passes.
+  const auto honest = simulation.apply_topology_change([&](fem::TetMesh& m) { return bisect_edge(m, 5, 6, 0.5); });
+  EXPECT_LE(honest.verify_max_rel_diff, 1e-12);
+  EXPECT_GT(honest.rebuild_ms, 0.0);
+  ASSERT_NO_THROW(simulation.step());
+  try {
+    simulation.apply_topology_change([&](fem::TetMesh& m) {
+      const fem::NodeId far = 20;  // node (9, 1, 0): far from the bisected edge (3, 0, 0)-(4, 0, 0)
+      m.set_rest_position(far, m.rest_position(far) + fem::Vec3(0.01, 0, 0));
+      return bisect_edge(m, 3, 4, 0.5);
+    });
+    ADD_FAILURE() << "the hidden move was not noticed";
+  } catch (const FemUpdateMismatch& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find("before step 5"), std::string::npos) << message;
+    EXPECT_NE(message.find("differs from a rebuild from scratch by"), std::string::npos) << message;
+    EXPECT_NE(message.find("limit 1.00e-12"), std::string::npos) << message;
+    // A moved node changes its tets' volumes: the mass, forces and stiffness all differ; the
+    // message names the largest.
+    EXPECT_TRUE(message.find("mass") != std::string::npos || message.find("stiffness") != std::string::npos ||
+                message.find("forces") != std::string::npos)
+        << message;
+  }
+}
+
+TEST(SimulationVerify, SolutionDifferencesAreRelativeToTheStepsChange) {
+  fem::FemState start;
+  start.positions = Eigen::VectorXd::Zero(3);
+  start.velocities = Eigen::VectorXd::Zero(3);
+  fem::FemState rebuilt = start, local = start;
+  rebuilt.velocities << 2.0, 0.0, 0.0;
+  rebuilt.positions << 0.02, 0.0, 0.0;
+  local.velocities << 2.0, 1e-6, 0.0;
+  local.positions = rebuilt.positions;
+  const std::vector<QuantityDifference> d = compare_solutions(start, local, rebuilt);
+  ASSERT_EQ(d.size(), 2u);
+  EXPECT_DOUBLE_EQ(d[0].relative_difference, 0.5e-6);  // 1e-6 against a change of 2
+  EXPECT_EQ(d[1].relative_difference, 0.0);
+  EXPECT_EQ(largest_difference(d).quantity, "velocities after the step");
+  // Against no change at all, any difference is infinite (nothing to be relative to).
+  local.positions << 0.02, 1e-9, 0.0;
+  rebuilt.positions = start.positions;
+  EXPECT_TRUE(std::isinf(compare_solutions(start, local, rebuilt)[1].relative_difference));
+  // The tolerance follows the solver: direct 1e-9, iterative 1e4 x its residual tolerance.
+  fem::IntegratorOptions options;
+  options.linear_solver_options.relative_tolerance = 1e-10;
+  EXPECT_EQ(solution_tolerance("cholmod", options, "backward-euler"), 1e-9);
+  EXPECT_DOUBLE_EQ(solution_tolerance("pcg-jacobi", options, "backward-euler"), 1e-6);
 }
 
 }  // namespace

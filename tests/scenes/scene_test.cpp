@@ -38,6 +38,8 @@ TEST(Scene, MinimalSceneBuildsOnlyWhatItDeclares) {
   EXPECT_EQ(scene.gravity, Vec3::Zero());
   EXPECT_EQ(scene.integrator.type, "backward-euler");
   EXPECT_EQ(scene.solver.type, "cholmod");
+  EXPECT_EQ(scene.fem_update, FemUpdate::local);
+  EXPECT_EQ(load(kMinimal, {"fem.update=rebuild"}).fem_update, FemUpdate::rebuild);
 }
 
 TEST(Scene, ASceneUsingEveryKeyReadsThemAll) {
@@ -48,6 +50,7 @@ TEST(Scene, ASceneUsingEveryKeyReadsThemAll) {
                  "stiffness": "exact-tangent", "mass": "consistent"},
     "damping": {"mass": 0.5, "stiffness": 0.01},
     "gravity": [0, -9.81, 0],
+    "fem": {"update": "verify"},
     "constraints": [{"select": {"box": {"min": [-1, -1, -1], "max": [0, 1, 1]}}},
                     {"select": {"half_space": {"point": [0, 0, 0], "normal": [0, 0, 1]}}, "velocity": [0, 0, 0.01]},
                     {"select": {"nodes": [0, 5, 7]}},
@@ -72,6 +75,7 @@ TEST(Scene, ASceneUsingEveryKeyReadsThemAll) {
   ASSERT_TRUE(scene.damping.has_value());
   EXPECT_EQ((*scene.damping)[1], 0.01);
   EXPECT_EQ(scene.gravity, Vec3(0, -9.81, 0));
+  EXPECT_EQ(scene.fem_update, FemUpdate::verify);
   ASSERT_EQ(scene.constraints.size(), 4u);
   EXPECT_TRUE(std::holds_alternative<BoxSelection>(scene.constraints[0].select));
   EXPECT_EQ(scene.constraints[1].velocity.value(), Vec3(0, 0, 0.01));
@@ -152,6 +156,8 @@ TEST(Scene, BadScenesNameThePathAndTheAllowedValues) {
   bad("output.frames_every=0", {"output.frames_every:", "an integer in [1, 1000000]"});
   bad("extra=1", {"scene.json:extra:", "unknown key 'extra'"});
   bad("output.pictures=all", {"output.pictures:", "'none', 'final' or 'frames'"});
+  bad("fem.update=fast", {"fem.update:", "'local', 'rebuild' or 'verify'"});
+  bad("fem.updates=local", {"fem.updates:", "unknown key", "did you mean 'update'?"});
 }
 
 TEST(Scene, BadCuttersNameThePath) {
@@ -187,7 +193,8 @@ TEST(Scene, MissingMeshFileIsNamed) {
 }
 
 TEST(Scene, ShippedScenesAreValid) {
-  for (const char* name : {"kidney-hybrid-cut.json", "beam-sag.json", "beam-cut.json"}) {
+  for (const char* name : {"kidney-hybrid-cut.json", "beam-sag.json", "beam-cut.json", "extreme-nu0499.json",
+                           "extreme-stiff.json", "extreme-grazing-cut.json", "extreme-near-grazing-cut.json"}) {
     SCOPED_TRACE(name);
     const Scene scene = load_scene(testing::source_dir() / "scenes" / name);
     EXPECT_FALSE(scene.name.empty());
@@ -197,6 +204,17 @@ TEST(Scene, ShippedScenesAreValid) {
   const Scene kidney = load_scene(testing::source_dir() / "scenes/kidney-hybrid-cut.json");
   ASSERT_TRUE(kidney.cutter.has_value());
   EXPECT_EQ(kidney.cutter->variant, CutterVariant::hybrid);
+  // The extremes are what their names say; the ones that cut verify every cut.
+  EXPECT_EQ(load_scene(testing::source_dir() / "scenes/extreme-nu0499.json").material.poisson_ratio, 0.499);
+  EXPECT_GE(load_scene(testing::source_dir() / "scenes/extreme-stiff.json").material.youngs_modulus, 1e7);
+  for (const char* name : {"extreme-nu0499.json", "extreme-stiff.json", "extreme-near-grazing-cut.json"})
+    EXPECT_EQ(load_scene(testing::source_dir() / "scenes" / name).fem_update, FemUpdate::verify) << name;
+  // The grazing pair differs only by the blade's 1e-6 offset from the node layer x = 5.
+  const Scene grazing = load_scene(testing::source_dir() / "scenes/extreme-grazing-cut.json");
+  const Scene near = load_scene(testing::source_dir() / "scenes/extreme-near-grazing-cut.json");
+  ASSERT_TRUE(grazing.cutter && near.cutter);
+  EXPECT_EQ(grazing.cutter->blade_points[0].x(), 5.0);
+  EXPECT_NEAR(near.cutter->blade_points[0].x() - 5.0, 1e-6, 1e-12);
 }
 
 TEST(Scene, FileErrorsNameTheFile) {

@@ -6,9 +6,11 @@
 // A step is: move the blade over [t, t + dt] and cut (the rest or the current shape), bring the FEM up to date with the TopologyChange, integrate, probe. On a mesh edit new
 // nodes get positions and velocities from their parents, the Dirichlet sets grow to new nodes
 // whose parents all belong to one set, and the FEM updates only the altered region (or, with
-// FemUpdate::rebuild, rebuilds everything: the reference path).
+// FemUpdate::rebuild, rebuilds everything: the reference path; or, with FemUpdate::verify, does
+// both and checks that they agree: rebuild_verification.h).
 
 #include <chrono>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -23,6 +25,7 @@
 #include "softcut/fem/tet_mesh.h"
 #include "softcut/fem/topology_change.h"
 #include "softcut/coupling/blade_trajectory.h"
+#include "softcut/coupling/rebuild_verification.h"
 
 #include <functional>
 
@@ -48,11 +51,17 @@ struct CutterSetup {
 
 // The cutter variants Simulation can run today, by name (the scene's cutter.variant).
 const std::vector<std::string>& cutter_variants();
+// Those of them that snap (a snap threshold > 0 is refused for the others), comma separated.
+std::string snapping_variant_names();
 
 // How the FEM follows a mesh edit: updating only the altered region (FemSystem::
 // apply_topology_change), or rebuilding the system and integrator from scratch (the reference
-// the local update is tested against; slower, and it throws away the solver's reuse).
-enum class FemUpdate { local, rebuild };
+// the local update is tested against; slower, and it throws away the solver's reuse), or
+// verifying: the local update goes on, and after each edit a system and integrator rebuilt from
+// scratch on the same mesh and state are compared with it (matrices and right-hand side at once,
+// to kVerifyMatrixTolerance; the next step's solution, stepped on both, to solution_tolerance()).
+// A disagreement throws FemUpdateMismatch. Costs a rebuild and a second solve per cutting step.
+enum class FemUpdate { local, rebuild, verify };
 
 struct SimulationSetup {
   fem::FemSystemOptions system;
@@ -93,8 +102,8 @@ struct StepMetrics {
   double lambda_max = 0.0;           // of M^-1 K
   double critical_dt = 0.0;          // 2 / sqrt(lambda_max)
   double step_ms = 0.0;
-  double cut_ms = 0.0;
-  double update_ms = 0.0;
+  double cut_ms = 0.0;      // the cutter's mesh edits
+  double update_ms = 0.0;   // the FEM following them (local update, or the rebuild)
   double solve_ms = 0.0;
   double tets_added = 0.0;
   double tets_removed = 0.0;
@@ -103,6 +112,13 @@ struct StepMetrics {
   double tets_recomputed = 0.0;  // FEM rest data computed after the step's cut
   double rows_patched = 0.0;     // sparse rows rebuilt after the step's cut
   double reanalysis = 0.0;       // 1 if the cut changed the matrix pattern (symbolic analysis redone)
+  // FemUpdate::rebuild and verify, on steps with a mesh edit (NaN otherwise):
+  double rebuild_ms = 0.0;       // building the system, constraints and integrator from scratch
+  // FemUpdate::verify, on steps with a mesh edit (NaN otherwise):
+  double rebuild_solve_ms = 0.0;           // the rebuilt path's step (its first factorization)
+  double verify_max_rel_diff = 0.0;        // largest relative difference of M, f_ext, f, K(x),
+                                           // the rhs and (backward-euler) the step's system matrix
+  double verify_solution_rel_diff = 0.0;   // of the step's velocities and positions
 
   // Column names, in the order of values().
   static const std::vector<std::string>& columns();
@@ -137,12 +153,18 @@ class Simulation {
     std::size_t tets_recomputed = 0;  // local update: rest data computed
     int rows_patched = 0;             // local update: matrix rows rebuilt in the pattern
     bool pattern_changed = false;
-    double update_ms = 0.0;
+    double update_ms = 0.0;   // the FEM's update (local, or the rebuild), not the edit itself
+    double rebuild_ms = std::numeric_limits<double>::quiet_NaN();   // rebuild and verify modes
+    // Verify mode: the largest relative difference of matrices and right-hand side, and where.
+    double verify_max_rel_diff = std::numeric_limits<double>::quiet_NaN();
+    std::string verify_worst_quantity;
+    double verify_ms = std::numeric_limits<double>::quiet_NaN();  // rebuild + comparison
   };
   // Lets `edit` change the mesh (a cutting step) and brings the FEM up to date with the
   // TopologyChange it returns. Throws std::logic_error listing the problems if the change breaks
   // its contract (check_topology_change), and std::invalid_argument if an added tet is degenerate
-  // (the simulation must then stop: the mesh is edited but the FEM is not rebuilt).
+  // (the simulation must then stop: the mesh is edited but the FEM is not rebuilt). In verify
+  // mode, throws FemUpdateMismatch when the local update and the rebuild disagree.
   UpdateReport apply_topology_change(const std::function<fem::TopologyChange(fem::TetMesh&)>& edit);
 
   // Current positions as one Vec3 per node (for output frames).
@@ -156,6 +178,12 @@ class Simulation {
   // The cut phase of a step over [t, t + dt]: moves the blade, cuts, updates the FEM.
   void cut(StepMetrics& metrics);
   void build_fem();
+  // A FemSystem on *mesh_ with the setup's constraints (as they stand, grown sets included).
+  std::unique_ptr<fem::FemSystem> make_system() const;
+  // Verify mode: rebuilds next to the local path and compares (apply_topology_change), and steps
+  // the rebuilt path beside the local one and compares (step).
+  void verify_update(UpdateReport& report);
+  void verify_step(const fem::FemState& start, StepMetrics& metrics);
 
   std::unique_ptr<fem::TetMesh> mesh_;  // stable address: the system keeps a reference
   SimulationSetup setup_;
@@ -165,6 +193,9 @@ class Simulation {
   std::unique_ptr<cutting::Cutter> cutter_;
   std::optional<BladeTrajectory> trajectory_;
   bool blade_withdrawn_ = false;
+  // Verify mode: the system and integrator rebuilt after the latest edit, until the next step.
+  std::unique_ptr<fem::FemSystem> rebuilt_system_;
+  std::unique_ptr<fem::Integrator> rebuilt_integrator_;
   fem::StabilityMonitor monitor_;
   fem::FemState state_;
   long long steps_taken_ = 0;

@@ -15,6 +15,12 @@
 //                               "density"* > 0, "stiffness": "warped" | "exact-tangent",
 //                               "mass": "lumped" | "consistent"}
 //   damping                    {"mass": alpha >= 0, "stiffness": beta >= 0}   (Rayleigh)
+//   fem                        {"update": how the FEM follows a cut: "local" (default; only the
+//                               altered region), "rebuild" (everything from scratch, the
+//                               reference) or "verify" (local, checked after every cut against a
+//                               rebuild: matrices and right-hand side to 1e-12 relative, the
+//                               step's solution to the solver tolerance; a mismatch stops the
+//                               run as a numerical failure)}
 //   gravity                    [gx, gy, gz]
 //   constraints                [{"select"*: SELECT, "velocity": [..]}]  held at rest, or moving
 //                              with a constant velocity from t = 0
@@ -108,6 +114,8 @@ struct LoadSpec {
   std::string path;
 };
 
+enum class FemUpdate { local, rebuild, verify };
+
 struct TimeSpec {
   double dt = 0.01;
   double duration = 1.0;
@@ -166,6 +174,7 @@ struct Scene {
   fem::MassModel mass = fem::MassModel::lumped;
   std::optional<std::array<double, 2>> damping;  // Rayleigh (mass, stiffness) coefficients
   Vec3 gravity = Vec3::Zero();
+  FemUpdate fem_update = FemUpdate::local;
   std::vector<ConstraintSpec> constraints;
   std::vector<LoadSpec> loads;
   TimeSpec time;
