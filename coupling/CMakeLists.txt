@@ -5,5 +5,6 @@ softcut_library(coupling
     src/simulation.cpp
     src/blade_trajectory.cpp
     src/rebuild_verification.cpp
+    src/incision_lag.cpp
   PUBLIC_DEPENDS softcut::fem softcut::cutting
 )

@@ -1,4 +1,5 @@
 #include "softcut/coupling/simulation.h"
+#include "softcut/coupling/incision_lag.h"
 
 #include "softcut/cutting/node_positions.h"
 
@@ -63,7 +64,8 @@ const std::vector<std::string>& StepMetrics::columns() {
       "solver_iterations", "residual", "condition_estimate", "lambda_max", "critical_dt",
       "step_ms", "cut_ms", "update_ms", "solve_ms", "tets_added", "tets_removed",
       "temporary_deletions", "temporary_updates", "tets_recomputed", "rows_patched", "reanalysis",
-      "rebuild_ms", "rebuild_solve_ms", "verify_max_rel_diff", "verify_solution_rel_diff"};
+      "rebuild_ms", "rebuild_solve_ms", "verify_max_rel_diff", "verify_solution_rel_diff",
+      "incision_lag_surface", "incision_lag_core"};
   return names;
 }
 
@@ -73,7 +75,7 @@ std::vector<double> StepMetrics::values() const {
           newton_iterations, solver_iterations, residual, condition_estimate, lambda_max, critical_dt,
           step_ms, cut_ms, update_ms, solve_ms, tets_added, tets_removed, temporary_deletions,
           temporary_updates, tets_recomputed, rows_patched, reanalysis, rebuild_ms, rebuild_solve_ms,
-          verify_max_rel_diff, verify_solution_rel_diff};
+          verify_max_rel_diff, verify_solution_rel_diff, incision_lag_surface, incision_lag_core};
 }
 
 Simulation::Simulation(fem::TetMesh mesh, const SimulationSetup& setup)
@@ -103,6 +105,7 @@ Simulation::Simulation(fem::TetMesh mesh, const SimulationSetup& setup)
         setup.cutter->cut_current_shape ? cutting::node_positions(state_.positions) : std::vector<fem::Vec3>{},
         setup.cutter->snap_threshold);
     trajectory_.emplace(setup.cutter->blade_edge, setup.cutter->keyframes);
+    surface_depth_ = cutting::surface_depth(*mesh_, kCoreDepth);
   }
 }
 
@@ -315,6 +318,20 @@ StepMetrics Simulation::step(bool force_probes) {
   metrics.verify_max_rel_diff = cut_metrics.verify_max_rel_diff;
   metrics.rebuild_solve_ms = cut_metrics.rebuild_solve_ms;
   metrics.verify_solution_rel_diff = cut_metrics.verify_solution_rel_diff;
+  metrics.incision_lag_surface = metrics.incision_lag_core = kNotMeasured;
+  if (cutter_ && !blade_withdrawn_) {
+    const double t1 = state_.time, t0 = t1 - setup_.dt;
+    if (const auto interval = trajectory_->active_interval(t0, t1)) {
+      const cutting::BladePose from = trajectory_->pose(interval->first);
+      const cutting::BladePose to = trajectory_->pose(interval->second);
+      Eigen::Vector3d motion = Eigen::Vector3d::Zero();
+      for (std::size_t k = 0; k < to.points.size(); ++k) motion += to.points[k] - from.points[k];
+      const IncisionLag lag = incision_lag(cutter_->open_incision(), cutter_->crossings(),
+                                           surface_depth_, state_.positions, motion);
+      metrics.incision_lag_surface = lag.surface;
+      metrics.incision_lag_core = lag.core;
+    }
+  }
   metrics.step_ms = milliseconds_since(start);
   return metrics;
 }

@@ -86,6 +86,14 @@ std::vector<IncisionPoint> Cutter::open_incision() const {
   return {};
 }
 
+std::vector<EdgeCrossing> Cutter::crossings() const {
+  if (const auto* progressive = std::get_if<std::unique_ptr<ProgressiveCutter>>(&cutter_))
+    return (*progressive)->crossings();
+  if (const auto* non_progressive = std::get_if<std::unique_ptr<NonProgressiveCutter>>(&cutter_))
+    return (*non_progressive)->crossings();
+  return {};
+}
+
 const CutterCounters& Cutter::totals() const {
   return std::visit([](const auto& cutter) -> const CutterCounters& { return cutter->totals(); },
                     cutter_);

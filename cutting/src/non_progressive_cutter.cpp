@@ -28,6 +28,13 @@ NonProgressiveCutter::NonProgressiveCutter(fem::TetMesh& mesh,
                                 std::to_string(snap_threshold) + " is not in [0, 0.5)");
 }
 
+std::vector<EdgeCrossing> NonProgressiveCutter::crossings() const {
+  std::vector<EdgeCrossing> out;
+  out.reserve(edge_parameter_.size());
+  for (const auto& [edge, t] : edge_parameter_) out.push_back({edge.nodes, t});
+  return out;
+}
+
 std::vector<IncisionPoint> NonProgressiveCutter::open_incision() const {
   std::vector<IncisionPoint> points;
   for (const auto& [face, node] : front_nodes_) points.push_back({node, face.nodes});

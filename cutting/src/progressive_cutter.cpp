@@ -59,6 +59,13 @@ bool ProgressiveCutter::is_hull(std::span<const fem::NodeId> nodes) const {
   return false;
 }
 
+std::vector<EdgeCrossing> ProgressiveCutter::crossings() const {
+  std::vector<EdgeCrossing> out;
+  out.reserve(edge_parameter_.size());
+  for (const auto& [edge, t] : edge_parameter_) out.push_back({edge.nodes, t});
+  return out;
+}
+
 std::vector<IncisionPoint> ProgressiveCutter::open_incision() const {
   std::vector<IncisionPoint> points;
   for (const auto& [key, node] : edge_copies_)

@@ -1,6 +1,6 @@
 # ---- co-simulation ----
 softcut_add_test(coupling_tests
-  SOURCES simulation_test.cpp
+  SOURCES simulation_test.cpp incision_lag_test.cpp
   LIBS softcut::coupling)
 # A partial incision into the real liver mesh of ../shared/data (read through softcut::scenes).
 softcut_add_test(coupling_real_mesh_tests

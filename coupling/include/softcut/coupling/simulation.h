@@ -119,6 +119,10 @@ struct StepMetrics {
   double verify_max_rel_diff = 0.0;        // largest relative difference of M, f_ext, f, K(x),
                                            // the rhs and (backward-euler) the step's system matrix
   double verify_solution_rel_diff = 0.0;   // of the step's velocities and positions
+  // How far the open incision is behind the blade along its motion, near the surface and deep
+  // in the core (incision_lag.h; the paper's Fig. 12), while the blade moves in the tissue.
+  double incision_lag_surface = 0.0;
+  double incision_lag_core = 0.0;
 
   // Column names, in the order of values().
   static const std::vector<std::string>& columns();
@@ -191,6 +195,7 @@ class Simulation {
   std::unique_ptr<fem::Integrator> integrator_;
   // The cutter edits *mesh_ in place; the trajectory poses its blade.
   std::unique_ptr<cutting::Cutter> cutter_;
+  std::vector<int> surface_depth_;  // of the mesh the cutter started from (incision lag)
   std::optional<BladeTrajectory> trajectory_;
   bool blade_withdrawn_ = false;
   // Verify mode: the system and integrator rebuilt after the latest edit, until the next step.

@@ -61,6 +61,8 @@ class Cutter {
   CutterVariant variant() const { return variant_; }
   // The open incision (incision.h); empty for element deletion, which opens by removing tets.
   std::vector<IncisionPoint> open_incision() const;
+  // The edges the blade has crossed (empty for the baselines).
+  std::vector<EdgeCrossing> crossings() const;
 
  private:
   CutterVariant variant_;

@@ -27,6 +27,14 @@ struct IncisionPoint {
   std::array<fem::NodeId, 3> on{fem::kInvalidNode, fem::kInvalidNode, fem::kInvalidNode};
 };
 
+// Where the blade has crossed a mesh edge (open or not): at (1 - t) x[edge[0]] + t x[edge[1]].
+// The farthest crossing is how far the cut has reached; the farthest open point how far the
+// incision has opened (the lag is the difference, coupling/incision_lag.h).
+struct EdgeCrossing {
+  std::array<fem::NodeId, 2> edge{fem::kInvalidNode, fem::kInvalidNode};
+  double t = 0.0;
+};
+
 // Per node of `mesh`: 0 on the boundary, else the number of edges to the nearest boundary node,
 // capped at `cap` (breadth-first over the mesh's edges).
 std::vector<int> surface_depth(const fem::TetMesh& mesh, int cap);

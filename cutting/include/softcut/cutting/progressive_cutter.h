@@ -103,6 +103,8 @@ class ProgressiveCutter {
   std::size_t keep_back_size() const { return record_of_piece_.size(); }
   // The open incision (incision.h): every edge-point copy and the current front nodes.
   std::vector<IncisionPoint> open_incision() const;
+  // Every edge the blade has crossed (incision.h).
+  std::vector<EdgeCrossing> crossings() const;
 
  private:
   // An original tet under temporary subdivision (a penetrated tet).
