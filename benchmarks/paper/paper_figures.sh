@@ -19,15 +19,26 @@ while (($#)); do
   esac
 done
 scene=scenes/kidney-hybrid-cut.json
-variants=(progressive-ss progressive-ss-shortcut hybrid mes element-deletion)
+# Runs as variant[:snap threshold]; each writes to a folder named after it (hybrid-snap5, ...).
+runs=(progressive-ss progressive-ss-shortcut hybrid hybrid:0.05 hybrid:0.15 mes mes:0.05 mes:0.15
+      element-deletion)
+variants=()
 mkdir -p "$out"
 
-for variant in "${variants[@]}"; do
-  echo "paper_figures: $variant" >&2
-  "$softcut" run "$scene" --out "$out/$variant" --quiet \
-    --set cutter.variant="$variant" --set cutter.snap_threshold=0 \
+for run in "${runs[@]}"; do
+  variant=${run%%:*}
+  snap=0
+  name=$variant
+  if [[ $run == *:* ]]; then
+    snap=${run#*:}
+    name="$variant-snap$(awk -v s="$snap" 'BEGIN{printf "%d", 100*s + 0.5}')"
+  fi
+  variants+=("$name")
+  echo "paper_figures: $name" >&2
+  "$softcut" run "$scene" --out "$out/$name" --quiet \
+    --set cutter.variant="$variant" --set cutter.snap_threshold="$snap" \
     --set output.frames=false --set output.pictures=none
-  rm -rf "$out/$variant/frames" "$out/$variant/scene.pvd"
+  rm -rf "$out/$name/frames" "$out/$name/scene.pvd"
 done
 
 # Column numbers by header name, so the plots follow metrics.csv if its columns move.
@@ -35,6 +46,7 @@ column() { head -1 "$1" | tr ',' '\n' | grep -nx "$2" | cut -d: -f1; }
 csv="$out/${variants[0]}/metrics.csv"
 c_time=$(column "$csv" time); c_tets=$(column "$csv" tets); c_avgd=$(column "$csv" AvgD)
 c_qar=$(column "$csv" QAR); c_del=$(column "$csv" temporary_deletions); c_upd=$(column "$csv" temporary_updates)
+c_lag_s=$(column "$csv" incision_lag_surface); c_lag_c=$(column "$csv" incision_lag_core)
 
 plot() {  # plot FILE TITLE YLABEL USING
   local file=$1 title=$2 ylabel=$3 using=$4 lines=()
@@ -58,6 +70,8 @@ tets0=$(awk -F, -v c="$c_tets" 'NR==2{print $c}' "$csv")
 plot element_growth.png "Element growth (cf. Fig. 7)" "tets / initial tets" "$c_time:(\$$c_tets/$tets0)"
 plot avgd.png "Average volume deviation AvgD (cf. Fig. 8)" "AvgD [%]" "$c_time:(100*\$$c_avgd)"
 plot qar.png "Mean edge aspect ratio QAR (cf. Fig. 9)" "QAR" "$c_time:$c_qar"
+plot lag_surface.png "Lag of the incision behind the cut, at the surface (cf. Fig. 12)" "lag [mm]" "$c_time:(1000*\$$c_lag_s)"
+plot lag_core.png "Lag of the incision behind the cut, in the core (cf. Fig. 12)" "lag [mm]" "$c_time:(1000*\$$c_lag_c)"
 # Cumulative temporary operations: awk sums the per-step counts into a side file per variant.
 for variant in "${variants[@]}"; do
   awk -F, -v t="$c_time" -v d="$c_del" -v u="$c_upd" 'NR==1{print "time,deletions,updates"; next}
@@ -85,14 +99,17 @@ GNUPLOT
   echo "# Paper reproduction: one cut through the kidney-like mesh"
   echo
   echo "Made by \`benchmarks/paper/paper_figures.sh\` on $(uname -n) ($(nproc) cores), $(date -u +%Y-%m-%d)."
-  echo "Scene \`$scene\` (3562 tets, hull 2399, core 1163), no snapping (not built), the cut made on the rest shape."
+  echo "Scene \`$scene\` (3562 tets, hull 2399, core 1163), the cut made on the rest shape; -snapN = N % snapping."
   echo
-  echo "| variant | tets after / before | final QAR | final AvgD | temporary deletions | temporary updates |"
-  echo "|---|---|---|---|---|---|"
+  echo "| variant | tets after / before | most tets during / before | final QAR | final AvgD | temporary deletions | temporary updates | mean lag surface / core [mm] |"
+  echo "|---|---|---|---|---|---|---|---|"
   for variant in "${variants[@]}"; do
     awk -F, -v v="$variant" -v n="$c_tets" -v q="$c_qar" -v a="$c_avgd" -v d="$c_del" -v u="$c_upd" \
-      'NR==2{t0=$n} NR>1{sd+=$d; su+=$u; t=$n; qq=$q; aa=$a}
-       END{printf "| %s | %.3f | %.3f | %.1f %% | %d | %d |\n", v, t/t0, qq, 100*aa, sd, su}' \
+        -v ls="$c_lag_s" -v lc="$c_lag_c" \
+      'NR==2{t0=$n} NR>1{sd+=$d; su+=$u; t=$n; if ($n > most) most=$n; qq=$q; aa=$a;
+                         if ($ls != "") {s1+=$ls; n1++} if ($lc != "") {s2+=$lc; n2++}}
+       END{printf "| %s | %.3f | %.3f | %.3f | %.1f %% | %d | %d | %s / %s |\n", v, t/t0, most/t0, qq, 100*aa, sd, su,
+                  n1 ? sprintf("%.2f", 1000*s1/n1) : "-", n2 ? sprintf("%.2f", 1000*s2/n2) : "-"}' \
       "$out/$variant/metrics.csv"
   done
   echo
@@ -117,9 +134,17 @@ GNUPLOT
   echo "- hybrid is now the paper's: hull tets progressive (SS, front nodes following the blade), core tets"
   echo "  non-progressive; it ends with the same tets as the others (same end patterns), fewer during the cut."
   echo "- Element deletion removes the touched tets: fewer tets, quality kept, volume lost."
-  echo "- Without snapping, no snapping variant exists; the paper's MES and snapping columns stay empty."
+  echo "- Snapping (mes: every vertex; hybrid: core vertices only, as in the paper) moves a vertex within"
+  echo "  N % of a crossing onto the cut instead of subdividing next to it. In this run it raises the final"
+  echo "  QAR and lowers AvgD and the tet count, more at 15 % than at 5 %, and more for mes than for the"
+  echo "  hybrid: the paper's ordering (MES 0.476 / 0.495 above hybrid 0.472 / 0.482)."
+  echo "- The hybrid replaces and updates fewer temporary sub-tets than progressive SS (Fig. 10's"
+  echo "  ordering: only hull tets carry temporary sub-tets) and its incision lags only in the core, mes's"
+  echo "  at the surface too (Fig. 12: lag = how far the open incision is behind the farthest edge the"
+  echo "  blade crossed; metrics.csv incision_lag_surface / _core)."
   echo
   echo "![element growth](element_growth.png) ![AvgD](avgd.png)"
   echo "![QAR](qar.png) ![temporary operations](temporary_operations.png)"
+  echo "![lag at the surface](lag_surface.png) ![lag in the core](lag_core.png)"
 } > "$out/report.md"
 echo "paper_figures: wrote $out/report.md" >&2
