@@ -13,3 +13,6 @@ target_link_libraries(fem_benchmarks PRIVATE softcut::fem benchmark::benchmark s
 add_executable(cutting_benchmarks cutting_benchmark.cpp)
 target_link_libraries(cutting_benchmarks PRIVATE softcut::cutting benchmark::benchmark
                       softcut_compile_options)
+
+# ---- experiments (issue 5): drivers that write CSV, plots and report.md under benchmarks/results/ ----
+add_subdirectory(experiments)

@@ -7,7 +7,7 @@ packages=(
   libeigen3-dev libsuitesparse-dev libsundials-dev libopenblas-dev
   libvtk9-dev nlohmann-json3-dev
   googletest libgtest-dev libgmock-dev libbenchmark-dev
-  gmsh gnuplot-nox
+  gmsh gnuplot-nox python3
 )
 missing=()
 for p in "${packages[@]}"; do
