@@ -163,7 +163,7 @@ void CorotationalAssembler::assemble(const Eigen::VectorXd& positions, Stiffness
       CorotationalTetTangent tangent;
       CorotationalTetForces forces_only;
       if constexpr (with_stiffness) {
-        tangent = corotational_tet_tangent(rest, tet_positions, mode);
+        tangent = corotational_tet_tangent(rest, tet_positions, mode, element_model_);
         result = &tangent;
         const auto& entries = pattern_.tet_local_entries(tet);
         const double* element = tangent.stiffness.data();  // column-major, matches entries
@@ -178,7 +178,7 @@ void CorotationalAssembler::assemble(const Eigen::VectorXd& positions, Stiffness
         }
       } else {
         (void)mode;
-        forces_only = corotational_tet_forces(rest, tet_positions);
+        forces_only = corotational_tet_forces(rest, tet_positions, element_model_);
         result = &forces_only;
       }
       for (int a = 0; a < 4; ++a)

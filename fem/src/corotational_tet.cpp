@@ -41,7 +41,8 @@ constexpr double kFastPathDeterminant = 1e-3;
 struct ElementKinematics {
   Eigen::Matrix3d deformation_gradient;
   Eigen::Matrix3d rotation;  // R, det R = 1
-  Eigen::Matrix3d stretch;   // S = R^T F, symmetric
+  Eigen::Matrix3d stretch;   // S = R^T F, symmetric (sym F for the linear model)
+  bool linear = false;       // ElementModel::linear: R = I
   // Only when the SVD path was taken (inverted or nearly flat elements).
   bool has_svd = false;
   SignedSvd svd;
@@ -71,9 +72,16 @@ bool higham_rotation(const Eigen::Matrix3d& f, Eigen::Matrix3d& rotation) {
   return false;
 }
 
-ElementKinematics kinematics(const TetRestData& rest, const TetPositions& positions) {
+ElementKinematics kinematics(const TetRestData& rest, const TetPositions& positions,
+                             ElementModel model) {
   ElementKinematics result;
   const Eigen::Matrix3d& f = result.deformation_gradient = deformation_gradient(rest, positions);
+  if (model == ElementModel::linear) {
+    result.linear = true;
+    result.rotation.setIdentity();
+    result.stretch = 0.5 * (f + f.transpose());
+    return result;
+  }
   const double norm = f.norm();
   const bool fast = f.determinant() > kFastPathDeterminant * norm * norm * norm / (3.0 * std::sqrt(3.0)) &&
                     higham_rotation(f, result.rotation);
@@ -94,8 +102,10 @@ void fill_forces(const TetRestData& rest, const ElementKinematics& element,
   const Eigen::Matrix3d strain = element.stretch - Eigen::Matrix3d::Identity();
   const double trace_strain = strain.trace();
   const Eigen::Matrix3d& rotation = element.rotation;
-  const Eigen::Matrix3d stress = 2.0 * mu * (element.deformation_gradient - rotation) +
-                                 lambda * trace_strain * rotation;
+  // Corotational: P = 2 mu (F - R) + lambda tr(S - I) R, with F - R = R (S - I). Linear (R = I):
+  // the small-strain stress 2 mu (sym F - I) + lambda tr(sym F - I) I, i.e. F replaced by sym F.
+  const Eigen::Matrix3d& f = element.linear ? element.stretch : element.deformation_gradient;
+  const Eigen::Matrix3d stress = 2.0 * mu * (f - rotation) + lambda * trace_strain * rotation;
 
   out.rotation = rotation;
   out.elastic_energy = rest.volume * (mu * strain.squaredNorm() + 0.5 * lambda * trace_strain * trace_strain);
@@ -123,15 +133,16 @@ Eigen::Matrix3d deformation_gradient(const TetRestData& rest, const TetPositions
 }
 
 CorotationalTetForces corotational_tet_forces(const TetRestData& rest,
-                                              const TetPositions& positions) {
+                                              const TetPositions& positions, ElementModel model) {
   CorotationalTetForces out;
-  fill_forces(rest, kinematics(rest, positions), out);
+  fill_forces(rest, kinematics(rest, positions, model), out);
   return out;
 }
 
 CorotationalTetTangent corotational_tet_tangent(const TetRestData& rest,
-                                                const TetPositions& positions, StiffnessMode mode) {
-  const ElementKinematics element = kinematics(rest, positions);
+                                                const TetPositions& positions, StiffnessMode mode,
+                                                ElementModel model) {
+  const ElementKinematics element = kinematics(rest, positions, model);
   CorotationalTetTangent out;
   fill_forces(rest, element, out);
 
@@ -143,7 +154,7 @@ CorotationalTetTangent corotational_tet_tangent(const TetRestData& rest,
       element.rotation * rest.shape_gradients.transpose();
   const Eigen::Matrix4d gradient_dots = rest.shape_gradients * rest.shape_gradients.transpose();
 
-  bool exact = mode == StiffnessMode::exact_tangent;
+  bool exact = mode == StiffnessMode::exact_tangent && model == ElementModel::corotational;
   Eigen::Matrix3d weighted_inverse_g = Eigen::Matrix3d::Zero();  // c Gw^-1
   if (exact) {
     const double c = lambda * (element.stretch.trace() - 3.0) - 2.0 * mu;

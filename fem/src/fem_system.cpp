@@ -27,6 +27,7 @@ FemSystem::FemSystem(const TetMesh& mesh, const FemSystemOptions& options)
       assembler_(body_),
       mass_(body_, assembler_.pattern(), options.mass_model) {
   assembler_.set_num_threads(options.num_threads);
+  assembler_.set_element_model(options.element_model);
   const Eigen::Index dofs = static_cast<Eigen::Index>(num_dofs());
   gravity_forces_.resize(dofs);
   for (Eigen::Index node = 0; node < dofs / 3; ++node)

@@ -14,6 +14,8 @@ namespace {
 
 constexpr std::array<std::pair<std::string_view, fem::StiffnessMode>, 2> kStiffnessModes = {
     {{"warped", fem::StiffnessMode::warped}, {"exact-tangent", fem::StiffnessMode::exact_tangent}}};
+constexpr std::array<std::pair<std::string_view, fem::ElementModel>, 2> kElementModels = {
+    {{"corotational", fem::ElementModel::corotational}, {"linear", fem::ElementModel::linear}}};
 constexpr std::array<std::pair<std::string_view, fem::MassModel>, 2> kMassModels = {
     {{"lumped", fem::MassModel::lumped}, {"consistent", fem::MassModel::consistent}}};
 constexpr std::array<std::pair<std::string_view, CutterVariant>, 6> kCutterVariants = {
@@ -180,6 +182,8 @@ Scene read_scene(const nlohmann::json& document, const std::string& source,
   scene.material.density = material.number("density", NumberRange::positive());
   scene.stiffness = material.enumeration_or<fem::StiffnessMode>("stiffness", fem::StiffnessMode::warped, kStiffnessModes);
   scene.mass = material.enumeration_or<fem::MassModel>("mass", fem::MassModel::lumped, kMassModels);
+  scene.element_model =
+      material.enumeration_or<fem::ElementModel>("model", fem::ElementModel::corotational, kElementModels);
   material.finish();
 
   if (auto damping = root.optional_object("damping")) {

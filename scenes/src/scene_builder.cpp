@@ -101,6 +101,7 @@ std::unique_ptr<coupling::Simulation> build_simulation(const Scene& scene) {
   setup.system.material = scene.material;
   setup.system.mass_model = scene.mass;
   setup.system.stiffness_mode = scene.stiffness;
+  setup.system.element_model = scene.element_model;
   if (scene.damping) setup.system.damping = fem::RayleighDamping{(*scene.damping)[0], (*scene.damping)[1]};
   setup.system.loads.gravity = scene.gravity;
   switch (scene.fem_update) {

@@ -47,7 +47,7 @@ TEST(Scene, ASceneUsingEveryKeyReadsThemAll) {
     "name": "all", "description": "every key",
     "mesh": {"file": "meshes/kidney.msh", "scale": 2},
     "material": {"youngs_modulus": 3000, "poisson_ratio": 0.49, "density": 1050,
-                 "stiffness": "exact-tangent", "mass": "consistent"},
+                 "stiffness": "exact-tangent", "mass": "consistent", "model": "linear"},
     "damping": {"mass": 0.5, "stiffness": 0.01},
     "gravity": [0, -9.81, 0],
     "fem": {"update": "verify"},
@@ -71,6 +71,7 @@ TEST(Scene, ASceneUsingEveryKeyReadsThemAll) {
   EXPECT_EQ(std::get<MeshFromFile>(scene.mesh.source).file, testing::source_dir() / "scenes/meshes/kidney.msh");
   EXPECT_EQ(scene.mesh.scale, 2.0);
   EXPECT_EQ(scene.stiffness, fem::StiffnessMode::exact_tangent);
+  EXPECT_EQ(scene.element_model, fem::ElementModel::linear);
   EXPECT_EQ(scene.mass, fem::MassModel::consistent);
   ASSERT_TRUE(scene.damping.has_value());
   EXPECT_EQ((*scene.damping)[1], 0.01);

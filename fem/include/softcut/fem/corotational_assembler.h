@@ -50,6 +50,9 @@ class CorotationalAssembler {
 
   // Threads used by assembly (1 to 64; default 1). Throws std::invalid_argument otherwise.
   void set_num_threads(int num_threads);
+  // The element model of every tet (corotational by default).
+  void set_element_model(ElementModel model) { element_model_ = model; }
+  ElementModel element_model() const { return element_model_; }
   int num_threads() const { return num_threads_; }
 
   // Forces and energy at `positions` (3 * num_nodes).
@@ -77,6 +80,7 @@ class CorotationalAssembler {
   const ElasticBody* body_;
   StiffnessPattern pattern_;
   int num_threads_ = 1;
+  ElementModel element_model_ = ElementModel::corotational;
   std::vector<ThreadShare> shares_;
   std::vector<std::size_t> owner_;  // per node: the thread that owns its rows
 };

@@ -20,6 +20,14 @@
 
 namespace softcut::fem {
 
+// Which strain the element measures.
+//   corotational: the rotation R of the polar decomposition F = R S is factored out, strain
+//                 S - I (Mueller & Gross 2004): rotation-invariant;
+//   linear:       plain linear elasticity, R = I, strain sym(F) - I: the stiffness is the
+//                 constant K0, so the system matrix is constant between cuts (a direct factor
+//                 can be reused and modified in place), but rotated shapes inflate.
+enum class ElementModel { corotational, linear };
+
 enum class StiffnessMode {
   // K_e = R K0 R^T (Mueller & Gross 2004): symmetric PSD, the approximate tangent.
   warped,
@@ -46,9 +54,12 @@ struct CorotationalTetTangent : CorotationalTetForces {
 Eigen::Matrix3d deformation_gradient(const TetRestData& rest, const TetPositions& positions);
 
 CorotationalTetForces corotational_tet_forces(const TetRestData& rest,
-                                              const TetPositions& positions);
+                                              const TetPositions& positions,
+                                              ElementModel model = ElementModel::corotational);
 
+// With ElementModel::linear both stiffness modes give K0 (there is no rotation to differentiate).
 CorotationalTetTangent corotational_tet_tangent(const TetRestData& rest,
-                                                const TetPositions& positions, StiffnessMode mode);
+                                                const TetPositions& positions, StiffnessMode mode,
+                                                ElementModel model = ElementModel::corotational);
 
 }  // namespace softcut::fem

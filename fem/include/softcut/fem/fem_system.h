@@ -32,6 +32,7 @@ struct FemSystemOptions {
   Material material;
   MassModel mass_model = MassModel::lumped;
   StiffnessMode stiffness_mode = StiffnessMode::warped;
+  ElementModel element_model = ElementModel::corotational;  // linear: constant stiffness K0
   RayleighDamping damping;
   ExternalLoads loads;
   int num_threads = 1;

@@ -13,7 +13,9 @@
 //                              optional "scale": s (> 0) multiplies every rest position
 //   material*                  {"youngs_modulus"* > 0, "poisson_ratio"* in (-1, 0.5),
 //                               "density"* > 0, "stiffness": "warped" | "exact-tangent",
-//                               "mass": "lumped" | "consistent"}
+//                               "mass": "lumped" | "consistent",
+//                               "model": "corotational" (default) | "linear" (R = I: plain
+//                               linear elasticity, constant stiffness)}
 //   damping                    {"mass": alpha >= 0, "stiffness": beta >= 0}   (Rayleigh)
 //   fem                        {"update": how the FEM follows a cut: "local" (default; only the
 //                               altered region), "rebuild" (everything from scratch, the
@@ -171,6 +173,7 @@ struct Scene {
   MeshSpec mesh;
   fem::Material material;
   fem::StiffnessMode stiffness = fem::StiffnessMode::warped;
+  fem::ElementModel element_model = fem::ElementModel::corotational;
   fem::MassModel mass = fem::MassModel::lumped;
   std::optional<std::array<double, 2>> damping;  // Rayleigh (mass, stiffness) coefficients
   Vec3 gravity = Vec3::Zero();
