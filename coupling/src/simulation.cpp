@@ -227,6 +227,17 @@ void Simulation::verify_step(const fem::FemState& start, StepMetrics& metrics) {
                             " relative to the step's change (limit " + scientific(limit) + ")");
 }
 
+std::vector<double> Simulation::tet_cut_states() const {
+  std::vector<std::uint8_t> state(mesh_->tet_slot_count(), 0);
+  for (std::size_t t = 0; t < std::min(state.size(), made_by_cut_.size()); ++t) state[t] = made_by_cut_[t];
+  if (cutter_)
+    for (fem::TetId t : cutter_->temporary_tets()) state[static_cast<std::size_t>(t)] = 2;
+  std::vector<double> values;
+  values.reserve(mesh_->num_tets());
+  mesh_->for_each_tet([&](fem::TetId t, const fem::TetNodes&) { values.push_back(state[static_cast<std::size_t>(t)]); });
+  return values;
+}
+
 Simulation::UpdateReport Simulation::apply_topology_change(
     const std::function<fem::TopologyChange(fem::TetMesh&)>& edit) {
   const fem::TopologyChange change = edit(*mesh_);
@@ -240,6 +251,9 @@ Simulation::UpdateReport Simulation::apply_topology_change(
   }
   fem::TopologyUpdateReport local;
   if (local_update) local = system_->apply_topology_change(change);
+  made_by_cut_.resize(mesh_->tet_slot_count(), 0);
+  for (fem::TetId t : change.removed_tets) made_by_cut_[static_cast<std::size_t>(t)] = 0;
+  for (fem::TetId t : change.added_tets) made_by_cut_[static_cast<std::size_t>(t)] = 1;
   fem::carry_node_vector(change, state_.positions);
   fem::carry_node_vector(change, state_.velocities);
   // A new node joins a Dirichlet set when all its parents are in it (a point on an edge or face

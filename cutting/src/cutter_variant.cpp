@@ -94,6 +94,14 @@ std::vector<EdgeCrossing> Cutter::crossings() const {
   return {};
 }
 
+std::vector<fem::TetId> Cutter::temporary_tets() const {
+  if (const auto* progressive = std::get_if<std::unique_ptr<ProgressiveCutter>>(&cutter_))
+    return (*progressive)->temporary_tets();
+  if (const auto* non_progressive = std::get_if<std::unique_ptr<NonProgressiveCutter>>(&cutter_))
+    return (*non_progressive)->temporary_tets();
+  return {};
+}
+
 const CutterCounters& Cutter::totals() const {
   return std::visit([](const auto& cutter) -> const CutterCounters& { return cutter->totals(); },
                     cutter_);

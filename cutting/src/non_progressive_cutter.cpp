@@ -35,6 +35,15 @@ std::vector<EdgeCrossing> NonProgressiveCutter::crossings() const {
   return out;
 }
 
+std::vector<fem::TetId> NonProgressiveCutter::temporary_tets() const {
+  std::vector<fem::TetId> tets;
+  for (const auto& [key, tet] : waiting_) {
+    if (tet.pieces.size() == 1 && mesh_.tet(tet.pieces.front()) == tet.nodes) continue;  // whole
+    tets.insert(tets.end(), tet.pieces.begin(), tet.pieces.end());
+  }
+  return tets;
+}
+
 std::vector<IncisionPoint> NonProgressiveCutter::open_incision() const {
   std::vector<IncisionPoint> points;
   for (const auto& [face, node] : front_nodes_) points.push_back({node, face.nodes});

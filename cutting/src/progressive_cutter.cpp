@@ -66,6 +66,12 @@ std::vector<EdgeCrossing> ProgressiveCutter::crossings() const {
   return out;
 }
 
+std::vector<fem::TetId> ProgressiveCutter::temporary_tets() const {
+  std::vector<fem::TetId> tets;
+  for (const auto& [tet, record] : record_of_piece_) tets.push_back(tet);
+  return tets;
+}
+
 std::vector<IncisionPoint> ProgressiveCutter::open_incision() const {
   std::vector<IncisionPoint> points;
   for (const auto& [key, node] : edge_copies_)

@@ -92,7 +92,13 @@ scenes::VtuFields frame_fields(const coupling::Simulation& simulation, const std
     qar_field.values.push_back(quality[t].max_aspect_ratio_quotient);
     dihedral_field.values.push_back(quality[t].min_dihedral_deg);
   });
-  fields.cell_data = {std::move(hull_field), std::move(qar_field), std::move(dihedral_field)};
+  // 0 never cut, 1 made by a cut, 2 temporary (a sub-tet the blade's next step may replace).
+  std::vector<double> cut_state = simulation.tet_cut_states();
+  std::vector<double> temporary(cut_state.size());
+  for (std::size_t k = 0; k < cut_state.size(); ++k) temporary[k] = cut_state[k] == 2.0 ? 1.0 : 0.0;
+  fields.cell_data = {std::move(hull_field), std::move(qar_field), std::move(dihedral_field),
+                      scenes::CellField{"cut_state", 1, std::move(cut_state)},
+                      scenes::CellField{"temporary", 1, std::move(temporary)}};
   return fields;
 }
 

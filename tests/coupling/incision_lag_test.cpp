@@ -3,6 +3,7 @@
 // only deep in the core.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -74,6 +75,41 @@ TEST(IncisionLag, NonProgressiveLagsEverywhereTheHybridOnlyInTheCore) {
   EXPECT_GT(mes_surface, 0.02);
   EXPECT_LT(hybrid_surface, 0.25 * mes_surface);
   EXPECT_GT(hybrid_core, 0.01);  // measured 0.019: the core tets open after the blade left
+}
+
+}  // namespace
+}  // namespace softcut::coupling
+
+namespace softcut::coupling {
+namespace {
+
+// The per-tet cut state written into the frames: temporary sub-tets while the hybrid's blade is
+// in the box (its hull tets carry SS patterns), none once it has left; cut tets stay marked.
+TEST(TetCutStates, MarkTemporaryAndCutTets) {
+  fem::BoxMeshSpec spec;
+  spec.cells = {6, 6, 6};
+  SimulationSetup setup;
+  setup.dt = 0.01;
+  CutterSetup cutter;
+  cutter.variant = "hybrid";
+  cutter.blade_edge = {fem::Vec3(0.37 - 0.025, 0, -0.5), fem::Vec3(0.37 + 0.08, 0, 1.6)};
+  cutter.keyframes = {BladeKeyframe{0.0, fem::Vec3(-0.045, -0.45, 0), Eigen::Quaterniond::Identity()},
+                      BladeKeyframe{0.4, fem::Vec3(0.15, 1.5, 0), Eigen::Quaterniond::Identity()}};
+  setup.cutter = cutter;
+  setup.constraints = {ConstraintSet{{0}, std::nullopt}};
+  Simulation simulation(fem::make_box_mesh(spec), setup);
+  int most_temporary = 0;
+  for (int k = 0; k < 45; ++k) {
+    simulation.step();
+    const std::vector<double> states = simulation.tet_cut_states();
+    ASSERT_EQ(states.size(), simulation.mesh().num_tets());
+    most_temporary = std::max(most_temporary, static_cast<int>(std::count(states.begin(), states.end(), 2.0)));
+  }
+  const std::vector<double> states = simulation.tet_cut_states();
+  EXPECT_GT(most_temporary, 0);
+  EXPECT_EQ(std::count(states.begin(), states.end(), 2.0), 0);  // the blade has left
+  EXPECT_GT(std::count(states.begin(), states.end(), 1.0), 100);
+  EXPECT_GT(std::count(states.begin(), states.end(), 0.0), 100);
 }
 
 }  // namespace

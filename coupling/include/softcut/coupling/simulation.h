@@ -175,6 +175,9 @@ class Simulation {
   std::vector<fem::Vec3> positions() const;
   // Displacement x - X and velocity, node-major.
   std::vector<double> displacements() const;
+  // Per live tet, in for_each_tet order: 0 never cut, 1 made by a cut, 2 a temporary sub-tet
+  // of a tet the blade is in (replaced as the blade moves on).
+  std::vector<double> tet_cut_states() const;
   std::vector<double> velocities() const;
 
  private:
@@ -196,6 +199,7 @@ class Simulation {
   // The cutter edits *mesh_ in place; the trajectory poses its blade.
   std::unique_ptr<cutting::Cutter> cutter_;
   std::vector<int> surface_depth_;  // of the mesh the cutter started from (incision lag)
+  std::vector<std::uint8_t> made_by_cut_;  // per tet slot
   std::optional<BladeTrajectory> trajectory_;
   bool blade_withdrawn_ = false;
   // Verify mode: the system and integrator rebuilt after the latest edit, until the next step.

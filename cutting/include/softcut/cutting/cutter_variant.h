@@ -63,6 +63,8 @@ class Cutter {
   std::vector<IncisionPoint> open_incision() const;
   // The edges the blade has crossed (empty for the baselines).
   std::vector<EdgeCrossing> crossings() const;
+  // Live sub-tets under temporary subdivision (empty for the baselines).
+  std::vector<fem::TetId> temporary_tets() const;
 
  private:
   CutterVariant variant_;

@@ -101,6 +101,8 @@ class NonProgressiveCutter {
   int promoted_core_tets() const { return promoted_; }
   // The open incision (incision.h): the copies of opened edge points (joined ones are not open).
   std::vector<IncisionPoint> open_incision() const;
+  // Live sub-tets under temporary subdivision (replaced when the blade moves on).
+  std::vector<fem::TetId> temporary_tets() const;
   // Every edge the blade has crossed (incision.h).
   std::vector<EdgeCrossing> crossings() const;
 

@@ -103,6 +103,8 @@ class ProgressiveCutter {
   std::size_t keep_back_size() const { return record_of_piece_.size(); }
   // The open incision (incision.h): every edge-point copy and the current front nodes.
   std::vector<IncisionPoint> open_incision() const;
+  // Live sub-tets under temporary subdivision (replaced when the blade moves on).
+  std::vector<fem::TetId> temporary_tets() const;
   // Every edge the blade has crossed (incision.h).
   std::vector<EdgeCrossing> crossings() const;
 
