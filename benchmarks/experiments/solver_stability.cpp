@@ -2,7 +2,8 @@
 // which variant keeps which solver stable, and where in the (E, nu, dt) range.
 //
 // The cut: the scene's mesh and blade (default scenes/kidney-hybrid-cut.json), cut on the rest
-// shape by every variant coupling::cutter_variants() lists (so a new variant appears by itself),
+// shape by every variant coupling::cutter_variants() lists (so a new variant appears by itself;
+// those that snap also with 15 % snapping, named "variant:0.15"),
 // stepping the blade over the scene's keyframes at the scene's dt exactly as Simulation does,
 // then withdrawing it; "uncut" is the reference. A cut through the whole organ leaves two halves,
 // so both end caps along the longest axis are held (the scene holds one), and each half hangs
@@ -97,7 +98,10 @@ CutMesh cut_with(const std::string& variant, const fem::TetMesh& original, const
     if (variant != kUncut) {
       if (!scene.cutter) throw std::invalid_argument("the scene has no cutter");
       const coupling::BladeTrajectory trajectory = scene_trajectory(*scene.cutter);
-      cutting::Cutter cutter(cutting::parse_cutter_variant(variant), mesh);
+      // "name:delta" runs the variant with a snap threshold (mes, hybrid).
+      const auto colon = variant.find(':');
+      const double snap = colon == std::string::npos ? 0.0 : std::stod(variant.substr(colon + 1));
+      cutting::Cutter cutter(cutting::parse_cutter_variant(variant.substr(0, colon)), mesh, {}, snap);
       const double dt = scene.time.dt;
       for (long long step = 0;; ++step) {
         const double t0 = static_cast<double>(step) * dt, t1 = t0 + dt;
@@ -290,7 +294,10 @@ Options parse_options(int argc, char** argv) {
     throw std::invalid_argument("--anchor-fraction must be in (0, 0.5)");
   if (options.variants.empty()) {
     options.variants.push_back(kUncut);
-    for (const std::string& v : coupling::cutter_variants()) options.variants.push_back(v);
+    for (const std::string& v : coupling::cutter_variants()) {
+      options.variants.push_back(v);
+      if (cutting::Cutter::snaps(cutting::parse_cutter_variant(v))) options.variants.push_back(v + ":0.15");
+    }
   }
   return options;
 }
