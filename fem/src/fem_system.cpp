@@ -40,7 +40,6 @@ FemSystem::FemSystem(const TetMesh& mesh, const FemSystemOptions& options)
     nodal_forces_.segment<3>(3 * static_cast<Eigen::Index>(node)) += force;
   }
   external_forces_ = gravity_forces_ + nodal_forces_;
-  node_change_revision_.assign(mesh.num_nodes(), 0);
 }
 
 TopologyUpdateReport FemSystem::apply_topology_change(const TopologyChange& change) {
@@ -95,19 +94,23 @@ TopologyUpdateReport FemSystem::apply_topology_change(const TopologyChange& chan
   }
   constraints_.grow_to(mesh.num_nodes());
   ++topology_revision_;
-  node_change_revision_.resize(mesh.num_nodes(), 0);
-  for (NodeId node : touched) node_change_revision_[static_cast<std::size_t>(node)] = topology_revision_;
-  for (const NodePlacement& moved : change.moved_nodes)
-    node_change_revision_[static_cast<std::size_t>(moved.node)] = topology_revision_;
+  for (NodeId node : touched) change_log_.emplace_back(topology_revision_, node);
+  for (const NodePlacement& moved : change.moved_nodes) change_log_.emplace_back(topology_revision_, moved.node);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;
 }
 
+// From the end of the log back to `revision`: the cost follows the changes, not the mesh.
 std::vector<int> FemSystem::dofs_changed_since(std::uint64_t revision) const {
+  std::vector<NodeId> nodes;
+  for (auto entry = change_log_.rbegin(); entry != change_log_.rend() && entry->first > revision; ++entry)
+    nodes.push_back(entry->second);
+  std::sort(nodes.begin(), nodes.end());
+  nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
   std::vector<int> dofs;
-  for (std::size_t node = 0; node < node_change_revision_.size(); ++node)
-    if (node_change_revision_[node] > revision)
-      for (int k = 0; k < 3; ++k) dofs.push_back(3 * static_cast<int>(node) + k);
+  dofs.reserve(3 * nodes.size());
+  for (NodeId node : nodes)
+    for (int k = 0; k < 3; ++k) dofs.push_back(3 * static_cast<int>(node) + k);
   return dofs;
 }
 

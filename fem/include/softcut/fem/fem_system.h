@@ -121,7 +121,8 @@ class FemSystem {
   Eigen::VectorXd nodal_forces_;    // the constant nodal forces
   Eigen::VectorXd external_forces_;  // their sum
   std::uint64_t topology_revision_ = 0;
-  std::vector<std::uint64_t> node_change_revision_;  // per node: the last change that touched it (0: none)
+  // (revision, node) for every node each change touched, in revision order.
+  std::vector<std::pair<std::uint64_t, NodeId>> change_log_;
 };
 
 }  // namespace softcut::fem
