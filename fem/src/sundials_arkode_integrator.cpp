@@ -23,6 +23,7 @@
 #include <string>
 
 #include "integrator_backends.h"
+#include "topology_change_forwarder.h"
 #include "softcut/fem/stability_probes.h"
 #include "system_matrix.h"
 
@@ -47,7 +48,7 @@ class ArkodeIntegrator final : public Integrator {
   std::string_view name() const override { return "sundials-arkode"; }
   // The ODE state has the old size: the next step starts ARKODE afresh.
   void notify_topology_change(bool pattern_changed) override {
-    solver_->notify_topology_change(pattern_changed);
+    topology_changes_.note(pattern_changed);  // reaches the solver with its rows at the next setup
     release();
     pattern_id_ = 0;
     stiffness_ = SparseMatrix();
@@ -255,6 +256,7 @@ class ArkodeIntegrator final : public Integrator {
     const std::vector<int> constrained = system.constraints().constrained_dofs();
     impose_dirichlet(pattern, constrained, Eigen::VectorXd::Zero(n), matrix_, b);
     pin_isolated_dofs(pattern, matrix_, b);
+    topology_changes_.forward(system, constrained, *solver_);
     solver_->setup(matrix_);
     if (warm_start_.size() != n) warm_start_.setZero(n);
     const LinearSolveReport solve = solver_->solve(b, warm_start_);
@@ -282,6 +284,7 @@ class ArkodeIntegrator final : public Integrator {
 
   IntegratorOptions options_;
   std::unique_ptr<LinearSolver> solver_;
+  TopologyChangeForwarder topology_changes_;
   SUNContext context_ = nullptr;
   void* memory_ = nullptr;
   SUNLinearSolver linear_solver_ = nullptr;

@@ -378,7 +378,7 @@ FemState run_with_a_cut(const std::string& integrator_name, const std::string& s
 TEST(FactorModification, IntegratorsPassTheChangedRowsAndBoolOnlySolversStillWork) {
   register_linear_solver("recording", [](const LinearSolverOptions&) { return std::make_unique<RecordingSolver>(); });
   register_linear_solver("bool-only", [](const LinearSolverOptions&) { return std::make_unique<BoolOnlySolver>(); });
-  for (const std::string integrator : {"backward-euler", "backward-euler-newton"}) {
+  for (const std::string integrator : {"backward-euler", "backward-euler-newton", "sundials-arkode"}) {
     SCOPED_TRACE(integrator);
     RecordingSolver::received.clear();
     TetMesh recorded_mesh = test_box(), bool_only_mesh = test_box();
