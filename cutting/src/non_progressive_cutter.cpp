@@ -62,13 +62,8 @@ CutStepReport NonProgressiveCutter::step(const BladePose& from, const BladePose&
 
   std::vector<detail::TrackedTet> tracked;
   for (const auto& [key, tet] : waiting_) tracked.push_back({key, tet.nodes, tet.state});
-  const auto waiting_of = [this](fem::TetId t) -> std::optional<int> {
-    const auto found = waiting_of_piece_.find(t);
-    if (found == waiting_of_piece_.end()) return std::nullopt;
-    return found->second;
-  };
-  const detail::StepObservation observation =
-      detail::observe_step(grid_, surface, tracked, waiting_of, mesh_, edge_parameter_, catalog);
+  const detail::StepObservation observation = detail::observe_step(
+      grid_, surface, tracked, waiting_of_piece_, mesh_, edge_parameter_, catalog);
 
   // New states, all checked before any edit.
   std::vector<Plan> plans;
@@ -78,15 +73,7 @@ CutStepReport NonProgressiveCutter::step(const BladePose& from, const BladePose&
     if (!id && tet.record >= 0 && tet.cut.front_point_count() == 0 &&
         tet.cut.cut_edges == catalog.at(tet.from).state.cut_edges)
       id = tet.from;
-    if (!id)
-      throw std::runtime_error(
-          "NonProgressiveCutter::step: " + detail::tet_text(tet.nodes) + " would be in " +
-          to_string(tet.cut) + ", which has no pattern (" +
-          std::string(to_string(find_defect(StateCatalog::normalise_observation(tet.cut)))) + ")");
-    if (machine_.plan_step(tet.from, *id).kind == StepKind::unreachable)
-      throw std::runtime_error("NonProgressiveCutter::step: " + detail::tet_text(tet.nodes) +
-                               " cannot go from " + to_string(catalog.at(tet.from).state) +
-                               " to " + to_string(tet.cut));
+    id = detail::checked_next_state(machine_, tet, id, "NonProgressiveCutter::step");
     if (tet.record < 0 && *id == catalog.start()) continue;  // untouched
     if (tet.record < 0 && unopened_of_piece_.count(tet.ordinary))
       throw std::runtime_error(
@@ -351,11 +338,7 @@ void NonProgressiveCutter::promote_core_tets(std::set<int>& hull_rebuild) {
 }
 
 bool NonProgressiveCutter::is_hull(std::span<const fem::NodeId> nodes) const {
-  for (fem::NodeId n : nodes)
-    if (static_cast<std::size_t>(n) >= original_surface_.size() ||
-        original_surface_[static_cast<std::size_t>(n)])
-      return true;
-  return false;
+  return detail::touches_surface(nodes, original_surface_);
 }
 
 // The front nodes the hull tets' SS patterns use: made where new, moved with the blade where they

@@ -52,11 +52,7 @@ std::vector<fem::TetNodes> ProgressiveCutter::penetrated() const {
 }
 
 bool ProgressiveCutter::is_hull(std::span<const fem::NodeId> nodes) const {
-  for (fem::NodeId n : nodes)
-    if (static_cast<std::size_t>(n) >= original_surface_.size() ||
-        original_surface_[static_cast<std::size_t>(n)])
-      return true;
-  return false;
+  return detail::touches_surface(nodes, original_surface_);
 }
 
 std::vector<EdgeCrossing> ProgressiveCutter::crossings() const {
@@ -93,13 +89,8 @@ CutStepReport ProgressiveCutter::step(const BladePose& from, const BladePose& to
   // 1-2. The penetrated tets and those near the strip, with the cut each now holds.
   std::vector<detail::TrackedTet> tracked;
   for (const auto& [key, record] : records_) tracked.push_back({key, record.nodes, record.state});
-  const auto record_of = [this](fem::TetId t) -> std::optional<int> {
-    const auto found = record_of_piece_.find(t);
-    if (found == record_of_piece_.end()) return std::nullopt;
-    return found->second;
-  };
-  detail::StepObservation observation =
-      detail::observe_step(grid_, surface, tracked, record_of, mesh_, edge_parameter_, catalog);
+  detail::StepObservation observation = detail::observe_step(
+      grid_, surface, tracked, record_of_piece_, mesh_, edge_parameter_, catalog);
   const auto& new_edges = observation.new_edges;
   const auto& fronts = observation.fronts;
   std::vector<Change> changes;
@@ -122,16 +113,7 @@ CutStepReport ProgressiveCutter::step(const BladePose& from, const BladePose& to
       frozen.tool_inside = false;
       id = catalog.observe(frozen);
     }
-    if (!id)
-      throw std::runtime_error(
-          "ProgressiveCutter::step: " + detail::tet_text(change.nodes) + " would be in " +
-          to_string(state) + ", which has no pattern (" +
-          std::string(to_string(find_defect(StateCatalog::normalise_observation(state)))) + ")");
-    change.to = *id;
-    if (machine_.plan_step(change.from, change.to).kind == StepKind::unreachable)
-      throw std::runtime_error("ProgressiveCutter::step: " + detail::tet_text(change.nodes) +
-                               " cannot go from " + to_string(catalog.at(change.from).state) +
-                               " to " + to_string(state));
+    change.to = detail::checked_next_state(machine_, observation.tets[i], id, "ProgressiveCutter::step");
     if (change.record < 0 && change.to == catalog.start()) continue;  // untouched
     effective.push_back(change);
   }

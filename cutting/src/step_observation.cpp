@@ -33,7 +33,7 @@ std::span<const fem::Vec3> follow_current_positions(const fem::TetMesh& mesh, Tr
 
 StepObservation observe_step(const TrackingGrid& grid, const SweptSurface& surface,
                              std::span<const TrackedTet> records,
-                             const std::function<std::optional<int>(fem::TetId)>& record_of_piece,
+                             const std::unordered_map<fem::TetId, int>& record_of_piece,
                              const fem::TetMesh& mesh,
                              const std::map<fem::EdgeKey, double>& cut_edges,
                              const StateCatalog& catalog) {
@@ -45,7 +45,7 @@ StepObservation observe_step(const TrackingGrid& grid, const SweptSurface& surfa
     box.setEmpty();
     for (const fem::Vec3& corner : triangle) box.extend(corner);
     for (fem::TetId t : grid.query(box))
-      if (!record_of_piece(t)) ordinary.insert(t);
+      if (!record_of_piece.count(t)) ordinary.insert(t);
   }
   StepObservation observation;
   for (const TrackedTet& record : records)
@@ -84,6 +84,28 @@ StepObservation observe_step(const TrackingGrid& grid, const SweptSurface& surfa
     cut.tool_inside = cut.front_point_count() > 0;
   }
   return observation;
+}
+
+StateId checked_next_state(const CutStateMachine& machine, const ObservedTet& tet,
+                           std::optional<StateId> observed, const char* where) {
+  const StateCatalog& catalog = machine.catalog();
+  if (!observed)
+    throw std::runtime_error(
+        std::string(where) + ": " + tet_text(tet.nodes) + " would be in " + to_string(tet.cut) +
+        ", which has no pattern (" +
+        std::string(to_string(find_defect(StateCatalog::normalise_observation(tet.cut)))) + ")");
+  if (machine.plan_step(tet.from, *observed).kind == StepKind::unreachable)
+    throw std::runtime_error(std::string(where) + ": " + tet_text(tet.nodes) + " cannot go from " +
+                             to_string(catalog.at(tet.from).state) + " to " + to_string(tet.cut));
+  return *observed;
+}
+
+bool touches_surface(std::span<const fem::NodeId> nodes, const std::vector<bool>& original_surface) {
+  for (fem::NodeId n : nodes)
+    if (static_cast<std::size_t>(n) >= original_surface.size() ||
+        original_surface[static_cast<std::size_t>(n)])
+      return true;
+  return false;
 }
 
 }  // namespace softcut::cutting::detail

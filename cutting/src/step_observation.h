@@ -7,16 +7,17 @@
 // the final cutting edge once per edge and face key (exact predicates), and gives each tet the
 // cut it now holds. Mapping that cut to a state and acting on it is the cutter's business.
 
-#include <functional>
 #include <map>
 #include <optional>
 #include <span>
+#include <unordered_map>
 #include <vector>
 
 #include "cut_geometry.h"
 #include "softcut/cutting/blade.h"
 #include "softcut/cutting/cut_state.h"
 #include "softcut/cutting/state_catalog.h"
+#include "softcut/cutting/state_machine.h"
 #include "softcut/cutting/tracking_grid.h"
 #include "softcut/fem/tet_mesh.h"
 
@@ -44,15 +45,26 @@ struct StepObservation {
   std::map<fem::FaceKey, FrontPoint> fronts;  // where the final cutting edge pierces faces
 };
 
-// `record_of_piece(t)` names the record a live tet belongs to (a temporary sub-tet stands for its
-// original), or nullopt for an ordinary tet. `cut_edges` are the edges cut in earlier steps
-// (never uncut). Throws std::runtime_error for a degenerate contact (nothing is changed).
+// `record_of_piece` names the record each tracked tet's live sub-tets belong to (a temporary
+// sub-tet stands for its original); other tets are ordinary. `cut_edges` are the edges cut in
+// earlier steps (never uncut). Throws std::runtime_error for a degenerate contact (nothing is
+// changed).
 StepObservation observe_step(const TrackingGrid& grid, const SweptSurface& surface,
                              std::span<const TrackedTet> records,
-                             const std::function<std::optional<int>(fem::TetId)>& record_of_piece,
+                             const std::unordered_map<fem::TetId, int>& record_of_piece,
                              const fem::TetMesh& mesh,
                              const std::map<fem::EdgeKey, double>& cut_edges,
                              const StateCatalog& catalog);
+
+// The state `tet` moves to: `observed` (the cutter's reading of tet.cut, after its own rule for
+// a tet the tissue moved off the blade). Throws std::runtime_error, naming `where` and the tet,
+// when the cut has no state (no pattern) or the state is unreachable from the tet's last one.
+StateId checked_next_state(const CutStateMachine& machine, const ObservedTet& tet,
+                           std::optional<StateId> observed, const char* where);
+
+// Hull (Zhang et al. 2009 Fig. 4): any of `nodes` lies on the original surface, whose flags per
+// node were taken when the cutter started; nodes made later (by cuts) count as surface.
+bool touches_surface(std::span<const fem::NodeId> nodes, const std::vector<bool>& original_surface);
 
 // Checks the caller's current positions (std::invalid_argument for a wrong count or a non-finite
 // one, naming `where`) and brings the grid to them; empty positions mean the rest shape, whose
