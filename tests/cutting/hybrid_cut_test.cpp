@@ -16,13 +16,11 @@ namespace softcut::cutting {
 namespace {
 
 using testing::expect_valid;
+using testing::box_mesh;
+using testing::random_sweep;
+using testing::RandomSweep;
+using testing::sweep_box;
 using testing::tilted_blade;
-
-fem::TetMesh box_6() {
-  fem::BoxMeshSpec spec;
-  spec.cells = {6, 6, 6};
-  return fem::make_box_mesh(spec);
-}
 
 TEST(HybridCut, FrozenCoreFrontsGiveTheProgressiveTopologyWithFewerMovedNodes) {
   for (const ShortcutMode shortcuts : {ShortcutMode::off, ShortcutMode::on}) {
@@ -31,7 +29,7 @@ TEST(HybridCut, FrozenCoreFrontsGiveTheProgressiveTopologyWithFewerMovedNodes) {
     int frozen = 0;
     for (const CoreFronts core : {CoreFronts::follow, CoreFronts::frozen}) {
       const int variant = core == CoreFronts::frozen;
-      fem::TetMesh mesh = box_6();
+      fem::TetMesh mesh = box_mesh(6);
       const double volume = mesh.total_volume();
       ProgressiveCutter cutter(mesh, shortcuts, {}, core);
       const int steps = 40;
@@ -64,31 +62,14 @@ TEST(HybridCut, FrozenCoreFrontsGiveTheProgressiveTopologyWithFewerMovedNodes) {
 TEST(HybridCut, RandomSweepsWithFrozenCoreFrontsKeepTheMeshValid) {
   int frozen = 0, refused = 0;
   for (unsigned seed = 1; seed <= 40; ++seed) {
-    std::mt19937 random(seed);
-    std::uniform_real_distribution<double> uniform(0.0, 1.0);
-    fem::BoxMeshSpec spec;
-    spec.cells = {5, 4, 5};
-    fem::TetMesh mesh = fem::make_box_mesh(spec);
+    const RandomSweep sweep = random_sweep(seed);
+    fem::TetMesh mesh = sweep_box();
     const double volume = mesh.total_volume();
-    const fem::Vec3 centre(0.2 + 0.6 * uniform(random), 0.2 + 0.6 * uniform(random),
-                           0.2 + 0.6 * uniform(random));
-    std::normal_distribution<double> gaussian;
-    const fem::Vec3 normal =
-        fem::Vec3(gaussian(random), gaussian(random), gaussian(random)).normalized();
-    const fem::Vec3 along = normal.unitOrthogonal(), across = normal.cross(along);
-    const double reach = std::sqrt(3.0);
-    const double stop = uniform(random) < 0.5 ? 1.2 * reach : (uniform(random) * 0.6 - 0.3) * reach;
-    const int steps = 4 + static_cast<int>(uniform(random) * 16);
-    auto pose = [&](double s) {
-      return BladePose{{centre + s * across - reach * along, centre + s * across + reach * along}};
-    };
     ProgressiveCutter cutter(mesh, seed % 2 ? ShortcutMode::on : ShortcutMode::off, {},
                              CoreFronts::frozen);
     try {
-      for (int k = 0; k < steps; ++k) {
-        const double s0 = -1.2 * reach + (stop + 1.2 * reach) * k / steps;
-        const double s1 = -1.2 * reach + (stop + 1.2 * reach) * (k + 1) / steps;
-        const CutStepReport report = cutter.step(pose(s0), pose(s1));
+      for (int k = 0; k < sweep.steps; ++k) {
+        const CutStepReport report = cutter.step(sweep.pose(k), sweep.pose(k + 1));
         expect_valid(mesh, volume, "seed " + std::to_string(seed) + " step " + std::to_string(k));
         const auto problems = fem::check_topology_change(mesh, to_fem_change(report.change, mesh));
         ASSERT_TRUE(problems.empty()) << "seed " << seed << " step " << k << ": " << problems.front();

@@ -14,16 +14,11 @@
 namespace softcut::cutting {
 namespace {
 
+using testing::box_mesh;
 using testing::tilted_blade;
 
-fem::TetMesh box_6() {
-  fem::BoxMeshSpec spec;
-  spec.cells = {6, 6, 6};
-  return fem::make_box_mesh(spec);
-}
-
 TEST(NearestNode, SeparatesAlongFacesKeepingTetsAndVolume) {
-  fem::TetMesh mesh = box_6();
+  fem::TetMesh mesh = box_mesh(6);
   const std::size_t tets = mesh.num_tets();
   const double volume = mesh.total_volume();
   NearestNodeCutter cutter(mesh);

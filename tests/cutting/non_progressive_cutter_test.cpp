@@ -22,6 +22,10 @@ namespace softcut::cutting {
 namespace {
 
 using testing::expect_valid;
+using testing::box_mesh;
+using testing::random_sweep;
+using testing::RandomSweep;
+using testing::sweep_box;
 using testing::tilted_blade;
 
 double signed_volume(const std::vector<fem::Vec3>& x, const fem::TetNodes& t) {
@@ -120,22 +124,16 @@ TEST(EdgeRefinement, SplitsEverySubsetOfEdgesConformingToTheQuadRule) {
                std::invalid_argument);
 }
 
-fem::TetMesh box_6() {
-  fem::BoxMeshSpec spec;
-  spec.cells = {6, 6, 6};
-  return fem::make_box_mesh(spec);
-}
-
 // A planar cut in 40 steps: while the blade is in the box the mesh is valid and one piece and
 // some tets wait uncut; after it has left, two pieces with the progressive cut's tets.
 TEST(NonProgressiveCut, CutsEachTetOnceAfterTheBladeLeftItAndEndsAsProgressiveCutting) {
   const int steps = 40;
   const auto y_at = [&](int k) { return -0.45 + 1.95 * k / steps; };
-  fem::TetMesh reference = box_6();
+  fem::TetMesh reference = box_mesh(6);
   ProgressiveCutter progressive(reference, ShortcutMode::off);
   for (int k = 0; k < steps; ++k) progressive.step(tilted_blade(y_at(k)), tilted_blade(y_at(k + 1)));
 
-  fem::TetMesh mesh = box_6();
+  fem::TetMesh mesh = box_mesh(6);
   const double volume = mesh.total_volume();
   NonProgressiveCutter cutter(mesh);
   std::size_t most_waiting = 0;
@@ -169,8 +167,8 @@ TEST(NonProgressiveCut, CutsEachTetOnceAfterTheBladeLeftItAndEndsAsProgressiveCu
 // the progressive cut's, whose front nodes ride on the blade; once the blade has left, both have
 // opened the same points.
 TEST(NonProgressiveCut, TheIncisionOpensBehindTheBlade) {
-  fem::TetMesh mesh = box_6();
-  fem::TetMesh reference = box_6();
+  fem::TetMesh mesh = box_mesh(6);
+  fem::TetMesh reference = box_mesh(6);
   NonProgressiveCutter cutter(mesh);
   ProgressiveCutter progressive(reference, ShortcutMode::off);
   const auto farthest = [](const fem::TetMesh& m, const std::vector<IncisionPoint>& points) {
@@ -212,24 +210,10 @@ TEST(NonProgressiveCut, TheIncisionOpensBehindTheBlade) {
 TEST(NonProgressiveCut, RandomSweepsKeepTheMeshValidAndEndAsProgressiveCutting) {
   int refused = 0, compared = 0;
   for (unsigned seed = 1; seed <= 40; ++seed) {
-    std::mt19937 random(seed);
-    std::uniform_real_distribution<double> uniform(0.0, 1.0);
-    fem::BoxMeshSpec spec;
-    spec.cells = {5, 4, 5};
-    const fem::Vec3 centre(0.2 + 0.6 * uniform(random), 0.2 + 0.6 * uniform(random),
-                           0.2 + 0.6 * uniform(random));
-    std::normal_distribution<double> gaussian;
-    const fem::Vec3 normal =
-        fem::Vec3(gaussian(random), gaussian(random), gaussian(random)).normalized();
-    const fem::Vec3 along = normal.unitOrthogonal(), across = normal.cross(along);
-    const double reach = std::sqrt(3.0);
-    const double stop = uniform(random) < 0.5 ? 1.2 * reach : (uniform(random) * 0.6 - 0.3) * reach;
-    const int steps = 4 + static_cast<int>(uniform(random) * 16);
-    auto pose = [&](int k) {
-      const double s = -1.2 * reach + (stop + 1.2 * reach) * k / steps;
-      return BladePose{{centre + s * across - reach * along, centre + s * across + reach * along}};
-    };
-    fem::TetMesh mesh = fem::make_box_mesh(spec);
+    const RandomSweep sweep = random_sweep(seed);
+    const int steps = sweep.steps;
+    const auto pose = [&](int k) { return sweep.pose(k); };
+    fem::TetMesh mesh = sweep_box();
     fem::TetMesh reference = mesh;
     const double volume = mesh.total_volume();
     NonProgressiveCutter cutter(mesh);
@@ -264,7 +248,7 @@ TEST(NonProgressiveCut, RandomSweepsKeepTheMeshValidAndEndAsProgressiveCutting) 
 // A second cut across a finished first one (recursive cutting) works; one into a cut whose
 // points have not all opened is refused without touching the mesh.
 TEST(NonProgressiveCut, ACrossingSecondCutWorksOnceTheFirstHasOpened) {
-  fem::TetMesh mesh = box_6();
+  fem::TetMesh mesh = box_mesh(6);
   const double volume = mesh.total_volume();
   NonProgressiveCutter cutter(mesh);
   const int steps = 10;

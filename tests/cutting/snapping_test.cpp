@@ -20,6 +20,10 @@
 namespace softcut::cutting {
 namespace {
 
+using testing::box_mesh;
+using testing::random_sweep;
+using testing::RandomSweep;
+using testing::sweep_box;
 using testing::tilted_blade;
 
 // Random tets cut by random planes through one or two of their vertices (moved onto the plane):
@@ -113,12 +117,6 @@ TEST(SnappedCutPattern, CutsThroughVerticesIntoPositivePiecesThatFillTheTet) {
   EXPECT_GT(whole, 100);
 }
 
-fem::TetMesh box_6() {
-  fem::BoxMeshSpec spec;
-  spec.cells = {6, 6, 6};
-  return fem::make_box_mesh(spec);
-}
-
 void expect_valid_mesh(const fem::TetMesh& mesh, const std::string& context) {
   const auto violations = mesh.validate();
   ASSERT_TRUE(violations.empty()) << context << ": " << violations.front().message;
@@ -145,7 +143,7 @@ TEST(Snapping, FewerAndBetterTetsWithAGrowingThreshold) {
   int snapped[3] = {0, 0, 0};
   const double thresholds[3] = {0.0, 0.05, 0.15};
   for (int k = 0; k < 3; ++k) {
-    fem::TetMesh mesh = box_6();
+    fem::TetMesh mesh = box_mesh(6);
     const double volume = mesh.total_volume();
     NonProgressiveCutter cutter(mesh, {}, thresholds[k]);
     for (int s = 0; s < steps; ++s) {
@@ -181,24 +179,10 @@ TEST(Snapping, FewerAndBetterTetsWithAGrowingThreshold) {
 TEST(Snapping, RandomSweepsKeepTheMeshValid) {
   int refused = 0, snapped = 0;
   for (unsigned seed = 1; seed <= 40; ++seed) {
-    std::mt19937 random(seed);
-    std::uniform_real_distribution<double> uniform(0.0, 1.0);
-    fem::BoxMeshSpec spec;
-    spec.cells = {5, 4, 5};
-    const fem::Vec3 centre(0.2 + 0.6 * uniform(random), 0.2 + 0.6 * uniform(random),
-                           0.2 + 0.6 * uniform(random));
-    std::normal_distribution<double> gaussian;
-    const fem::Vec3 normal =
-        fem::Vec3(gaussian(random), gaussian(random), gaussian(random)).normalized();
-    const fem::Vec3 along = normal.unitOrthogonal(), across = normal.cross(along);
-    const double reach = std::sqrt(3.0);
-    const double stop = uniform(random) < 0.5 ? 1.2 * reach : (uniform(random) * 0.6 - 0.3) * reach;
-    const int steps = 4 + static_cast<int>(uniform(random) * 16);
-    auto pose = [&](int k) {
-      const double s = -1.2 * reach + (stop + 1.2 * reach) * k / steps;
-      return BladePose{{centre + s * across - reach * along, centre + s * across + reach * along}};
-    };
-    fem::TetMesh mesh = fem::make_box_mesh(spec);
+    const RandomSweep sweep = random_sweep(seed);
+    const int steps = sweep.steps;
+    const auto pose = [&](int k) { return sweep.pose(k); };
+    fem::TetMesh mesh = sweep_box();
     NonProgressiveCutter cutter(mesh, {}, seed % 2 ? 0.15 : 0.05);
     try {
       for (int k = 0; k < steps; ++k) {
@@ -223,7 +207,7 @@ TEST(Snapping, RandomSweepsKeepTheMeshValid) {
 }
 
 TEST(Snapping, OnlyMesSnapsAndThresholdsAreChecked) {
-  fem::TetMesh mesh = box_6();
+  fem::TetMesh mesh = box_mesh(6);
   EXPECT_THROW(Cutter(CutterVariant::progressive_ss, mesh, {}, 0.05), std::invalid_argument);
   EXPECT_THROW(Cutter(CutterVariant::mes, mesh, {}, 0.5), std::invalid_argument);
   EXPECT_THROW(Cutter(CutterVariant::mes, mesh, {}, -0.1), std::invalid_argument);

@@ -17,20 +17,18 @@ namespace softcut::cutting {
 namespace {
 
 using testing::expect_valid;
+using testing::box_mesh;
+using testing::random_sweep;
+using testing::RandomSweep;
+using testing::sweep_box;
 using testing::tilted_blade;
-
-fem::TetMesh box_6() {
-  fem::BoxMeshSpec spec;
-  spec.cells = {6, 6, 6};
-  return fem::make_box_mesh(spec);
-}
 
 TEST(Hybrid, HullProgressiveCoreNonProgressiveValidAfterEveryStep) {
   const int steps = 40;
   const auto y_at = [&](int k) { return -0.45 + 1.95 * k / steps; };
-  fem::TetMesh reference = box_6();
+  fem::TetMesh reference = box_mesh(6);
   ProgressiveCutter progressive(reference, ShortcutMode::on);
-  fem::TetMesh mesh = box_6();
+  fem::TetMesh mesh = box_mesh(6);
   const double volume = mesh.total_volume();
   NonProgressiveCutter hybrid(mesh, {}, 0.0, HullCutting::progressive);
   long long tets_progressive = 0, tets_hybrid = 0;
@@ -79,25 +77,11 @@ TEST(Hybrid, HullProgressiveCoreNonProgressiveValidAfterEveryStep) {
 TEST(Hybrid, RandomSweepsKeepTheMeshValid) {
   int refused = 0, compared = 0, invalid = 0, promoted = 0;
   for (unsigned seed = 1; seed <= 40; ++seed) {
-    std::mt19937 random(seed);
-    std::uniform_real_distribution<double> uniform(0.0, 1.0);
-    fem::BoxMeshSpec spec;
-    spec.cells = {5, 4, 5};
-    const fem::Vec3 centre(0.2 + 0.6 * uniform(random), 0.2 + 0.6 * uniform(random),
-                           0.2 + 0.6 * uniform(random));
-    std::normal_distribution<double> gaussian;
-    const fem::Vec3 normal =
-        fem::Vec3(gaussian(random), gaussian(random), gaussian(random)).normalized();
-    const fem::Vec3 along = normal.unitOrthogonal(), across = normal.cross(along);
-    const double reach = std::sqrt(3.0);
-    const double stop = uniform(random) < 0.5 ? 1.2 * reach : (uniform(random) * 0.6 - 0.3) * reach;
-    const int steps = 4 + static_cast<int>(uniform(random) * 16);
-    auto pose = [&](int k) {
-      const double s = -1.2 * reach + (stop + 1.2 * reach) * k / steps;
-      return BladePose{{centre + s * across - reach * along, centre + s * across + reach * along}};
-    };
+    const RandomSweep sweep = random_sweep(seed);
+    const int steps = sweep.steps;
+    const auto pose = [&](int k) { return sweep.pose(k); };
     const double snap = seed % 3 == 0 ? 0.15 : 0.0;
-    fem::TetMesh mesh = fem::make_box_mesh(spec);
+    fem::TetMesh mesh = sweep_box();
     fem::TetMesh reference = mesh;
     const double volume = mesh.total_volume();
     NonProgressiveCutter hybrid(mesh, {}, snap, HullCutting::progressive);
