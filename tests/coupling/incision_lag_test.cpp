@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <string>
 
 #include "softcut/coupling/incision_lag.h"
@@ -35,8 +36,9 @@ TEST(IncisionLag, MeasuresTheOpenIncisionBehindTheFarthestCrossingPerDepth) {
   EXPECT_TRUE(std::isnan(incision_lag(open, {}, depth, positions, Eigen::Vector3d(0, 1, 0)).core));
 }
 
-// Mean lag over the steps the blade is in a 6 x 6 x 6 box (rest shape, no gravity).
-std::pair<double, double> mean_lag(const std::string& variant) {
+// A 6 x 6 x 6 box cut by the tilted plane x = 0.37 + 0.1 y + 0.05 z moving along +y through
+// it in 40 steps of 0.01 s (backward Euler, node 0 held).
+std::unique_ptr<Simulation> box_cut(const std::string& variant) {
   fem::BoxMeshSpec spec;
   spec.cells = {6, 6, 6};
   SimulationSetup setup;
@@ -44,17 +46,21 @@ std::pair<double, double> mean_lag(const std::string& variant) {
   setup.integrator = "backward-euler";
   CutterSetup cutter;
   cutter.variant = variant;
-  // The tilted plane x = 0.37 + 0.1 y + 0.05 z, moving along +y through the box in 40 steps.
   cutter.blade_edge = {fem::Vec3(0.37 - 0.025, 0, -0.5), fem::Vec3(0.37 + 0.08, 0, 1.6)};
   cutter.keyframes = {BladeKeyframe{0.0, fem::Vec3(-0.045, -0.45, 0), Eigen::Quaterniond::Identity()},
                       BladeKeyframe{0.4, fem::Vec3(0.15, 1.5, 0), Eigen::Quaterniond::Identity()}};
   setup.cutter = cutter;
   setup.constraints = {ConstraintSet{{0}, std::nullopt}};
-  Simulation simulation(fem::make_box_mesh(spec), setup);
+  return std::make_unique<Simulation>(fem::make_box_mesh(spec), setup);
+}
+
+// Mean lag over the steps the blade is in the box.
+std::pair<double, double> mean_lag(const std::string& variant) {
+  const std::unique_ptr<Simulation> simulation = box_cut(variant);
   double surface = 0, core = 0;
   int n_surface = 0, n_core = 0;
   for (int k = 0; k < 40; ++k) {
-    const StepMetrics m = simulation.step();
+    const StepMetrics m = simulation->step();
     if (!std::isnan(m.incision_lag_surface)) surface += m.incision_lag_surface, ++n_surface;
     if (!std::isnan(m.incision_lag_core)) core += m.incision_lag_core, ++n_core;
   }
@@ -77,27 +83,12 @@ TEST(IncisionLag, NonProgressiveLagsEverywhereTheHybridOnlyInTheCore) {
   EXPECT_GT(hybrid_core, 0.01);  // measured 0.019: the core tets open after the blade left
 }
 
-}  // namespace
-}  // namespace softcut::coupling
-
-namespace softcut::coupling {
-namespace {
 
 // The per-tet cut state written into the frames: temporary sub-tets while the hybrid's blade is
 // in the box (its hull tets carry SS patterns), none once it has left; cut tets stay marked.
 TEST(TetCutStates, MarkTemporaryAndCutTets) {
-  fem::BoxMeshSpec spec;
-  spec.cells = {6, 6, 6};
-  SimulationSetup setup;
-  setup.dt = 0.01;
-  CutterSetup cutter;
-  cutter.variant = "hybrid";
-  cutter.blade_edge = {fem::Vec3(0.37 - 0.025, 0, -0.5), fem::Vec3(0.37 + 0.08, 0, 1.6)};
-  cutter.keyframes = {BladeKeyframe{0.0, fem::Vec3(-0.045, -0.45, 0), Eigen::Quaterniond::Identity()},
-                      BladeKeyframe{0.4, fem::Vec3(0.15, 1.5, 0), Eigen::Quaterniond::Identity()}};
-  setup.cutter = cutter;
-  setup.constraints = {ConstraintSet{{0}, std::nullopt}};
-  Simulation simulation(fem::make_box_mesh(spec), setup);
+  const std::unique_ptr<Simulation> box = box_cut("hybrid");
+  Simulation& simulation = *box;
   int most_temporary = 0;
   for (int k = 0; k < 45; ++k) {
     simulation.step();
