@@ -4,6 +4,7 @@
 #include <array>
 #include <stdexcept>
 #include <thread>
+#include <type_traits>
 #include <string>
 
 #include "softcut/fem/fem_state.h"
@@ -159,14 +160,22 @@ void CorotationalAssembler::assemble(const Eigen::VectorXd& positions, Stiffness
       const TetPositions tet_positions = gather_tet_positions(nodes, positions);
       const TetRestData& rest = body_->rest_data(tet);
 
-      CorotationalTetForces* result = nullptr;
-      CorotationalTetTangent tangent;
-      CorotationalTetForces forces_only;
+      const auto add_owned_forces = [&](const CorotationalTetForces& result) {
+        for (int a = 0; a < 4; ++a)
+          if ((owned & (1u << a)) != 0)
+            for (int k3 = 0; k3 < 3; ++k3) forces[3 * nodes[a] + k3] += result.forces(3 * a + k3);
+      };
+      // Built in place (no copy of the 12 x 12 block per tet).
+      using ElementResult = std::conditional_t<with_stiffness, CorotationalTetTangent, CorotationalTetForces>;
+      const ElementResult result = [&]() -> ElementResult {
+        if constexpr (with_stiffness)
+          return corotational_tet_tangent(rest, tet_positions, mode, element_model_);
+        else
+          return corotational_tet_forces(rest, tet_positions, element_model_);
+      }();
       if constexpr (with_stiffness) {
-        tangent = corotational_tet_tangent(rest, tet_positions, mode, element_model_);
-        result = &tangent;
         const auto& entries = pattern_.tet_local_entries(tet);
-        const double* element = tangent.stiffness.data();  // column-major, matches entries
+        const double* element = result.stiffness.data();  // column-major, matches entries
         for (int a = 0; a < 4; ++a) {
           if ((owned & (1u << a)) == 0) continue;
           double* block = stiffness_values + pattern_.node_offset(nodes[a]);  // rows of node a
@@ -176,18 +185,12 @@ void CorotationalAssembler::assemble(const Eigen::VectorXd& positions, Stiffness
               block[entries[e]] += element[e];
             }
         }
-      } else {
-        (void)mode;
-        forces_only = corotational_tet_forces(rest, tet_positions, element_model_);
-        result = &forces_only;
       }
-      for (int a = 0; a < 4; ++a)
-        if ((owned & (1u << a)) != 0)
-          for (int k3 = 0; k3 < 3; ++k3) forces[3 * nodes[a] + k3] += result->forces(3 * a + k3);
+      add_owned_forces(result);
       if ((owned & 1u) != 0) {  // the owner of local node 0 records the per-tet results
-        energies[static_cast<std::size_t>(tet)] = result->elastic_energy;
-        inverted[share_index] += result->deformation_determinant <= 0.0 ? 1 : 0;
-        if constexpr (with_stiffness) fallbacks[share_index] += tangent.used_warped_fallback ? 1 : 0;
+        energies[static_cast<std::size_t>(tet)] = result.elastic_energy;
+        inverted[share_index] += result.deformation_determinant <= 0.0 ? 1 : 0;
+        if constexpr (with_stiffness) fallbacks[share_index] += result.used_warped_fallback ? 1 : 0;
       }
     }
   };

@@ -24,7 +24,12 @@
 // two signed singular values sum to zero (sigma3 = -sigma2: inverted, or collapsed to a line);
 // there dR/dF does not exist, and we fall back to the warped stiffness.
 //
-// Warped blocks: R K0_ab R^T = V (lambda h_a h_b^T + mu h_b h_a^T + mu (g_a . g_b) I).
+// Warped blocks: R K0_ab R^T = V (lambda h_a h_b^T + mu h_b h_a^T + mu (g_a . g_b) I), and with
+// h_b h_a^T = [h_a]x [h_b]x + (h_a . h_b) I and h_a . h_b = g_a . g_b:
+//   R K0_ab R^T = V (lambda h_a h_b^T + 2 mu (g_a . g_b) I - mu [h_a]x [h_b]x).
+// Both modes are therefore one formula, with H the 12 x 3 stack of the [h_a]x and [h]x^T = -[h]x:
+//   K = V (lambda h h^T + 2 mu (g_a . g_b) I (blocks) + H W H^T),
+//   W = c Gw^-1 (exact tangent),  W = -mu I (warped; also the exact tangent at rest).
 
 namespace softcut::fem {
 namespace {
@@ -48,26 +53,78 @@ struct ElementKinematics {
   SignedSvd svd;
 };
 
+// Cofactor matrix of a 3 x 3 matrix from the cross products of its columns:
+// cof X = [x1 x x2, x2 x x0, x0 x x1] = det X * X^-T, and det X = x0 . (x1 x x2).
+Eigen::Matrix3d cofactor_matrix(const Eigen::Matrix3d& x) {
+  Eigen::Matrix3d cofactors;
+  cofactors.col(0) = x.col(1).cross(x.col(2));
+  cofactors.col(1) = x.col(2).cross(x.col(0));
+  cofactors.col(2) = x.col(0).cross(x.col(1));
+  return cofactors;
+}
+
 // Rotation of the polar decomposition of F for a well-shaped, non-inverted F by Higham's scaled
 // Newton iteration X <- (g X + X^-T / g) / 2, g = (|X^-1|_F / |X|_F)^(1/2) (Higham, "Computing
 // the polar decomposition - with applications", SIAM J. Sci. Stat. Comput. 7(4), 1986). It
-// converges quadratically to the orthogonal polar factor, a rotation since det F > 0; near a
-// rotation (the usual case) 2-4 iterations reach rounding. Returns false if it did not converge.
+// converges quadratically to the orthogonal polar factor, a rotation since det F > 0: each
+// singular value goes s -> (s + 1/s) / 2, so an error d becomes d^2 / 2. The change of an
+// iteration is about the error of the iterate it started from, so once a change is below 1e-6
+// the new iterate is within 5e-13 of R (relative) and the iteration stops there: near a rotation,
+// the usual case, that is 2-3 iterations (strain 4 %: errors 4e-2, 8e-4, 3e-7, then 5e-14).
+// The scaling only speeds up iterates far from orthogonal (Higham stops it once the change is
+// small); near R it is 1 to rounding and is skipped, which saves the two square roots that
+// dominate an iteration's latency. Returns false if it did not converge.
 bool higham_rotation(const Eigen::Matrix3d& f, Eigen::Matrix3d& rotation) {
+  // Squared Frobenius change (1e-6)^2 after which the new iterate is within 5e-13 of R.
+  constexpr double kConvergedSquaredChange = 1e-12;
+  // Squared change (1e-2)^2 below which the scaling is left out.
+  constexpr double kUnscaledSquaredChange = 1e-4;
   Eigen::Matrix3d x = f;
-  double previous_change = INFINITY;
+  bool scaled = true;
   for (int iteration = 0; iteration < 30; ++iteration) {
-    const Eigen::Matrix3d inverse_transpose = x.inverse().transpose();
-    const double scale = iteration < 6 ? std::sqrt(std::sqrt(inverse_transpose.squaredNorm() / x.squaredNorm())) : 1.0;
-    const Eigen::Matrix3d next = 0.5 * (scale * x + inverse_transpose / scale);
+    const Eigen::Matrix3d cofactors = cofactor_matrix(x);
+    const double determinant = x.col(0).dot(cofactors.col(0));
+    if (!(determinant > 0.0)) return false;
+    const double inverse_determinant = 1.0 / determinant;  // X^-T = cof X / det X
+    const double scale =
+        scaled ? std::sqrt(std::sqrt(cofactors.squaredNorm() * inverse_determinant * inverse_determinant /
+                                     x.squaredNorm()))
+               : 1.0;
+    const Eigen::Matrix3d next = (0.5 * scale) * x + (0.5 * inverse_determinant / scale) * cofactors;
     const double change = (next - x).squaredNorm();
     x = next;
-    // Quadratic convergence: after a change below 1e-8 (squared 1e-16) the next is at rounding.
-    if (change <= 1e-30 || previous_change <= 1e-16) {
+    if (change <= kConvergedSquaredChange) {
       rotation = x;
       return true;
     }
-    previous_change = change;
+    scaled = iteration < 6 && change > kUnscaledSquaredChange;
+  }
+  return false;
+}
+
+// The same rotation for F near a rotation (the common case), by the inverse-free Newton-Schulz
+// iteration X <- X (3 I - X^T X) / 2 = X (I - E / 2), E = X^T X - I (Higham, "Functions of
+// Matrices", SIAM 2008, sec. 8.3). Each singular value goes s -> s (3 - s^2) / 2, so an error
+// d = s - 1 becomes about -3 d^2 / 2, and E, about 2 d, is the convergence test for free. It needs
+// only two 3 x 3 products per iteration (no division, no square root), about a third of the
+// latency of a Newton step. It converges for singular values in (0, sqrt 3); it is used only
+// when |E|_F <= 1/2 (strains up to about 20 %) and hands anything farther to Higham's iteration.
+// Stops after the update made with |E|_F <= 1e-6 (error then about 4e-13).
+bool newton_schulz_rotation(const Eigen::Matrix3d& f, Eigen::Matrix3d& rotation) {
+  constexpr double kLargestSquaredOrthogonalityError = 0.25;  // |E|_F <= 1/2
+  constexpr double kConvergedSquaredOrthogonalityError = 1e-12;
+  Eigen::Matrix3d x = f;
+  for (int iteration = 0; iteration < 8; ++iteration) {
+    Eigen::Matrix3d orthogonality_error = x.transpose().lazyProduct(x);
+    orthogonality_error.diagonal().array() -= 1.0;
+    const double squared_error = orthogonality_error.squaredNorm();
+    if (!(squared_error <= kLargestSquaredOrthogonalityError)) return false;
+    const Eigen::Matrix3d correction = x.lazyProduct(orthogonality_error);  // not aliased with x
+    x -= 0.5 * correction;
+    if (squared_error <= kConvergedSquaredOrthogonalityError) {
+      rotation = x;
+      return true;
+    }
   }
   return false;
 }
@@ -84,7 +141,7 @@ ElementKinematics kinematics(const TetRestData& rest, const TetPositions& positi
   }
   const double norm = f.norm();
   const bool fast = f.determinant() > kFastPathDeterminant * norm * norm * norm / (3.0 * std::sqrt(3.0)) &&
-                    higham_rotation(f, result.rotation);
+                    (newton_schulz_rotation(f, result.rotation) || higham_rotation(f, result.rotation));
   if (!fast) {
     result.has_svd = true;
     result.svd = signed_svd(f);
@@ -114,12 +171,6 @@ void fill_forces(const TetRestData& rest, const ElementKinematics& element,
   const Eigen::Matrix<double, 3, 4> nodal =
       -rest.volume * stress * rest.shape_gradients.transpose();
   out.forces = Eigen::Map<const Vector12>(nodal.data());
-}
-
-Eigen::Matrix3d cross_matrix(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
-  return m;
 }
 
 }  // namespace
@@ -152,52 +203,49 @@ CorotationalTetTangent corotational_tet_tangent(const TetRestData& rest,
   // Rotated shape gradients h_a = R g_a, as columns.
   const Eigen::Matrix<double, 3, 4> rotated_gradients =
       element.rotation * rest.shape_gradients.transpose();
-  const Eigen::Matrix4d gradient_dots = rest.shape_gradients * rest.shape_gradients.transpose();
 
-  bool exact = mode == StiffnessMode::exact_tangent && model == ElementModel::corotational;
-  Eigen::Matrix3d weighted_inverse_g = Eigen::Matrix3d::Zero();  // c Gw^-1
-  if (exact) {
+  // The middle matrix W of the H W H^T term (see the top of this file): c Gw^-1 for the exact
+  // tangent, -mu I for the warped stiffness (and wherever dR/dF does not exist).
+  Eigen::Matrix3d middle = -mu * Eigen::Matrix3d::Identity();
+  if (mode == StiffnessMode::exact_tangent && model == ElementModel::corotational) {
     const double c = lambda * (element.stretch.trace() - 3.0) - 2.0 * mu;
     if (element.has_svd) {
       const Eigen::Vector3d& s = element.svd.singular_values;
       const Eigen::Vector3d pair_sums(s(1) + s(2), s(0) + s(2), s(0) + s(1));
       const double scale = std::max(s(0) + s(1), 1e-300);
       if (pair_sums.minCoeff() <= kSingularPairSumTolerance * scale) {
-        exact = false;
         out.used_warped_fallback = true;
       } else {
         const Eigen::Matrix3d& u = element.svd.left;
-        weighted_inverse_g = c * u * pair_sums.cwiseInverse().asDiagonal() * u.transpose();
+        middle = c * u * pair_sums.cwiseInverse().asDiagonal() * u.transpose();
       }
     } else {
-      // Fast path (all singular values well above zero): Gw = tr S I - R S R^T, SPD.
-      Eigen::Matrix3d world_stretch = element.rotation * element.stretch * element.rotation.transpose();
+      // Fast path (all singular values well above zero): Gw = tr S I - R S R^T, SPD, with
+      // R S R^T = F R^T (one product instead of two), and G^-1 = cof G / det G.
+      Eigen::Matrix3d world_stretch = element.deformation_gradient * element.rotation.transpose();
       world_stretch = 0.5 * (world_stretch + world_stretch.transpose());
       const Eigen::Matrix3d g = element.stretch.trace() * Eigen::Matrix3d::Identity() - world_stretch;
-      weighted_inverse_g = c * g.inverse();
+      const Eigen::Matrix3d cofactors = cofactor_matrix(g);
+      middle = (c / g.col(0).dot(cofactors.col(0))) * cofactors;
     }
   }
 
-  // V-scaled quantities, so each block is a sum of a few 3 x 3 terms.
-  const Eigen::Matrix<double, 3, 4> scaled_gradients = volume * rotated_gradients;  // V h_a
-  std::array<Eigen::Matrix3d, 4> left_factors;  // V [h_a]x c Gw^-1 (exact tangent only)
-  if (exact)
-    for (int a = 0; a < 4; ++a) left_factors[a] = cross_matrix(scaled_gradients.col(a)) * weighted_inverse_g;
-  const double shear_weight = (exact ? 2.0 : 1.0) * mu * volume;
+  // K = V (lambda h h^T + 2 mu (G G^T) (x) I3 + H W H^T), h the stacked h_a, H the stacked [h_a]x.
+  // Whole 12 x 12 products rather than 10 blocks: fixed-size products vectorise (lazyProduct: a
+  // rank-3 update is cheaper coefficient by coefficient than through Eigen's blocked GEMM).
+  const Eigen::Map<const Vector12> stacked_gradients(rotated_gradients.data());
+  Eigen::Matrix<double, 12, 3> stacked_cross;
   for (int a = 0; a < 4; ++a) {
-    for (int b = a; b < 4; ++b) {
-      const Eigen::Vector3d hb = rotated_gradients.col(b);
-      Eigen::Matrix3d block = lambda * scaled_gradients.col(a) * hb.transpose();
-      if (exact) {
-        block.noalias() -= left_factors[a] * cross_matrix(hb);
-      } else {
-        block.noalias() += mu * scaled_gradients.col(b) * rotated_gradients.col(a).transpose();
-      }
-      block.diagonal().array() += shear_weight * gradient_dots(a, b);
-      out.stiffness.block<3, 3>(3 * a, 3 * b) = block;
-      if (b != a) out.stiffness.block<3, 3>(3 * b, 3 * a) = block.transpose();
-    }
+    const Eigen::Vector3d h = rotated_gradients.col(a);
+    stacked_cross.block<3, 3>(3 * a, 0) << 0.0, -h.z(), h.y(), h.z(), 0.0, -h.x(), -h.y(), h.x(), 0.0;
   }
+  const Eigen::Matrix<double, 12, 3> weighted_cross = (volume * stacked_cross) * middle;
+  out.stiffness.noalias() = (lambda * volume) * stacked_gradients * stacked_gradients.transpose();
+  out.stiffness.noalias() += weighted_cross.lazyProduct(stacked_cross.transpose());
+  const Eigen::Matrix4d gradient_dots = rest.shape_gradients * rest.shape_gradients.transpose();
+  for (int a = 0; a < 4; ++a)
+    for (int b = 0; b < 4; ++b)
+      out.stiffness.block<3, 3>(3 * a, 3 * b).diagonal().array() += 2.0 * mu * volume * gradient_dots(a, b);
   return out;
 }
 

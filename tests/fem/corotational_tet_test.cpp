@@ -209,8 +209,8 @@ TEST(CorotationalTet, ExactTangentIsMinusTheForceJacobian) {
   EXPECT_GT(warped_error, 1e-2);
 }
 
-// The kernel's fast rotation (Higham's iteration, non-inverted well-shaped F) is the rotation of
-// the signed SVD, to rounding (1e-12), on the random deformed states.
+// The kernel's fast rotation (Newton-Schulz or Higham's iteration, non-inverted well-shaped F) is
+// the rotation of the signed SVD, to rounding (1e-12), on the random deformed states.
 TEST(CorotationalTet, FastRotationEqualsTheSignedSvdRotation) {
   const std::array<Vec3, 4> points = reference_tet();
   const TetRestData rest = compute_tet_rest_data(points, kLame);
@@ -220,6 +220,30 @@ TEST(CorotationalTet, FastRotationEqualsTheSignedSvdRotation) {
     const Eigen::Matrix3d f = deformation_gradient(rest, x);
     const Eigen::Matrix3d kernel_rotation = corotational_tet_forces(rest, x).rotation;
     EXPECT_LT((kernel_rotation - signed_svd(f).rotation()).norm(), 1e-12) << "trial " << trial;
+  }
+}
+
+// The fast rotation has two iterations (Newton-Schulz near a rotation, |F^T F - I|_F <= 1/2;
+// Higham's scaled Newton farther out) and the SVD for flat or inverted F. Across strain levels
+// that land in each, the rotation equals the signed SVD's to 1e-12: both iterations stop when
+// their own error estimate is below 5e-13, so 1e-12 is the bound they promise, with room for
+// the SVD's rounding.
+TEST(CorotationalTet, RotationEqualsTheSignedSvdRotationAtEveryStrainLevel) {
+  const std::array<Vec3, 4> points = reference_tet();
+  const TetRestData rest = compute_tet_rest_data(points, kLame);
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  for (double strain : {1e-8, 1e-3, 0.05, 0.2, 0.4, 0.8}) {
+    for (int trial = 0; trial < 50; ++trial) {
+      Eigen::Matrix3d stretch = Eigen::Matrix3d::Identity();
+      for (int i = 0; i < 9; ++i) stretch(i) += strain * uniform(rng);
+      const Eigen::Matrix3d rotation = random_rotation(rng);
+      TetPositions x;
+      for (int a = 0; a < 4; ++a) x.col(a) = rotation * stretch * points[a];
+      const Eigen::Matrix3d f = deformation_gradient(rest, x);
+      EXPECT_LT((corotational_tet_forces(rest, x).rotation - signed_svd(f).rotation()).norm(), 1e-12)
+          << "strain " << strain << ", trial " << trial;
+    }
   }
 }
 

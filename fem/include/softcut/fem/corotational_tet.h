@@ -3,9 +3,9 @@
 //
 // Model (Mueller & Gross, "Interactive virtual materials", GI 2004; energy form as in Sifakis &
 // Barbic, "FEM simulation of 3D deformable solids", SIGGRAPH 2012 course, sec. 5):
-//   F = Ds Dm^-1,  F = R S (polar decomposition with det R = 1 always: Higham's iteration for
-//   well-shaped non-inverted F, signed_svd for inverted or nearly flat F, which gives the same R
-//   where both apply),
+//   F = Ds Dm^-1,  F = R S (polar decomposition with det R = 1 always: Newton-Schulz or Higham's
+//   iteration for well-shaped non-inverted F, signed_svd for inverted or nearly flat F, which
+//   gives the same R where both apply),
 //   strain  eps = S - I,   energy  E = V (mu |eps|_F^2 + lambda/2 tr(eps)^2),
 //   first Piola stress  P = dPsi/dF = 2 mu (F - R) + lambda tr(S - I) R.
 // E equals 1/2 u^T K0 u with u = R^T x - X (node-wise), the warped-stiffness energy. Because R^T F
