@@ -2,43 +2,17 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
-#include <sys/wait.h>
-
-#include <array>
-#include <cstdio>
 #include <fstream>
 #include <string>
 
+#include "cli_runner.h"
 #include "test_data.h"
 
 namespace {
 
-struct CommandResult {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr together
-};
-
-CommandResult run_softcut(const std::string& arguments, bool merge_stderr = true) {
-  const std::string command =
-      std::string("'") + SOFTCUT_CLI + "' " + arguments + (merge_stderr ? " 2>&1" : " 2>/dev/null");
-  CommandResult result;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return result;
-  std::array<char, 4096> buffer{};
-  while (std::fgets(buffer.data(), static_cast<int>(buffer.size()), pipe) != nullptr)
-    result.output += buffer.data();
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
-
-// Single-quoted for the shell. (Built by append: GCC 12 warns falsely, -Wrestrict, on
-// "'" + std::string.)
-std::string quoted(const std::filesystem::path& path) {
-  std::string text(1, '\'');
-  text.append(path.string()).push_back('\'');
-  return text;
-}
+using softcut::cli_testing::CommandResult;
+using softcut::cli_testing::run_softcut;
+using softcut::cli_testing::shell_quoted;
 
 TEST(Cli, HelpListsTheCommands) {
   const auto result = run_softcut("--help");
@@ -63,7 +37,7 @@ TEST(Cli, InfoOnMalformedFileIsBadInputNamingTheLine) {
   const auto file = std::filesystem::temp_directory_path() / "softcut_cli_bad.msh";
   std::ofstream(file) << "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n4\n1 0 0 0\n2 1 0 zero\n3 0 1 0\n"
                           "4 0 0 1\n$EndNodes\n$Elements\n1\n1 4 0 1 2 3 4\n$EndElements\n";
-  const auto result = run_softcut("info " + quoted(file));
+  const auto result = run_softcut("info " + shell_quoted(file));
   EXPECT_EQ(result.exit_code, 2);
   EXPECT_NE(result.output.find(file.string()), std::string::npos) << result.output;
   EXPECT_NE(result.output.find("line 7"), std::string::npos) << result.output;
@@ -72,7 +46,7 @@ TEST(Cli, InfoOnMalformedFileIsBadInputNamingTheLine) {
 
 TEST(Cli, InfoJsonOnTheBunny) {
   SOFTCUT_EXTERNAL_FILE_OR_RETURN(bunny, "ipc/bunny.msh");
-  const auto result = run_softcut("info " + quoted(bunny) + " --json", /*merge_stderr=*/false);
+  const auto result = run_softcut("info " + shell_quoted(bunny) + " --json", /*merge_stderr=*/false);
   ASSERT_EQ(result.exit_code, 0) << result.output;
   const auto info = nlohmann::json::parse(result.output);
   // Counts from ../shared/data/README.md.
@@ -96,7 +70,7 @@ TEST(Cli, InfoJsonOnTheBunny) {
 
 TEST(Cli, InfoTextReportsValidity) {
   const auto kidney = softcut::testing::source_dir() / "scenes/meshes/kidney.msh";
-  const auto result = run_softcut("info " + quoted(kidney));
+  const auto result = run_softcut("info " + shell_quoted(kidney));
   ASSERT_EQ(result.exit_code, 0) << result.output;
   EXPECT_NE(result.output.find("valid             yes"), std::string::npos) << result.output;
 }
@@ -104,10 +78,10 @@ TEST(Cli, InfoTextReportsValidity) {
 TEST(Cli, ConvertRoundTripKeepsCounts) {
   const auto kidney = softcut::testing::source_dir() / "scenes/meshes/kidney.msh";
   const auto out = std::filesystem::temp_directory_path() / "softcut_cli_kidney.vtu";
-  const auto converted = run_softcut("convert " + quoted(kidney) + " " + quoted(out));
+  const auto converted = run_softcut("convert " + shell_quoted(kidney) + " " + shell_quoted(out));
   ASSERT_EQ(converted.exit_code, 0) << converted.output;
-  const auto original = nlohmann::json::parse(run_softcut("info " + quoted(kidney) + " --json", false).output);
-  const auto round_trip = nlohmann::json::parse(run_softcut("info " + quoted(out) + " --json", false).output);
+  const auto original = nlohmann::json::parse(run_softcut("info " + shell_quoted(kidney) + " --json", false).output);
+  const auto round_trip = nlohmann::json::parse(run_softcut("info " + shell_quoted(out) + " --json", false).output);
   EXPECT_EQ(round_trip.at("nodes"), original.at("nodes"));
   EXPECT_EQ(round_trip.at("tets"), original.at("tets"));
   EXPECT_EQ(round_trip.at("QAR"), original.at("QAR"));
@@ -123,7 +97,7 @@ TEST(Cli, ConvertWithoutArgumentsIsUsageError) {
 
 TEST(Cli, ValidateAcceptsTheShippedSceneAndAppliesOverrides) {
   const auto scene = softcut::testing::source_dir() / "scenes/kidney-hybrid-cut.json";
-  const auto ok = run_softcut("validate " + quoted(scene) + " --set cutter.variant=mes --set time.dt=0.01");
+  const auto ok = run_softcut("validate " + shell_quoted(scene) + " --set cutter.variant=mes --set time.dt=0.01");
   ASSERT_EQ(ok.exit_code, 0) << ok.output;
   EXPECT_NE(ok.output.find("valid scene 'kidney-hybrid-cut'"), std::string::npos) << ok.output;
   // The scene lasts 0.75 s: 75 steps of the overridden dt.
@@ -133,13 +107,13 @@ TEST(Cli, ValidateAcceptsTheShippedSceneAndAppliesOverrides) {
 
 TEST(Cli, ValidateReportsBadScenesWithTheJsonPath) {
   const auto scene = softcut::testing::source_dir() / "scenes/kidney-hybrid-cut.json";
-  const auto bad = run_softcut("validate " + quoted(scene) + " --set material.poisson_ratio=0.5");
+  const auto bad = run_softcut("validate " + shell_quoted(scene) + " --set material.poisson_ratio=0.5");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.output.find("kidney-hybrid-cut.json:material.poisson_ratio: must be in (-1, 0.5), got 0.5"),
             std::string::npos)
       << bad.output;
   EXPECT_EQ(run_softcut("validate").exit_code, 2);
-  EXPECT_EQ(run_softcut("validate " + quoted(scene) + " --set").exit_code, 2);
+  EXPECT_EQ(run_softcut("validate " + shell_quoted(scene) + " --set").exit_code, 2);
   const auto missing = run_softcut("validate /nonexistent/scene.json");
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.output.find("/nonexistent/scene.json"), std::string::npos) << missing.output;

@@ -3,57 +3,28 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
-#include <sys/wait.h>
-
-#include <array>
-#include <cstdio>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <sstream>
-#include <cmath>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "cli_runner.h"
 #include "test_data.h"
 
 namespace {
 
-struct CommandResult {
-  int exit_code = -1;
-  std::string output;
-};
-
-// Runs a shell command line (with the CLI as "$SOFTCUT") and collects stdout + stderr.
-CommandResult run_shell(const std::string& script) {
-  const std::string command = "SOFTCUT='" + std::string(SOFTCUT_CLI) + "'; " + script + " 2>&1";
-  CommandResult result;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return result;
-  std::array<char, 4096> buffer{};
-  while (std::fgets(buffer.data(), static_cast<int>(buffer.size()), pipe) != nullptr) result.output += buffer.data();
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
-
-std::string read_text(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
+using softcut::cli_testing::CommandResult;
+using softcut::cli_testing::read_text;
+using softcut::cli_testing::run_with_softcut;
+using softcut::cli_testing::shell_quoted;
 
 std::size_t count_lines(const std::string& text) {
   std::size_t lines = 0;
   for (char c : text) lines += c == '\n';
   return lines;
-}
-
-// Single-quoted for the shell (built by append: GCC 12 warns falsely, -Wrestrict, on "'" + string).
-std::string shell_quoted(const std::filesystem::path& path) {
-  std::string text(1, '\'');
-  text.append(path.string()).push_back('\'');
-  return text;
 }
 
 class RunCommand : public ::testing::Test {
@@ -72,7 +43,7 @@ class RunCommand : public ::testing::Test {
 };
 
 TEST_F(RunCommand, CompletedRunWritesFramesMetricsAndSummary) {
-  const auto result = run_shell("\"$SOFTCUT\" run " + scene("beam-sag.json") + " --out " + out() +
+  const auto result = run_with_softcut("\"$SOFTCUT\" run " + scene("beam-sag.json") + " --out " + out() +
                                 " --set time.duration=0.2 --set output.frames_every=5 --quiet");
   ASSERT_EQ(result.exit_code, 0) << result.output;
   // 20 steps: frames at steps 0, 5, 10, 15, 20.
@@ -106,7 +77,7 @@ TEST_F(RunCommand, CompletedRunWritesFramesMetricsAndSummary) {
 
 TEST_F(RunCommand, DivergenceIsExitThreeAndKeepsTheLastGoodFrame) {
   // Symplectic Euler far above its critical step (about 1e-4 s for this beam) blows up.
-  const auto result = run_shell("\"$SOFTCUT\" run " + scene("beam-sag.json") + " --out " + out() +
+  const auto result = run_with_softcut("\"$SOFTCUT\" run " + scene("beam-sag.json") + " --out " + out() +
                                 " --set integrator.type=symplectic-euler --set time.dt=0.01 --quiet");
   ASSERT_EQ(result.exit_code, 3) << result.output;
   EXPECT_NE(result.output.find("failed"), std::string::npos) << result.output;
@@ -124,7 +95,7 @@ TEST_F(RunCommand, DivergenceIsExitThreeAndKeepsTheLastGoodFrame) {
 }
 
 TEST_F(RunCommand, CtrlCStopsAfterACompleteStepWithValidOutputs) {
-  const auto result = run_shell("\"$SOFTCUT\" run " + scene("beam-sag.json") + " --out " + out() +
+  const auto result = run_with_softcut("\"$SOFTCUT\" run " + scene("beam-sag.json") + " --out " + out() +
                                 " --set time.duration=1000 --quiet & pid=$!; sleep 1; kill -INT $pid; wait $pid");
   ASSERT_EQ(result.exit_code, 130) << result.output;
   const auto summary = nlohmann::json::parse(read_text(out_ / "summary.json"));
@@ -136,13 +107,13 @@ TEST_F(RunCommand, CtrlCStopsAfterACompleteStepWithValidOutputs) {
 }
 
 TEST_F(RunCommand, BadScenesAndUsageAreExitTwo) {
-  const auto bad = run_shell("\"$SOFTCUT\" run " + scene("beam-sag.json") + " --out " + out() + " --set time.dt=-1");
+  const auto bad = run_with_softcut("\"$SOFTCUT\" run " + scene("beam-sag.json") + " --out " + out() + " --set time.dt=-1");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.output.find("beam-sag.json:time.dt: must be > 0"), std::string::npos) << bad.output;
   EXPECT_FALSE(std::filesystem::exists(out_)) << "a refused scene must not create outputs";
-  EXPECT_EQ(run_shell("\"$SOFTCUT\" run").exit_code, 2);
-  EXPECT_EQ(run_shell("\"$SOFTCUT\" run " + scene("beam-sag.json") + " --out").exit_code, 2);
-  const auto empty_selection = run_shell("\"$SOFTCUT\" run " + scene("beam-sag.json") + " --out " + out() +
+  EXPECT_EQ(run_with_softcut("\"$SOFTCUT\" run").exit_code, 2);
+  EXPECT_EQ(run_with_softcut("\"$SOFTCUT\" run " + scene("beam-sag.json") + " --out").exit_code, 2);
+  const auto empty_selection = run_with_softcut("\"$SOFTCUT\" run " + scene("beam-sag.json") + " --out " + out() +
                                          " --set 'constraints.0.select.half_space.point=[-5, 0, 0]'");
   EXPECT_EQ(empty_selection.exit_code, 2);
   EXPECT_NE(empty_selection.output.find("constraints[0].select: selects no node"), std::string::npos)
@@ -150,14 +121,14 @@ TEST_F(RunCommand, BadScenesAndUsageAreExitTwo) {
 }
 
 TEST_F(RunCommand, BeamCutEndsInTwoValidPieces) {
-  const auto result = run_shell("\"$SOFTCUT\" run " + scene("beam-cut.json") + " --out " + out() +
+  const auto result = run_with_softcut("\"$SOFTCUT\" run " + scene("beam-cut.json") + " --out " + out() +
                                 " --set time.duration=1.1 --set output.frames_every=1000 --quiet");
   ASSERT_EQ(result.exit_code, 0) << result.output;
   const auto summary = nlohmann::json::parse(read_text(out_ / "summary.json"));
   EXPECT_EQ(summary["status"], "completed");
   EXPECT_GT(summary["tets"].get<int>(), 480) << "the cut subdivided tets";
   // The last frame, read back by softcut info: a valid mesh in two pieces.
-  const auto info = run_shell("\"$SOFTCUT\" info " + shell_quoted(out_ / "frames" / "000001.vtu") + " --json");
+  const auto info = run_with_softcut("\"$SOFTCUT\" info " + shell_quoted(out_ / "frames" / "000001.vtu") + " --json");
   ASSERT_EQ(info.exit_code, 0) << info.output;
   const auto json = nlohmann::json::parse(info.output);
   EXPECT_EQ(json["components"], 2);
@@ -167,7 +138,7 @@ TEST_F(RunCommand, BeamCutEndsInTwoValidPieces) {
 // pcg-factor keeps a factor of the rest matrix and modifies it after the cut: beam-cut's drooping
 // end makes the merged matrix indefinite, and the solver must fall back to the current matrix.
 TEST_F(RunCommand, BeamCutRunsWithTheConstantFactorPreconditioner) {
-  const auto result = run_shell("\"$SOFTCUT\" run " + scene("beam-cut.json") + " --out " + out() +
+  const auto result = run_with_softcut("\"$SOFTCUT\" run " + scene("beam-cut.json") + " --out " + out() +
                                 " --set time.duration=0.4 --set solver.type=pcg-factor --quiet");
   ASSERT_EQ(result.exit_code, 0) << result.output;
   const auto summary = nlohmann::json::parse(read_text(out_ / "summary.json"));
@@ -177,7 +148,7 @@ TEST_F(RunCommand, BeamCutRunsWithTheConstantFactorPreconditioner) {
 
 TEST_F(RunCommand, SnappingForAVariantThatCannotSnapIsBadInputNamingIt) {
   // Element deletion removes tets whole: it has nothing to snap.
-  const auto snapping = run_shell("\"$SOFTCUT\" run " + scene("kidney-hybrid-cut.json") + " --out " + out() +
+  const auto snapping = run_with_softcut("\"$SOFTCUT\" run " + scene("kidney-hybrid-cut.json") + " --out " + out() +
                                   " --set cutter.variant=element-deletion --set cutter.snap_threshold=0.15");
   EXPECT_EQ(snapping.exit_code, 2);
   EXPECT_NE(snapping.output.find("cutter.snap_threshold: snapping is not built yet for the 'element-deletion' cutter"),
@@ -221,7 +192,7 @@ class ExtremeScene : public RunCommand {
  protected:
   // Runs a shipped scene for `duration` seconds and expects it to complete.
   void run_to_completion(const char* name, const std::string& duration) {
-    const auto result = run_shell("\"$SOFTCUT\" run " + scene(name) + " --out " + out() + " --set time.duration=" +
+    const auto result = run_with_softcut("\"$SOFTCUT\" run " + scene(name) + " --out " + out() + " --set time.duration=" +
                                   duration + " --set output.frames_every=1000 --quiet");
     ASSERT_EQ(result.exit_code, 0) << result.output;
     const auto summary = nlohmann::json::parse(read_text(out_ / "summary.json"));
@@ -230,7 +201,7 @@ class ExtremeScene : public RunCommand {
   }
   // The last frame (frame 1: frames_every is beyond the run), read back by softcut info.
   nlohmann::json last_frame_info() {
-    const auto info = run_shell("\"$SOFTCUT\" info " + shell_quoted(out_ / "frames" / "000001.vtu") + " --json");
+    const auto info = run_with_softcut("\"$SOFTCUT\" info " + shell_quoted(out_ / "frames" / "000001.vtu") + " --json");
     EXPECT_EQ(info.exit_code, 0) << info.output;
     return nlohmann::json::parse(info.output);
   }
@@ -292,7 +263,7 @@ TEST_F(ExtremeScene, SteelStiffTissueIsCutThroughWithAnIllConditionedButFiniteSt
 }
 
 TEST_F(ExtremeScene, AnExactlyGrazingBladeIsRefusedNamingTheStepAndTheEdge) {
-  const auto result = run_shell("\"$SOFTCUT\" run " + scene("extreme-grazing-cut.json") + " --out " + out() + " --quiet");
+  const auto result = run_with_softcut("\"$SOFTCUT\" run " + scene("extreme-grazing-cut.json") + " --out " + out() + " --quiet");
   ASSERT_EQ(result.exit_code, 3) << result.output;
   // The blade's edge reaches the beam's top (z = 1) at t = 0.257 s: step 26 is the first contact.
   EXPECT_NE(result.output.find("step 26 (t = 0.26"), std::string::npos) << result.output;
@@ -307,7 +278,7 @@ TEST_F(ExtremeScene, AnExactlyGrazingBladeIsRefusedNamingTheStepAndTheEdge) {
   const auto last_frame = out_ / "frames" / pvd.substr(pvd.rfind("frames/") + 7, 10);
   const std::string bytes = read_text(last_frame);
   EXPECT_EQ(bytes.find("nan"), std::string::npos);
-  const auto info = run_shell("\"$SOFTCUT\" info " + shell_quoted(last_frame) + " --json");
+  const auto info = run_with_softcut("\"$SOFTCUT\" info " + shell_quoted(last_frame) + " --json");
   ASSERT_EQ(info.exit_code, 0) << info.output;
   const auto json = nlohmann::json::parse(info.output);
   EXPECT_EQ(json["valid"], true);
@@ -332,7 +303,7 @@ TEST_F(ExtremeScene, ABladeOneMicrometreOffTheNodeLayerCutsThroughWithSlivers) {
 // The scene flag reaches the simulation: fem.update=verify on beam-cut fills the verification
 // columns; the default (local) leaves them empty.
 TEST_F(RunCommand, TheFemUpdateFlagSelectsVerification) {
-  const auto verified = run_shell("\"$SOFTCUT\" run " + scene("beam-cut.json") + " --out " + out() +
+  const auto verified = run_with_softcut("\"$SOFTCUT\" run " + scene("beam-cut.json") + " --out " + out() +
                                   " --set time.duration=0.6 --set fem.update=verify --set output.frames_every=1000 --quiet");
   ASSERT_EQ(verified.exit_code, 0) << verified.output;
   auto metrics = read_metrics(out_ / "metrics.csv");
@@ -340,12 +311,12 @@ TEST_F(RunCommand, TheFemUpdateFlagSelectsVerification) {
   for (double d : metrics["verify_max_rel_diff"]) verified_rows += !std::isnan(d);
   EXPECT_GT(verified_rows, 0);
   std::filesystem::remove_all(out_);
-  const auto local = run_shell("\"$SOFTCUT\" run " + scene("beam-cut.json") + " --out " + out() +
+  const auto local = run_with_softcut("\"$SOFTCUT\" run " + scene("beam-cut.json") + " --out " + out() +
                                " --set time.duration=0.6 --set output.frames_every=1000 --quiet");
   ASSERT_EQ(local.exit_code, 0) << local.output;
   metrics = read_metrics(out_ / "metrics.csv");
   for (double d : metrics["verify_max_rel_diff"]) EXPECT_TRUE(std::isnan(d));
-  const auto bad = run_shell("\"$SOFTCUT\" run " + scene("beam-cut.json") + " --out " + out() + " --set fem.update=check");
+  const auto bad = run_with_softcut("\"$SOFTCUT\" run " + scene("beam-cut.json") + " --out " + out() + " --set fem.update=check");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.output.find("fem.update:"), std::string::npos) << bad.output;
 }
