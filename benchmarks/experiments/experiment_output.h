@@ -62,4 +62,12 @@ inline double parse_number(const std::string& text, std::string_view option) {
   return value;
 }
 
+// "1e3,1e5" -> {1e3, 1e5}: a list of finite numbers for `option` (at least one).
+inline std::vector<double> parse_numbers(std::string_view text, std::string_view option) {
+  std::vector<double> values;
+  for (const std::string& item : split_list(text)) values.push_back(parse_number(item, option));
+  if (values.empty()) throw std::invalid_argument("option " + std::string(option) + " needs at least one number");
+  return values;
+}
+
 }  // namespace softcut::experiments

@@ -3,7 +3,8 @@
 //
 // The cut: the scene's mesh and blade (default scenes/kidney-hybrid-cut.json), cut on the rest
 // shape by every variant coupling::cutter_variants() lists (so a new variant appears by itself;
-// those that snap also with 15 % snapping, named "variant:0.15"),
+// those that snap, mes and hybrid, also with 5 % and 15 % snapping, named "variant:0.05" and
+// "variant:0.15"),
 // stepping the blade over the scene's keyframes at the scene's dt exactly as Simulation does,
 // then withdrawing it; "uncut" is the reference. A cut through the whole organ leaves two halves,
 // so both end caps along the longest axis are held (the scene holds one), and each half hangs
@@ -17,6 +18,10 @@
 //   backward Euler + pcg-jacobi and + pcg-ic at relative tolerance 1e-8, min(N, 10) steps:
 //     iterations per step, converged or not (cap = number of unknowns), IC breakdown;
 //   symplectic Euler, N steps: energy drift, inverted tets, divergence.
+// Variants whose cut leaves exactly the same mesh as an earlier one (the same rest positions and
+// tets in the same slots: on the rest shape progressive SS, its shortcut and the unsnapped hybrid
+// end identical) share its results: every run is deterministic, so running them again would
+// only repeat the same numbers; meshes.csv and tables.md say which.
 // Energy drift = (E_total(t) - E_total(0)) / E_scale with E_scale = max over the backward Euler
 // run of (kinetic + elastic energy): the energy of the motion itself, the same for both
 // integrators of one cell (E_total includes gravity, so its own value depends on the origin).
@@ -74,8 +79,12 @@ struct Options {
   std::vector<double> youngs_moduli{1e3, 1e5, 1e7};
   std::vector<double> poisson_ratios{0.45, 0.49, 0.499};
   std::vector<double> time_steps{1e-4, 1e-3, 1e-2};
-  std::vector<std::string> variants;  // empty: uncut + every coupling::cutter_variants()
+  std::vector<std::string> variants;  // empty: uncut + every coupling::cutter_variants() (+ snapping)
 };
+
+// The snap thresholds the default variant list adds to every variant that snaps (the paper's 5 %
+// and 15 %, Figs. 7-10).
+constexpr double kDefaultSnapThresholds[] = {0.05, 0.15};
 
 // ---- the cut ----
 
@@ -100,7 +109,9 @@ CutMesh cut_with(const std::string& variant, const fem::TetMesh& original, const
       const coupling::BladeTrajectory trajectory = scene_trajectory(*scene.cutter);
       // "name:delta" runs the variant with a snap threshold (mes, hybrid).
       const auto colon = variant.find(':');
-      const double snap = colon == std::string::npos ? 0.0 : std::stod(variant.substr(colon + 1));
+      const double snap = colon == std::string::npos
+                              ? 0.0
+                              : parse_number(variant.substr(colon + 1), "--variants (snap threshold of " + variant + ")");
       cutting::Cutter cutter(cutting::parse_cutter_variant(variant.substr(0, colon)), mesh, {}, snap);
       const double dt = scene.time.dt;
       for (long long step = 0;; ++step) {
@@ -120,6 +131,19 @@ CutMesh cut_with(const std::string& variant, const fem::TetMesh& original, const
   }
   result.cut_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return result;
+}
+
+// Whether two cuts left the same mesh: the same rest positions and the same live tets in the same
+// slots (bit for bit: the runs on them would then repeat the same numbers).
+bool same_mesh(const fem::TetMesh& a, const fem::TetMesh& b) {
+  if (a.num_nodes() != b.num_nodes() || a.num_tets() != b.num_tets() || a.tet_slot_count() != b.tet_slot_count())
+    return false;
+  if (!std::equal(a.rest_positions().begin(), a.rest_positions().end(), b.rest_positions().begin())) return false;
+  for (std::size_t slot = 0; slot < a.tet_slot_count(); ++slot) {
+    const auto tet = static_cast<fem::TetId>(slot);
+    if (a.is_live(tet) != b.is_live(tet) || (a.is_live(tet) && a.tet(tet) != b.tet(tet))) return false;
+  }
+  return true;
 }
 
 // Nodes of the two end caps along the mesh's longest axis (nodes that some tet uses).
@@ -262,6 +286,7 @@ Options parse_options(int argc, char** argv) {
   Options options;
   bool full = false, quick = false;
   std::optional<int> steps;
+  std::optional<std::vector<double>> youngs_moduli, poisson_ratios, time_steps;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--scene") options.scene = option_value(argc, argv, i, arg);
@@ -271,11 +296,19 @@ Options parse_options(int argc, char** argv) {
     else if (arg == "--quick") quick = true;
     else if (arg == "--variants") options.variants = split_list(option_value(argc, argv, i, arg));
     else if (arg == "--anchor-fraction") options.anchor_fraction = parse_number(option_value(argc, argv, i, arg), arg);
+    else if (arg == "--youngs-moduli") youngs_moduli = parse_numbers(option_value(argc, argv, i, arg), arg);
+    else if (arg == "--poisson-ratios") poisson_ratios = parse_numbers(option_value(argc, argv, i, arg), arg);
+    else if (arg == "--time-steps") time_steps = parse_numbers(option_value(argc, argv, i, arg), arg);
     else if (arg == "--help" || arg == "-h") {
       std::cout << "usage: solver_stability [--scene FILE] [--out DIR] [--steps N] [--full | --quick] [--variants a,b,...]\n"
-                   "                        [--anchor-fraction F]\n"
-                   "  default 50 steps per run (3 for the PCG runs) over the 27-point (E, nu, dt) grid;\n"
-                   "  --full: 500 steps (10 for PCG); --quick: the 8 corners of the grid, 20 steps\n";
+                   "                        [--anchor-fraction F] [--youngs-moduli E,...] [--poisson-ratios nu,...]\n"
+                   "                        [--time-steps dt,...]\n"
+                   "  default 50 steps per run (3 for the PCG runs) over the 27-point (E, nu, dt) grid\n"
+                   "  (E 1e3,1e5,1e7 Pa; nu 0.45,0.49,0.499; dt 1e-4,1e-3,1e-2 s);\n"
+                   "  --full: 500 steps (10 for PCG); --quick: the 8 corners of the grid, 20 steps;\n"
+                   "  --youngs-moduli / --poisson-ratios / --time-steps replace one axis of the grid;\n"
+                   "  variants: uncut, a cutter variant, or variant:threshold (snapping, mes and hybrid);\n"
+                   "  default: uncut, every variant, and mes and hybrid with 5 % and 15 % snapping\n";
       std::exit(0);
     } else {
       throw std::invalid_argument("unknown option '" + arg + "' (see --help)");
@@ -287,6 +320,15 @@ Options parse_options(int argc, char** argv) {
     options.poisson_ratios = {0.45, 0.499};
     options.time_steps = {1e-4, 1e-2};
   }
+  if (youngs_moduli) options.youngs_moduli = *youngs_moduli;
+  if (poisson_ratios) options.poisson_ratios = *poisson_ratios;
+  if (time_steps) options.time_steps = *time_steps;
+  for (double e : options.youngs_moduli)
+    if (!(e > 0.0)) throw std::invalid_argument("--youngs-moduli: " + cell(e) + " is not > 0");
+  for (double nu : options.poisson_ratios)
+    if (!(nu > -1.0 && nu < 0.5)) throw std::invalid_argument("--poisson-ratios: " + cell(nu) + " is not in (-1, 0.5)");
+  for (double dt : options.time_steps)
+    if (!(dt > 0.0)) throw std::invalid_argument("--time-steps: " + cell(dt) + " is not > 0");
   options.steps = steps.value_or(full ? 500 : quick ? 20 : 50);
   if (full) options.pcg_steps = 10;
   if (options.steps < 1) throw std::invalid_argument("--steps must be >= 1");
@@ -296,7 +338,8 @@ Options parse_options(int argc, char** argv) {
     options.variants.push_back(kUncut);
     for (const std::string& v : coupling::cutter_variants()) {
       options.variants.push_back(v);
-      if (cutting::Cutter::snaps(cutting::parse_cutter_variant(v))) options.variants.push_back(v + ":0.15");
+      if (cutting::Cutter::snaps(cutting::parse_cutter_variant(v)))
+        for (double threshold : kDefaultSnapThresholds) options.variants.push_back(v + ":" + csv_number(threshold));
     }
   }
   return options;
@@ -315,8 +358,24 @@ int run_experiment(const Options& options) {
   }
 
   std::vector<CellResult> cells;
-  for (const CutMesh& cut : cuts) {
+  for (auto cut_it = cuts.begin(); cut_it != cuts.end(); ++cut_it) {
+    CutMesh& cut = *cut_it;
     if (!cut.mesh) continue;
+    // An earlier variant (that ran its own cells) with the same mesh: reuse its results.
+    const auto twin = std::find_if(cuts.begin(), cut_it, [&](const CutMesh& earlier) {
+      return earlier.mesh && earlier.same_as.empty() && same_mesh(*earlier.mesh, *cut.mesh);
+    });
+    if (twin != cut_it) {
+      cut.same_as = twin->variant;
+      std::vector<CellResult> copies;
+      for (const CellResult& c : cells)
+        if (c.variant == twin->variant) copies.push_back(c);
+      for (CellResult& c : copies) c.variant = cut.variant;
+      cells.insert(cells.end(), copies.begin(), copies.end());
+      std::cerr << "solver_stability: " << cut.variant << " left the same mesh as " << twin->variant
+                << ": its results are reused\n";
+      continue;
+    }
     const std::vector<fem::NodeId> anchors = end_cap_nodes(*cut.mesh, options.anchor_fraction);
     for (double youngs_modulus : options.youngs_moduli)
       for (double poisson_ratio : options.poisson_ratios) {
@@ -334,6 +393,7 @@ int run_experiment(const Options& options) {
   write_meshes_csv(options.out / "meshes.csv", cuts);
   write_stability_csv(options.out / "stability.csv", cells);
   write_summary_csv(options.out / "summary.csv", cuts, cells);
+  write_stability_map(options.out / "stability_map.dat", cuts, cells);
   write_tables(options.out / "tables.md", cuts, cells, options.steps, options.pcg_steps);
   return 0;
 }

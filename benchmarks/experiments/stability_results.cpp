@@ -42,8 +42,27 @@ std::string implicit_cell(const RunOutcome& o) {
   return text;
 }
 
-// Per variant: in how many grid cells each solver stayed stable (BE: no failure and no energy
-// growth; PCG: converged to 1e-8 every step; explicit: bounded energy).
+// The verdicts: backward Euler + CHOLMOD without failure or energy growth; PCG converged to 1e-8
+// at every step; the explicit run finite with bounded energy.
+struct Verdicts {
+  bool backward_euler, pcg_jacobi, pcg_ic, explicit_run;
+};
+Verdicts verdicts(const CellResult& c) {
+  return {c.backward_euler.status == "ok", c.pcg_jacobi.status == "ok", c.pcg_ic.status == "ok",
+          c.explicit_run.status == "bounded"};
+}
+// One letter per solver that stayed stable in a cell (B, J, I, S), a dot for one that did not.
+std::string verdict_letters(const CellResult& c) {
+  const Verdicts v = verdicts(c);
+  std::string text;
+  text += v.backward_euler ? 'B' : '.';
+  text += v.pcg_jacobi ? 'J' : '.';
+  text += v.pcg_ic ? 'I' : '.';
+  text += v.explicit_run ? 'S' : '.';
+  return "`" + text + "`";
+}
+
+// Per variant: in how many grid cells each solver stayed stable.
 struct StableCounts {
   int cells = 0, backward_euler = 0, pcg_jacobi = 0, pcg_ic = 0, explicit_run = 0;
 };
@@ -56,10 +75,11 @@ std::vector<std::pair<std::string, StableCounts>> stable_counts(const std::vecto
     for (const CellResult& c : cells) {
       if (c.variant != cut.variant) continue;
       ++n.cells;
-      n.backward_euler += c.backward_euler.status == "ok";
-      n.pcg_jacobi += c.pcg_jacobi.status == "ok";
-      n.pcg_ic += c.pcg_ic.status == "ok";
-      n.explicit_run += c.explicit_run.status == "bounded";
+      const Verdicts v = verdicts(c);
+      n.backward_euler += v.backward_euler;
+      n.pcg_jacobi += v.pcg_jacobi;
+      n.pcg_ic += v.pcg_ic;
+      n.explicit_run += v.explicit_run;
     }
     counts.emplace_back(cut.variant, n);
   }
@@ -71,14 +91,15 @@ std::vector<std::pair<std::string, StableCounts>> stable_counts(const std::vecto
 void write_meshes_csv(const std::filesystem::path& file, const std::vector<CutMesh>& cuts) {
   std::ofstream out(file);
   out << "variant,tets,nodes,min_dihedral_deg,slivers_below_5deg,slivers_below_10deg,slivers_below_20deg,"
-         "min_mean_ratio,QAR,AvgD,inverted,orphan_nodes,cut_ms,error\n";
+         "min_mean_ratio,QAR,AvgD,inverted,orphan_nodes,cut_ms,same_mesh_as,error\n";
   for (const CutMesh& cut : cuts) {
     const fem::MeshQualityReport& q = cut.quality;
     out << cut.variant << ',' << q.tets << ',' << (cut.mesh ? cut.mesh->num_nodes() : 0) << ','
         << csv_number(q.min_dihedral_deg) << ',' << q.tets_with_min_dihedral_below[0] << ','
         << q.tets_with_min_dihedral_below[1] << ',' << q.tets_with_min_dihedral_below[2] << ','
         << csv_number(q.min_mean_ratio) << ',' << csv_number(q.qar) << ',' << csv_number(q.avg_d) << ','
-        << q.inverted << ',' << cut.orphan_nodes << ',' << csv_number(cut.cut_ms) << ",\"" << cut.error << "\"\n";
+        << q.inverted << ',' << cut.orphan_nodes << ',' << csv_number(cut.cut_ms) << ',' << cut.same_as << ",\""
+        << cut.error << "\"\n";
   }
 }
 
@@ -113,6 +134,31 @@ void write_summary_csv(const std::filesystem::path& file, const std::vector<CutM
         << n.explicit_run << '\n';
 }
 
+void write_stability_map(const std::filesystem::path& file, const std::vector<CutMesh>& cuts,
+                         const std::vector<CellResult>& cells) {
+  std::ofstream out(file);
+  out << "# variant_index cell_index variant cell be_cholmod be_pcg_jacobi be_pcg_ic symplectic_euler\n";
+  // The cells of one variant in the grid's order (E, then nu, then dt), as the driver ran them.
+  std::map<std::tuple<double, double, double>, int> cell_index;
+  for (const CellResult& c : cells)
+    cell_index.emplace(std::tuple{c.config.youngs_modulus, c.config.poisson_ratio, c.config.dt}, 0);
+  int next = 0;
+  for (auto& [key, index] : cell_index) index = next++;
+  int variant_index = 0;
+  for (const CutMesh& cut : cuts) {
+    if (!cut.mesh) continue;
+    for (const CellResult& c : cells) {
+      if (c.variant != cut.variant) continue;
+      const Verdicts v = verdicts(c);
+      out << variant_index << ' ' << cell_index.at({c.config.youngs_modulus, c.config.poisson_ratio, c.config.dt})
+          << " \"" << c.variant << "\" \"E " << cell(c.config.youngs_modulus, 2) << " nu "
+          << cell(c.config.poisson_ratio) << " dt " << cell(c.config.dt, 2) << "\" " << v.backward_euler << ' '
+          << v.pcg_jacobi << ' ' << v.pcg_ic << ' ' << v.explicit_run << '\n';
+    }
+    ++variant_index;
+  }
+}
+
 void write_tables(const std::filesystem::path& file, const std::vector<CutMesh>& cuts,
                   const std::vector<CellResult>& cells, int steps, int pcg_steps) {
   std::ofstream out(file);
@@ -121,18 +167,19 @@ void write_tables(const std::filesystem::path& file, const std::vector<CutMesh>&
     if (cut.mesh) variants.push_back(cut.variant);
 
   out << "### The cut meshes (rest shape)\n\n"
-      << "| variant | tets | nodes (orphan) | min dihedral (deg) | slivers < 5 / 10 / 20 deg | min mean ratio | QAR |\n"
-      << "|---|---|---|---|---|---|---|\n";
+      << "| variant | tets | nodes (orphan) | min dihedral (deg) | slivers < 5 / 10 / 20 deg | min mean ratio | QAR | "
+         "same mesh as |\n"
+      << "|---|---|---|---|---|---|---|---|\n";
   for (const CutMesh& cut : cuts) {
     if (!cut.mesh) {
-      out << "| " << cut.variant << " | cut failed: " << cut.error << " | | | | | |\n";
+      out << "| " << cut.variant << " | cut failed: " << cut.error << " | | | | | | |\n";
       continue;
     }
     const fem::MeshQualityReport& q = cut.quality;
     out << "| " << cut.variant << " | " << q.tets << " | " << cut.mesh->num_nodes() << " (" << cut.orphan_nodes << ") | "
         << cell(q.min_dihedral_deg) << " | " << q.tets_with_min_dihedral_below[0] << " / "
         << q.tets_with_min_dihedral_below[1] << " / " << q.tets_with_min_dihedral_below[2] << " | "
-        << cell(q.min_mean_ratio) << " | " << cell(q.qar) << " |\n";
+        << cell(q.min_mean_ratio) << " | " << cell(q.qar) << " | " << cut.same_as << " |\n";
   }
 
   out << "\n### Where each solver stays stable: grid cells out of the (E, nu, dt) grid\n\n"
@@ -167,6 +214,13 @@ void write_tables(const std::filesystem::path& file, const std::vector<CutMesh>&
       out << '\n';
     }
   };
+
+  header("Which variant keeps which solver stable where",
+         "Per grid cell and variant, a letter for each solver that stayed stable (the verdicts above): "
+         "`B` backward Euler + CHOLMOD, `J` backward Euler + pcg-jacobi, `I` backward Euler + pcg-ic, "
+         "`S` symplectic Euler; a dot where that solver failed. The picture stability_map.png draws the "
+         "same.");
+  rows([](const CellResult& c) { return verdict_letters(c); });
 
   out << "\n### Explicit critical step 2 / sqrt(lambda_max(M^-1 K)) [s]\n\n"
       << "Power iteration at rest, constrained dofs removed, lumped mass (independent of dt); in "

@@ -29,6 +29,7 @@ struct CutMesh {
   fem::MeshQualityReport quality;
   std::size_t orphan_nodes = 0;  // used by no tet: massless, given a unit diagonal by the solver
   double cut_ms = 0.0;
+  std::string same_as;  // an earlier variant whose cut left exactly this mesh (its results reused)
 };
 
 struct RunOutcome {
@@ -60,6 +61,10 @@ void write_stability_csv(const std::filesystem::path& file, const std::vector<Ce
 // summary.csv: per variant, the grid cells where each solver stayed stable.
 void write_summary_csv(const std::filesystem::path& file, const std::vector<CutMesh>& cuts,
                        const std::vector<CellResult>& cells);
+// stability_map.dat (for gnuplot): one line per variant and grid cell with the variant's index,
+// the cell's index and label, and 1 / 0 per solver for stable or not (the verdicts of summary.csv).
+void write_stability_map(const std::filesystem::path& file, const std::vector<CutMesh>& cuts,
+                         const std::vector<CellResult>& cells);
 // tables.md: the tables of report.md; `steps` and `pcg_steps` name the run lengths in titles.
 void write_tables(const std::filesystem::path& file, const std::vector<CutMesh>& cuts,
                   const std::vector<CellResult>& cells, int steps, int pcg_steps);
