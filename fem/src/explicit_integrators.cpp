@@ -44,6 +44,7 @@ void prescribe(const FemSystem& system, double t_from, double h, FemState& next)
 class SymplecticEuler final : public Integrator {
  public:
   std::string_view name() const override { return "symplectic-euler"; }
+  bool supports_stiffness_damping() const override { return false; }
   StepReport step(const FemSystem& system, FemState& state, double dt) override {
     check_time_step(name(), dt);
     check_explicit_system(name(), system);
@@ -67,6 +68,7 @@ class SymplecticEuler final : public Integrator {
 class CentralDifference final : public Integrator {
  public:
   std::string_view name() const override { return "central-difference"; }
+  bool supports_stiffness_damping() const override { return false; }
   // The kept acceleration has the old size and masses: recompute it at the next step.
   void notify_topology_change(bool) override {
     acceleration_.resize(0);

@@ -228,6 +228,11 @@ Scene read_scene(const nlohmann::json& document, const std::string& source,
       scene.integrator.max_newton_iterations = static_cast<int>(integrator->integer("max_newton_iterations", 1, 10000));
     integrator->finish();
   }
+  if (scene.damping && (*scene.damping)[1] != 0.0 &&
+      !fem::make_integrator(scene.integrator.type)->supports_stiffness_damping())
+    root.object("damping").fail("stiffness", "the '" + scene.integrator.type +
+                                                 "' integrator (explicit) has no stiffness-proportional damping; use 0, "
+                                                 "or an implicit integrator such as backward-euler");
   if (auto solver = root.optional_object("solver")) {
     scene.solver.type = registered_name(*solver, "type", "cholmod", fem::linear_solver_names(), "linear solver");
     if (solver->has("tolerance")) scene.solver.tolerance = solver->number("tolerance", NumberRange::positive());

@@ -159,6 +159,14 @@ TEST(Scene, BadScenesNameThePathAndTheAllowedValues) {
   bad("output.pictures=all", {"output.pictures:", "'none', 'final' or 'frames'"});
   bad("fem.update=fast", {"fem.update:", "'local', 'rebuild' or 'verify'"});
   bad("fem.updates=local", {"fem.updates:", "unknown key", "did you mean 'update'?"});
+  // An explicit integrator cannot take stiffness-proportional damping: bad input at validation,
+  // not a failure at the first step; mass-proportional damping is fine with it.
+  for (const char* integrator : {"integrator.type=symplectic-euler", "integrator.type=central-difference"}) {
+    expect_input_error([&] { load(kMinimal, {integrator, "damping={\"mass\": 0.5, \"stiffness\": 0.01}"}); },
+                       {"damping.stiffness:", "integrator (explicit) has no stiffness-proportional damping"});
+    EXPECT_NO_THROW(load(kMinimal, {integrator, "damping={\"mass\": 0.5}"})) << integrator;
+  }
+  EXPECT_NO_THROW(load(kMinimal, {"integrator.type=backward-euler", "damping={\"stiffness\": 0.01}"}));
 }
 
 TEST(Scene, BadCuttersNameThePath) {

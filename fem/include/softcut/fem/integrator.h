@@ -71,6 +71,10 @@ class Integrator {
   // probes; nullptr for explicit integrators, before the first step and after
   // notify_topology_change() until the next step.
   virtual const SparseMatrix* last_system_matrix() const { return nullptr; }
+  // Whether step() accepts a system with stiffness-proportional (Rayleigh beta) damping. The
+  // explicit integrators do not: it needs K v, the stiffness matrix they are meant to avoid.
+  // Lets a scene reject the combination as bad input before it runs.
+  virtual bool supports_stiffness_damping() const { return true; }
 };
 
 using IntegratorFactory = std::function<std::unique_ptr<Integrator>(const IntegratorOptions&)>;
