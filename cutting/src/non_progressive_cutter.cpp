@@ -1,6 +1,7 @@
 #include "softcut/cutting/non_progressive_cutter.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -540,20 +541,40 @@ void NonProgressiveCutter::decide_snaps(const std::vector<CutTet>& cut_now, std:
       }
     for (fem::TetId t : mesh_.tets_of_node(z))
       if (!pieces_of_cut.count(t)) around.emplace_back(mesh_.tet(t), false);
+    // A cut tet whose other three vertices are on the cut already would be flat with z there.
+    const bool flattens = std::any_of(around.begin(), around.end(), [&](const auto& tet) {
+      return tet.second && std::count_if(tet.first.begin(), tet.first.end(), [&](fem::NodeId n) {
+                             return n != z && snapped_.count(n) > 0;
+                           }) == 3;
+    });
+    if (flattens) {
+      ++report.counters.snaps_refused;
+      continue;
+    }
     // The worst tet around z without the snap (the sub-tets the cut tets get) and with it, in
-    // the rest shape; every tet must stay positive in both shapes.
+    // the rest shape; every tet must stay positive in both shapes. The snapped pattern orders each
+    // sub-tet's nodes by its sign, so a sub-tet folded over (z moved past a face of its cut tet)
+    // would look positive too: a cut tet must also stay positive itself and its sub-tets must
+    // fill it exactly (their volumes sum to its volume up to rounding, 1e-9 relative: a fold
+    // counts the folded part twice).
     const auto worst = [&](std::span<const fem::Vec3> shape, fem::NodeId moved,
                            const fem::Vec3& moved_to, bool& positive) {
+      constexpr double kFillTolerance = 1e-9;
       double quality = 1.0;
       for (const auto& [nodes, cut] : around) {
         const auto positions = pattern_positions(nodes, shape, edge_parameter_, moved, moved_to);
+        const fem::TetQuality whole = fem::tet_quality(positions[0], positions[1], positions[2], positions[3]);
+        double sub_volume = 0.0;
         for (const auto& c : cut ? sub_tet_corners(nodes, positions)
                                  : std::vector<std::array<fem::Vec3, 4>>{
                                        {positions[0], positions[1], positions[2], positions[3]}}) {
           const fem::TetQuality q = fem::tet_quality(c[0], c[1], c[2], c[3]);
           positive = positive && q.signed_volume > 0.0;
           quality = std::min(quality, q.mean_ratio);
+          sub_volume += q.signed_volume;
         }
+        positive = positive && whole.signed_volume > 0.0 &&
+                   std::abs(sub_volume - whole.signed_volume) <= kFillTolerance * whole.signed_volume;
       }
       return quality;
     };

@@ -2,10 +2,12 @@
 // middle of each, in one step (cut_through) and in several (ProgressiveCutter).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cctype>
 #include <numeric>
 #include <string>
 
+#include "softcut/cutting/cutter_variant.h"
 #include "softcut/cutting/element_deletion.h"
 #include "softcut/cutting/exact_predicates.h"
 #include "softcut/cutting/mes_through_cut.h"
@@ -225,6 +227,42 @@ TEST_P(RealMeshCut, HybridDeformedAndElementDeletionVariants) {
   EXPECT_GT(deletion.totals().tets_removed, 0);
   EXPECT_LT(deleted.total_volume(), volume);
   RecordProperty("deleted_tets", deletion.totals().tets_removed);
+}
+
+// The IPC bunny cut by a vertical blade moving across it (scenes/paper-bunny-cut.json on the rest
+// shape) with mes snapping. A snap once moved vertex 171 past a face of a cut tet around it, and
+// the snapped pattern, which orders each sub-tet's nodes by its sign, made the folded sub-tet look
+// positive: two tets on the same side of a face (15 %, step 27); at 30 % a tet got all four
+// vertices on the cut (an exception). Now such snaps are refused. After every step no tets
+// overlap (the transient pinches of cutting/README.md "Known defect" are not asserted here),
+// and after withdrawal the mesh is valid and cut through.
+TEST(RealMeshCutBunny, SnappingNeverFoldsATetOverItsNeighbour) {
+  SOFTCUT_EXTERNAL_FILE_OR_RETURN(path, "ipc/bunny.msh");
+  for (const double snap_threshold : {0.15, 0.3}) {
+    fem::TetMesh mesh = scenes::read_mesh(path).mesh;
+    for (std::size_t n = 0; n < mesh.num_nodes(); ++n)
+      mesh.set_rest_position(static_cast<fem::NodeId>(n), 0.03 * mesh.rest_position(static_cast<fem::NodeId>(n)));
+    Cutter cutter(CutterVariant::mes, mesh, {}, snap_threshold);
+    // The scene's blade: 12 cm, vertical, in the plane x = -1 cm, 1.33 mm per step along y.
+    const auto pose = [](int step) {
+      const fem::Vec3 centre(-0.01, -0.02 + 0.112 * std::clamp((0.01 * step - 0.1) / 0.84, 0.0, 1.0), 0.0);
+      return BladePose{{centre - fem::Vec3(0, 0, 0.06), centre + fem::Vec3(0, 0, 0.06)}};
+    };
+    const std::string context = "snap threshold " + std::to_string(snap_threshold);
+    for (int step = 0; step < 100; ++step) {
+      cutter.step(pose(step), pose(step + 1));
+      for (const fem::MeshViolation& violation : mesh.validate())
+        ASSERT_TRUE(violation.kind != fem::MeshViolation::Kind::inconsistent_face_orientation &&
+                    violation.kind != fem::MeshViolation::Kind::overfull_face &&
+                    violation.kind != fem::MeshViolation::Kind::non_positive_volume)
+            << context << ", step " << step << ": " << violation.message;
+    }
+    cutter.withdraw();
+    const auto violations = mesh.validate();
+    EXPECT_TRUE(violations.empty()) << context << ": " << violations.front().message;
+    EXPECT_GE(mesh.connected_components().count, 2) << context;
+    EXPECT_GT(cutter.totals().snapped_vertices, 0) << context;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(SharedData, RealMeshCut,
