@@ -221,6 +221,13 @@ class PcgSolver final : public LinearSolver {
         options_.max_iterations > 0 ? options_.max_iterations : static_cast<int>(rhs.size());
 
     Eigen::VectorXd residual = rhs - a * solution;
+    // A warm start farther from the solution than zero is dropped: it only costs iterations, and
+    // when b is tiny against A x0 (a body at rest, where b is roundoff) the target tol |b| lies
+    // below the rounding of A x0 and could never be reached from it.
+    if (residual.norm() > rhs_norm) {
+      solution.setZero();
+      residual = rhs;
+    }
     Eigen::VectorXd preconditioned, direction, a_direction;
     preconditioner_->apply(residual, preconditioned);
     direction = preconditioned;

@@ -171,6 +171,28 @@ TEST(PcgSolver, WarmStartSavesIterationsAndTheCapIsReported) {
   EXPECT_TRUE(y.allFinite());
 }
 
+// A warm start worse than zero (here the solution of b, for the right-hand side 1e-20 b, as for a
+// body come to rest whose right-hand side is roundoff) is dropped: the solve converges as a cold
+// one does, to the scaled solution (1e-6 relative: PCG's tolerance 1e-8 times the condition
+// number ~1e2 of the system), instead of chasing a target below the rounding of A x0.
+TEST(PcgSolver, AWarmStartWorseThanZeroIsDropped) {
+  SystemMatrix system(0.1);
+  const Eigen::VectorXd b = test_rhs(system.matrix.rows());
+  for (const char* name : {"pcg-jacobi", "pcg-ic"}) {
+    auto solver = make_linear_solver(name, LinearSolverOptions{.relative_tolerance = 1e-8});
+    solver->setup(system.matrix);
+    Eigen::VectorXd x;
+    const LinearSolveReport cold = solver->solve(b, x);
+    ASSERT_TRUE(cold.converged) << name;
+    const Eigen::VectorXd expected = 1e-20 * x;
+    const LinearSolveReport tiny = solver->solve(1e-20 * b, x);  // warm start: the old x
+    EXPECT_TRUE(tiny.converged) << name;
+    EXPECT_LE(tiny.iterations, cold.iterations + 1) << name;
+    EXPECT_LT(tiny.relative_residual, 1e-8) << name;
+    EXPECT_LT((x - expected).norm(), 1e-6 * expected.norm()) << name;
+  }
+}
+
 // Incomplete Cholesky is a much better preconditioner than Jacobi on the stiffness-dominated system.
 TEST(PcgSolver, IncompleteCholeskyNeedsFewerIterationsThanJacobi) {
   SystemMatrix system(0.1);
