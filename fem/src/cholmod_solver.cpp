@@ -3,7 +3,6 @@
 // topology change that leaves the other rows unchanged (cholmod_factor_update.h).
 
 #include <algorithm>
-#include <iterator>
 
 #include "cholmod_factor_update.h"
 #include "linear_solver_backends.h"
@@ -60,12 +59,7 @@ class CholmodSolver final : public LinearSolver {
     if (!pending_change_) {
       change_ = change;
     } else {
-      change_.pattern_changed = change_.pattern_changed || change.pattern_changed;
-      change_.all_rows_changed = change_.all_rows_changed || change.all_rows_changed;
-      std::vector<int> merged;
-      std::set_union(change_.changed_rows.begin(), change_.changed_rows.end(), change.changed_rows.begin(),
-                     change.changed_rows.end(), std::back_inserter(merged));
-      change_.changed_rows = std::move(merged);
+      change_.merge(change);
     }
     pending_change_ = true;
     matrix_ = nullptr;

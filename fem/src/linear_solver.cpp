@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 
 #include "linear_solver_backends.h"
 #include "named_factory_registry.h"
@@ -21,6 +22,16 @@ detail::NamedFactoryRegistry<LinearSolverFactory>& registry() {
 }
 
 }  // namespace
+
+void LinearSystemChange::merge(const LinearSystemChange& later) {
+  pattern_changed = pattern_changed || later.pattern_changed;
+  all_rows_changed = all_rows_changed || later.all_rows_changed;
+  std::vector<int> rows;
+  std::set_union(changed_rows.begin(), changed_rows.end(), later.changed_rows.begin(), later.changed_rows.end(),
+                 std::back_inserter(rows));
+  changed_rows = std::move(rows);
+  num_rows = later.num_rows;
+}
 
 std::unique_ptr<LinearSolver> make_linear_solver(std::string_view name,
                                                  const LinearSolverOptions& options) {

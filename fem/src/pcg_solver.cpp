@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <iterator>
 #include <sstream>
 
 #include "cholmod_factor_update.h"
@@ -98,11 +97,7 @@ class ConstantFactorPreconditioner final : public Preconditioner {
     if (!pending_change_) {
       change_ = change;
     } else {
-      change_.all_rows_changed = change_.all_rows_changed || change.all_rows_changed;
-      std::vector<int> merged;
-      std::set_union(change_.changed_rows.begin(), change_.changed_rows.end(), change.changed_rows.begin(),
-                     change.changed_rows.end(), std::back_inserter(merged));
-      change_.changed_rows = std::move(merged);
+      change_.merge(change);
     }
     pending_change_ = true;
   }

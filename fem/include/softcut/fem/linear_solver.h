@@ -100,6 +100,10 @@ struct LinearSystemChange {
     change.all_rows_changed = true;
     return change;
   }
+  // Adds a later change that arrives before the solver has seen this one (several changes before
+  // one setup add up): the pattern changed if either says so, all rows if either says so, else
+  // the union of the rows; the size is the later one's.
+  void merge(const LinearSystemChange& later);
 };
 
 class LinearSolver {
