@@ -7,6 +7,7 @@
 
 #include "softcut/cutting/exact_predicates.h"
 #include "softcut/cutting/segment_triangle.h"
+#include "step_observation.h"
 
 namespace softcut::cutting {
 
@@ -64,19 +65,8 @@ CutStepReport ElementDeletionCutter::step(const BladePose& from, const BladePose
   const SweptSurface surface = sweep(from, to);
   // Rest positions change only through this cutter's own edits, which keep the grid in step:
   // no scan while the caller stays in the rest configuration.
-  const bool at_rest = current_positions.empty();
-  if (at_rest) current_positions = mesh_.rest_positions();
-  if (current_positions.size() != mesh_.num_nodes())
-    throw std::invalid_argument("ElementDeletionCutter::step: " +
-                                std::to_string(current_positions.size()) +
-                                " current positions for " + std::to_string(mesh_.num_nodes()) +
-                                " nodes");
-  for (std::size_t n = 0; n < current_positions.size(); ++n)
-    if (!current_positions[n].allFinite())
-      throw std::invalid_argument("ElementDeletionCutter::step: current position of node " +
-                                  std::to_string(n) + " is not finite");
-  if (!at_rest || !grid_at_rest_) grid_.follow(mesh_, current_positions);
-  grid_at_rest_ = at_rest;
+  const std::span<const fem::Vec3> current = detail::follow_current_positions(
+      mesh_, grid_, grid_at_rest_, current_positions, "ElementDeletionCutter::step");
 
   std::set<fem::TetId> touched;
   for (const auto& triangle : surface.triangles) {
@@ -87,7 +77,7 @@ CutStepReport ElementDeletionCutter::step(const BladePose& from, const BladePose
       if (touched.count(t)) continue;
       std::array<Vec3, 4> corners;
       for (std::size_t k = 0; k < 4; ++k)
-        corners[k] = current_positions[static_cast<std::size_t>(mesh_.tet(t)[k])];
+        corners[k] = current[static_cast<std::size_t>(mesh_.tet(t)[k])];
       if (triangle_touches_tet(triangle, corners)) touched.insert(t);
     }
   }

@@ -30,10 +30,7 @@ NonProgressiveCutter::NonProgressiveCutter(fem::TetMesh& mesh,
 }
 
 std::vector<EdgeCrossing> NonProgressiveCutter::crossings() const {
-  std::vector<EdgeCrossing> out;
-  out.reserve(edge_parameter_.size());
-  for (const auto& [edge, t] : edge_parameter_) out.push_back({edge.nodes, t});
-  return out;
+  return detail::edge_crossings(edge_parameter_);
 }
 
 std::vector<fem::TetId> NonProgressiveCutter::temporary_tets() const {

@@ -56,10 +56,7 @@ bool ProgressiveCutter::is_hull(std::span<const fem::NodeId> nodes) const {
 }
 
 std::vector<EdgeCrossing> ProgressiveCutter::crossings() const {
-  std::vector<EdgeCrossing> out;
-  out.reserve(edge_parameter_.size());
-  for (const auto& [edge, t] : edge_parameter_) out.push_back({edge.nodes, t});
-  return out;
+  return detail::edge_crossings(edge_parameter_);
 }
 
 std::vector<fem::TetId> ProgressiveCutter::temporary_tets() const {

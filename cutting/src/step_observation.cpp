@@ -11,6 +11,13 @@ std::string tet_text(const fem::TetNodes& nodes) {
          std::to_string(nodes[2]) + ", " + std::to_string(nodes[3]) + ")";
 }
 
+std::vector<EdgeCrossing> edge_crossings(const std::map<fem::EdgeKey, double>& edge_parameter) {
+  std::vector<EdgeCrossing> out;
+  out.reserve(edge_parameter.size());
+  for (const auto& [edge, t] : edge_parameter) out.push_back({edge.nodes, t});
+  return out;
+}
+
 std::span<const fem::Vec3> follow_current_positions(const fem::TetMesh& mesh, TrackingGrid& grid,
                                                     bool& grid_at_rest,
                                                     std::span<const fem::Vec3> current_positions,

@@ -16,6 +16,7 @@
 #include "cut_geometry.h"
 #include "softcut/cutting/blade.h"
 #include "softcut/cutting/cut_state.h"
+#include "softcut/cutting/incision.h"
 #include "softcut/cutting/state_catalog.h"
 #include "softcut/cutting/state_machine.h"
 #include "softcut/cutting/tracking_grid.h"
@@ -76,5 +77,8 @@ std::span<const fem::Vec3> follow_current_positions(const fem::TetMesh& mesh, Tr
                                                     const char* where);
 
 std::string tet_text(const fem::TetNodes& nodes);
+
+// The crossings of a cutter's cut edges (edge -> parameter from its first node), for crossings().
+std::vector<EdgeCrossing> edge_crossings(const std::map<fem::EdgeKey, double>& edge_parameter);
 
 }  // namespace softcut::cutting::detail
