@@ -160,11 +160,6 @@ void CorotationalAssembler::assemble(const Eigen::VectorXd& positions, Stiffness
       const TetPositions tet_positions = gather_tet_positions(nodes, positions);
       const TetRestData& rest = body_->rest_data(tet);
 
-      const auto add_owned_forces = [&](const CorotationalTetForces& result) {
-        for (int a = 0; a < 4; ++a)
-          if ((owned & (1u << a)) != 0)
-            for (int k3 = 0; k3 < 3; ++k3) forces[3 * nodes[a] + k3] += result.forces(3 * a + k3);
-      };
       // Built in place (no copy of the 12 x 12 block per tet).
       using ElementResult = std::conditional_t<with_stiffness, CorotationalTetTangent, CorotationalTetForces>;
       const ElementResult result = [&]() -> ElementResult {
@@ -186,7 +181,9 @@ void CorotationalAssembler::assemble(const Eigen::VectorXd& positions, Stiffness
             }
         }
       }
-      add_owned_forces(result);
+      for (int a = 0; a < 4; ++a)
+        if ((owned & (1u << a)) != 0)
+          for (int k3 = 0; k3 < 3; ++k3) forces[3 * nodes[a] + k3] += result.forces(3 * a + k3);
       if ((owned & 1u) != 0) {  // the owner of local node 0 records the per-tet results
         energies[static_cast<std::size_t>(tet)] = result.elastic_energy;
         inverted[share_index] += result.deformation_determinant <= 0.0 ? 1 : 0;
