@@ -45,6 +45,7 @@ constexpr double kFastPathDeterminant = 1e-3;
 
 struct ElementKinematics {
   Eigen::Matrix3d deformation_gradient;
+  double determinant = 1.0;  // det F
   Eigen::Matrix3d rotation;  // R, det R = 1
   Eigen::Matrix3d stretch;   // S = R^T F, symmetric (sym F for the linear model)
   bool linear = false;       // ElementModel::linear: R = I
@@ -133,6 +134,7 @@ ElementKinematics kinematics(const TetRestData& rest, const TetPositions& positi
                              ElementModel model) {
   ElementKinematics result;
   const Eigen::Matrix3d& f = result.deformation_gradient = deformation_gradient(rest, positions);
+  result.determinant = f.determinant();
   if (model == ElementModel::linear) {
     result.linear = true;
     result.rotation.setIdentity();
@@ -140,7 +142,7 @@ ElementKinematics kinematics(const TetRestData& rest, const TetPositions& positi
     return result;
   }
   const double norm = f.norm();
-  const bool fast = f.determinant() > kFastPathDeterminant * norm * norm * norm / (3.0 * std::sqrt(3.0)) &&
+  const bool fast = result.determinant > kFastPathDeterminant * norm * norm * norm / (3.0 * std::sqrt(3.0)) &&
                     (newton_schulz_rotation(f, result.rotation) || higham_rotation(f, result.rotation));
   if (!fast) {
     result.has_svd = true;
@@ -166,7 +168,7 @@ void fill_forces(const TetRestData& rest, const ElementKinematics& element,
 
   out.rotation = rotation;
   out.elastic_energy = rest.volume * (mu * strain.squaredNorm() + 0.5 * lambda * trace_strain * trace_strain);
-  out.deformation_determinant = element.deformation_gradient.determinant();
+  out.deformation_determinant = element.determinant;
   // f_a = -V P g_a.
   const Eigen::Matrix<double, 3, 4> nodal =
       -rest.volume * stress * rest.shape_gradients.transpose();
