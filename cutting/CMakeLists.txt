@@ -24,6 +24,7 @@ softcut_library(cutting
     src/step_observation.cpp
     src/progressive_cutter.cpp
     src/non_progressive_cutter.cpp
+    src/opening_prediction.cpp
     src/element_deletion.cpp
     src/nearest_node_cutter.cpp
     src/cutter_variant.cpp

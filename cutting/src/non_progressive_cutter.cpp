@@ -6,6 +6,7 @@
 #include <string>
 
 #include "cut_geometry.h"
+#include "opening_prediction.h"
 #include "softcut/cutting/edge_refinement.h"
 #include "softcut/cutting/snapped_cut_pattern.h"
 #include "softcut/fem/tet_quality.h"
@@ -200,10 +201,10 @@ void NonProgressiveCutter::apply(const std::vector<Plan>& plans, CutStepReport& 
   // a cut edge of such a face (front point on it) is cut progressively too, or the crack would be
   // pinched along the slit from the joined edge point to the front point (README "Hybrid").
   if (hull_cutting_ == HullCutting::progressive) promote_core_tets(hull_rebuild);
-  // 2. Vertices that snap now (their crossed edges lose their points), then the edge points that
-  // open now: cut edges no waiting tet holds any more.
+  // 2. The edge points that open now (cut edges no waiting tet holds any more, unless opening
+  // them would pinch the crack), then the vertices that snap now (their crossed edges lose their
+  // points).
   std::set<int> relabel;  // cut tets to build again: a point opened or a vertex snapped
-  if (snap_threshold_ > 0.0) decide_snaps(cut_now, relabel, report);
   std::set<fem::EdgeKey> held;  // edges a waiting (non-progressive) tet holds joined
   for (const auto& [key, tet] : waiting_) {
     if (tet.progressive) continue;
@@ -228,6 +229,17 @@ void NonProgressiveCutter::apply(const std::vector<Plan>& plans, CutStepReport& 
   for (const CutTet& tet : cut_now) open_unheld(tet.nodes, tet.state);
   for (const auto& [key, tet] : waiting_)
     if (tet.progressive) open_unheld(tet.nodes, tet.state);
+  // The hull's front nodes follow the blade (hybrid; not on withdrawal: they become crack tips).
+  // Before the openings are chosen: the prediction below reads the front nodes.
+  if (fronts && hull_cutting_ == HullCutting::progressive) update_hull_fronts(*fronts, report);
+  // Points that would pinch the crack wait (not on withdrawal: then everything opens).
+  if (fronts) opening = manifold_openings(opening, cut_now, report);
+  if (snap_threshold_ > 0.0) {
+    decide_snaps(cut_now, opening, relabel, report);
+    // A crossed edge at a vertex that snapped now has lost its point: nothing to open unless a
+    // joined node was made for it earlier (it opens, unused, so no tet stays pending on it).
+    std::erase_if(opening, [&](const fem::EdgeKey& edge) { return cut_at_vertex_.count(edge) && !joined_.count(edge); });
+  }
   for (const fem::EdgeKey& edge : opening) {
     opened_.insert(edge);
     ++report.counters.edges_opened;
@@ -257,8 +269,6 @@ void NonProgressiveCutter::apply(const std::vector<Plan>& plans, CutStepReport& 
       if (state.edge_is_cut(e) && opening.count(fem::edge_key_of(tet.nodes, e)))
         hull_rebuild.insert(key);
   }
-  // The hull's front nodes follow the blade (hybrid; not on withdrawal: they become crack tips).
-  if (fronts && hull_cutting_ == HullCutting::progressive) update_hull_fronts(*fronts, report);
 
   // 3. Re-label the cut tets whose points opened (same sub-tets, the other side's copies).
   for (int key : relabel) {
@@ -485,7 +495,8 @@ std::array<fem::Vec3, 10> pattern_positions(const fem::TetNodes& nodes,
 
 }  // namespace
 
-void NonProgressiveCutter::decide_snaps(const std::vector<CutTet>& cut_now, std::set<int>& relabel,
+void NonProgressiveCutter::decide_snaps(const std::vector<CutTet>& cut_now,
+                                        const std::set<fem::EdgeKey>& opening, std::set<int>& relabel,
                                         CutStepReport& report) {
   const StateCatalog& catalog = machine_.catalog();
   std::set<fem::NodeId> held, partial;
@@ -498,9 +509,26 @@ void NonProgressiveCutter::decide_snaps(const std::vector<CutTet>& cut_now, std:
   for (const CutTet& tet : cut_now) note_partial(tet.nodes, tet.state);
   for (const auto& [key, tet] : unopened_) note_partial(tet.nodes, tet.state);
 
+  // Ready: no tet around the vertex waits, and every point of the cut tets around it is open
+  // (before or in this step). The snap opens the crack at z at once (z and its copy), so a point
+  // still joined in a tet around z would be left between two open crack triangles: a pinch
+  // (README "Snapping").
+  std::set<fem::NodeId> near_joined;  // vertices of cut tets with a point that stays joined
+  const auto note_joined = [&](const fem::TetNodes& nodes, StateId state) {
+    const CutState& cut = catalog.at(state).state;
+    for (int e = 0; e < 6; ++e) {
+      const fem::EdgeKey edge = fem::edge_key_of(nodes, e);
+      if (cut.edge_is_cut(e) && !opened_.count(edge) && !opening.count(edge) && !cut_at_vertex_.count(edge)) {
+        near_joined.insert(nodes.begin(), nodes.end());
+        return;
+      }
+    }
+  };
+  for (const CutTet& tet : cut_now) note_joined(tet.nodes, tet.state);
+  for (const auto& [key, tet] : unopened_) note_joined(tet.nodes, tet.state);
   std::vector<fem::NodeId> ready;
   for (const auto& [vertex, crossings] : snap_candidates_)
-    if (!held.count(vertex)) ready.push_back(vertex);
+    if (!held.count(vertex) && !near_joined.count(vertex)) ready.push_back(vertex);
   for (const fem::NodeId z : ready) {
     std::vector<std::pair<fem::EdgeKey, double>> crossings = snap_candidates_.at(z);
     snap_candidates_.erase(z);
@@ -582,6 +610,22 @@ void NonProgressiveCutter::decide_snaps(const std::vector<CutTet>& cut_now, std:
     const double after = worst(mesh_.rest_positions(), z, rest_target, accepted);
     worst(current, z, current_target, accepted);
     accepted = accepted && after >= std::min(kSnapQualityFloor, before);
+    if (accepted) {
+      // The snap opens the crack at z (z and its copy): refused if that would leave either with
+      // boundary faces in two fans, e.g. a surface vertex whose side of the cut is two wedges.
+      const auto provisional_copy = static_cast<fem::NodeId>(mesh_.num_nodes());
+      snapped_copy_[z] = provisional_copy;
+      std::vector<OpeningPrediction::TrackedTet> cut_around;
+      for (const auto& [key, tet] : unopened_)
+        if (std::count(tet.nodes.begin(), tet.nodes.end(), z))
+          cut_around.push_back({tet.nodes, tet.state, OpeningPrediction::Pattern::cut, tet.pieces});
+      for (const CutTet& tet : cut_now)
+        if (std::count(tet.nodes.begin(), tet.nodes.end(), z))
+          cut_around.push_back({tet.nodes, tet.state, OpeningPrediction::Pattern::cut, tet.pieces});
+      OpeningPrediction prediction(*this, std::move(cut_around), provisional_copy + 1);
+      accepted = prediction.defects_at_nodes(opening, {z, provisional_copy}) == 0;
+      snapped_copy_.erase(z);
+    }
     if (!accepted) {
       snapped_.erase(z);
       ++report.counters.snaps_refused;
@@ -649,44 +693,54 @@ std::vector<std::array<fem::Vec3, 4>> NonProgressiveCutter::sub_tet_corners(
   return tets;
 }
 
-std::vector<fem::TetNodes> NonProgressiveCutter::mes_pieces(const fem::TetNodes& nodes,
-                                                            StateId end_state,
-                                                            CutStepReport& report) {
+std::vector<std::array<MeshPatternNode, 4>> NonProgressiveCutter::cut_pattern(
+    const fem::TetNodes& nodes, StateId end_state) const {
+  std::vector<std::array<MeshPatternNode, 4>> tets;
   if (std::any_of(nodes.begin(), nodes.end(), [&](fem::NodeId n) { return snapped_.count(n); })) {
     const auto positions = pattern_positions(nodes, mesh_.rest_positions(), edge_parameter_,
                                              fem::kInvalidNode, fem::Vec3::Zero());
     const SnappedCutPattern pattern =
         snapped_cut_pattern(nodes, sides_of(nodes), std::span<const fem::Vec3, 10>(positions));
-    std::vector<fem::TetNodes> pieces;
     for (const auto& sub_tet : pattern.tets) {
-      fem::TetNodes ids{};
+      std::array<MeshPatternNode, 4> named;
       for (std::size_t k = 0; k < 4; ++k) {
         const SnappedNode& node = sub_tet[k];
         const fem::NodeId a = nodes[static_cast<std::size_t>(node.a)];
         switch (node.kind) {
           case SnappedNodeKind::vertex:
-            ids[k] = a;
+            named[k] = {PatternNodeKind::vertex, a, {}, {}};
             break;
           case SnappedNodeKind::vertex_on_cut:
             // The copy for the side its crossed edges lead to; z itself on its own side.
-            ids[k] = is_crossed(a, nodes[static_cast<std::size_t>(node.b)]) ? snapped_copy_.at(a) : a;
+            named[k] = {PatternNodeKind::vertex,
+                        is_crossed(a, nodes[static_cast<std::size_t>(node.b)]) ? snapped_copy_.at(a) : a,
+                        {}, {}};
             break;
           case SnappedNodeKind::edge_point:
-            ids[k] = node_for({PatternNodeKind::edge_point, a,
-                               fem::make_edge_key(a, nodes[static_cast<std::size_t>(node.b)]), {}},
-                              report);
+            named[k] = {PatternNodeKind::edge_point, a,
+                        fem::make_edge_key(a, nodes[static_cast<std::size_t>(node.b)]), {}};
             break;
         }
       }
-      pieces.push_back(ids);
+      tets.push_back(named);
     }
-    return pieces;
+    return tets;
   }
-  const SubdivisionPattern pattern = mes_pattern(machine_.catalog().at(end_state).state, nodes);
+  for (const auto& sub_tet : mes_pattern(machine_.catalog().at(end_state).state, nodes).tets) {
+    std::array<MeshPatternNode, 4> named;
+    for (std::size_t k = 0; k < 4; ++k) named[k] = mesh_node(sub_tet[k], nodes);
+    tets.push_back(named);
+  }
+  return tets;
+}
+
+std::vector<fem::TetNodes> NonProgressiveCutter::mes_pieces(const fem::TetNodes& nodes,
+                                                            StateId end_state,
+                                                            CutStepReport& report) {
   std::vector<fem::TetNodes> pieces;
-  for (const auto& sub_tet : pattern.tets) {
+  for (const auto& sub_tet : cut_pattern(nodes, end_state)) {
     fem::TetNodes ids{};
-    for (std::size_t k = 0; k < 4; ++k) ids[k] = node_for(mesh_node(sub_tet[k], nodes), report);
+    for (std::size_t k = 0; k < 4; ++k) ids[k] = node_for(sub_tet[k], report);
     pieces.push_back(ids);
   }
   return pieces;

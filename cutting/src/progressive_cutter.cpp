@@ -28,6 +28,7 @@ CutterCounters& CutterCounters::operator+=(const CutterCounters& other) {
   frozen_fronts += other.frozen_fronts;
   conformity_refinements += other.conformity_refinements;
   edges_opened += other.edges_opened;
+  openings_deferred += other.openings_deferred;
   snapped_vertices += other.snapped_vertices;
   snaps_refused += other.snaps_refused;
   seconds += other.seconds;

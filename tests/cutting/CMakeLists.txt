@@ -38,3 +38,8 @@ softcut_add_test(cutting_progressive_tests
 softcut_add_test(cutting_real_mesh_tests
   SOURCES real_mesh_cut_test.cpp
   LIBS softcut::cutting softcut::scenes)
+# The random sweeps of the real meshes at length (label long, skipped by CI).
+softcut_add_test(cutting_real_mesh_sweeps
+  SOURCES real_mesh_sweep_long_test.cpp
+  LIBS softcut::cutting softcut::scenes
+  LABELS long)

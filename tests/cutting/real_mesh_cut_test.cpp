@@ -15,6 +15,7 @@
 #include "softcut/cutting/progressive_cutter.h"
 #include "softcut/fem/topology_change.h"
 #include "softcut/scenes/mesh_reader.h"
+#include "real_mesh_sweeps.h"
 #include "test_data.h"
 
 namespace softcut::cutting {
@@ -263,6 +264,52 @@ TEST(RealMeshCutBunny, SnappingNeverFoldsATetOverItsNeighbour) {
     EXPECT_GE(mesh.connected_components().count, 2) << context;
     EXPECT_GT(cutter.totals().snapped_vertices, 0) << context;
   }
+}
+
+// The non-progressive crack must stay a manifold boundary while some of its points wait joined:
+// on this vertical cut of the bunny it used to pinch (a joined crack segment between two open
+// sides: a boundary edge of four faces, hybrid step 22, mes step 29; a joined point between two
+// open sheets, step 32). validate() must be clean after every one of the 100 steps, for both
+// non-progressive variants, with and without snapping.
+TEST(RealMeshCutBunny, NonProgressiveCrackStaysManifoldWhilePointsWait) {
+  SOFTCUT_EXTERNAL_FILE_OR_RETURN(path, "ipc/bunny.msh");
+  for (const CutterVariant variant : {CutterVariant::mes, CutterVariant::hybrid}) {
+    for (const double snap_threshold : {0.0, 0.15}) {
+      fem::TetMesh mesh = scenes::read_mesh(path).mesh;
+      for (std::size_t n = 0; n < mesh.num_nodes(); ++n)
+        mesh.set_rest_position(static_cast<fem::NodeId>(n),
+                               0.03 * mesh.rest_position(static_cast<fem::NodeId>(n)));
+      const double volume = mesh.total_volume();
+      Cutter cutter(variant, mesh, {}, snap_threshold);
+      const auto pose = [](int step) {
+        const fem::Vec3 centre(-0.01, -0.02 + 0.112 * std::clamp((0.01 * step - 0.1) / 0.84, 0.0, 1.0), 0.0);
+        return BladePose{{centre - fem::Vec3(0, 0, 0.06), centre + fem::Vec3(0, 0, 0.06)}};
+      };
+      const std::string context =
+          std::string(to_string(variant)) + ", snap threshold " + std::to_string(snap_threshold);
+      for (int step = 0; step < 100; ++step) {
+        cutter.step(pose(step), pose(step + 1));
+        const auto violations = mesh.validate();
+        ASSERT_TRUE(violations.empty()) << context << ", step " << step << ": " << violations.front().message;
+      }
+      cutter.withdraw();
+      const auto violations = mesh.validate();
+      EXPECT_TRUE(violations.empty()) << context << ": " << violations.front().message;
+      EXPECT_GE(mesh.connected_components().count, 2) << context;
+      // Without snapping the volume is kept to rounding (1e-12 relative: sums of ~20k tets).
+      if (snap_threshold == 0.0) {
+        EXPECT_NEAR(mesh.total_volume(), volume, 1e-12 * volume) << context;
+      }
+    }
+  }
+}
+
+// Property test of the same (real_mesh_sweeps.h): 12 random sweeps per mesh here; the long
+// label runs 400 (real_mesh_sweep_long_test.cpp).
+TEST(RealMeshCutSweeps, RandomNonProgressiveSweepsKeepTheBoundaryManifold) {
+  const SweepTotals totals = check_random_non_progressive_sweeps(12);
+  RecordProperty("steps_checked", totals.steps_checked);
+  RecordProperty("openings_deferred", totals.openings_deferred);
 }
 
 INSTANTIATE_TEST_SUITE_P(SharedData, RealMeshCut,

@@ -130,6 +130,10 @@ class NonProgressiveCutter {
     StateId to = -1;
   };
 
+  // The local mesh a set of edge openings would give, predicted without editing, and its
+  // boundary defects (opening_prediction.cpp).
+  class OpeningPrediction;
+
   void apply(const std::vector<Plan>& plans, CutStepReport& report,
              std::chrono::steady_clock::time_point start_time,
              const std::map<fem::FaceKey, detail::FrontPoint>* fronts);
@@ -145,13 +149,24 @@ class NonProgressiveCutter {
                                   CutStepReport& report);
   std::vector<fem::TetNodes> mes_pieces(const fem::TetNodes& nodes, StateId end_state,
                                         CutStepReport& report);
+  // The sub-tets a cut tet gets, named by mesh data (edge points not yet resolved to nodes): the
+  // snapped pattern if one of its vertices snapped, else the MES pattern of its end state.
+  std::vector<std::array<MeshPatternNode, 4>> cut_pattern(const fem::TetNodes& nodes,
+                                                          StateId end_state) const;
+  // Of the edge points that may open this step, those that open now: all of them unless that
+  // would pinch the crack (opening_prediction.cpp; README "Non-progressive").
+  bool may_pinch_when_opened(const std::set<fem::EdgeKey>& candidates,
+                             const std::vector<CutTet>& cut_now) const;
+  std::set<fem::EdgeKey> manifold_openings(const std::set<fem::EdgeKey>& candidates,
+                                           const std::vector<CutTet>& cut_now,
+                                           CutStepReport& report) const;
   bool has_joined_edge(const fem::TetNodes& nodes, StateId state) const;
   bool is_crossed(fem::NodeId a, fem::NodeId b) const;
   std::vector<std::array<fem::Vec3, 4>> sub_tet_corners(
       const fem::TetNodes& nodes, const std::array<fem::Vec3, 10>& positions) const;
   std::array<int, 4> sides_of(const fem::TetNodes& nodes) const;
-  void decide_snaps(const std::vector<CutTet>& cut_now, std::set<int>& relabel,
-                    CutStepReport& report);
+  void decide_snaps(const std::vector<CutTet>& cut_now, const std::set<fem::EdgeKey>& opening,
+                    std::set<int>& relabel, CutStepReport& report);
   void keep_if_unopened(const CutTet& tet);
   void refine_waiting_tets(CutStepReport& report);
 

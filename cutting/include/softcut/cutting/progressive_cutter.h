@@ -55,6 +55,8 @@ struct CutterCounters {
                                    // to match a cut neighbour (edge_refinement.h)
   int edges_opened = 0;         // non-progressive: edge points duplicated once every tet around
                                 // the edge was cut
+  int openings_deferred = 0;    // non-progressive: edge points that could open but stay joined
+                                // this step, as opening them would pinch the crack
   int snapped_vertices = 0;     // non-progressive with snapping: vertices moved onto the cut
   int snaps_refused = 0;        // snap candidates refused (quality floor, inversion, partial cut)
   double seconds = 0.0;         // wall time spent in step() / withdraw()

@@ -1,0 +1,329 @@
+// NonProgressiveCutter::OpeningPrediction (opening_prediction.h), and the cutter's choice of the
+// edge points that open in a step (manifold_openings).
+
+#include "opening_prediction.h"
+
+#include <algorithm>
+
+#include "softcut/cutting/edge_refinement.h"
+#include "softcut/cutting/subdivision_pattern.h"
+
+namespace softcut::cutting {
+
+NonProgressiveCutter::OpeningPrediction::OpeningPrediction(const NonProgressiveCutter& cutter,
+                                                           const std::vector<CutTet>& cut_now)
+    : cutter_(cutter), first_new_id_(static_cast<fem::NodeId>(cutter.mesh_.num_nodes())) {
+  std::vector<TrackedTet> tracked;
+  for (const CutTet& tet : cut_now) tracked.push_back({tet.nodes, tet.state, Pattern::cut, tet.pieces});
+  for (const auto& [key, tet] : cutter.unopened_)
+    tracked.push_back({tet.nodes, tet.state, Pattern::cut, tet.pieces});
+  for (const auto& [key, tet] : cutter.waiting_)
+    tracked.push_back({tet.nodes, tet.state, tet.progressive ? Pattern::progressive : Pattern::waiting_core,
+                       tet.pieces});
+  index(std::move(tracked));
+}
+
+NonProgressiveCutter::OpeningPrediction::OpeningPrediction(const NonProgressiveCutter& cutter,
+                                                           std::vector<TrackedTet> tracked,
+                                                           fem::NodeId first_new_id)
+    : cutter_(cutter), first_new_id_(first_new_id) {
+  index(std::move(tracked));
+}
+
+void NonProgressiveCutter::OpeningPrediction::index(std::vector<TrackedTet> tracked) {
+  const StateCatalog& catalog = cutter_.machine_.catalog();
+  tets_ = std::move(tracked);
+  cut_edges_of_.resize(tets_.size());
+  for (std::size_t index = 0; index < tets_.size(); ++index) {
+    const TrackedTet& tet = tets_[index];
+    const int i = static_cast<int>(index);
+    for (fem::TetId t : tet.pieces) owner_of_piece_[t] = i;
+    for (fem::NodeId n : tet.nodes) tets_of_vertex_[n].push_back(i);
+    const CutState& cut = catalog.at(tet.state).state;
+    for (int e = 0; e < 6; ++e) {
+      const fem::EdgeKey edge = fem::edge_key_of(tet.nodes, e);
+      tets_of_edge_[edge].push_back(i);
+      if (cut.edge_is_cut(e)) cut_edges_of_[index].push_back(edge);
+    }
+  }
+  for (const auto& [edge, node] : cutter_.joined_) edge_of_node_[node] = edge_of_joined_[node] = edge;
+  for (const auto& [edge_and_side, node] : cutter_.edge_copies_) edge_of_node_[node] = edge_and_side.first;
+  for (const auto& [face, node] : cutter_.front_nodes_) sharp_nodes_.insert(node);
+  for (const auto& [z, copy] : cutter_.snapped_copy_) {
+    vertex_of_copy_[copy] = z;
+    sharp_nodes_.insert({z, copy});
+  }
+}
+
+bool NonProgressiveCutter::OpeningPrediction::in_mesh(fem::NodeId node) const {
+  return node < static_cast<fem::NodeId>(cutter_.mesh_.num_nodes());
+}
+
+// Where a defect can appear: at the points the crack's two sides still share, i.e. edge points
+// left joined, front nodes (crack tips), and snapped vertices. An opened copy keeps one side of
+// its edge's ring (one fan), and an original vertex off the cut keeps its tets' faces.
+bool NonProgressiveCutter::OpeningPrediction::may_pinch(fem::NodeId node, const Trial& trial) const {
+  if (node >= first_new_id_) {
+    const auto joined = trial.new_joined.find(new_edge_of_[static_cast<std::size_t>(node - first_new_id_)]);
+    return joined != trial.new_joined.end() && joined->second == node;
+  }
+  if (const auto joined = edge_of_joined_.find(node); joined != edge_of_joined_.end())
+    return !trial.opening.count(joined->second);
+  return sharp_nodes_.count(node) > 0;
+}
+
+fem::NodeId NonProgressiveCutter::OpeningPrediction::new_id(const fem::EdgeKey& edge) {
+  const fem::NodeId id = first_new_id_ + static_cast<fem::NodeId>(new_edge_of_.size());
+  new_edge_of_.push_back(edge);
+  return id;
+}
+
+// NonProgressiveCutter::node_for() without its side effects.
+fem::NodeId NonProgressiveCutter::OpeningPrediction::node_of(const MeshPatternNode& node, Trial& trial) {
+  switch (node.kind) {
+    case PatternNodeKind::vertex:
+      return node.vertex;
+    case PatternNodeKind::face_point:
+      return cutter_.front_nodes_.at(node.face);
+    case PatternNodeKind::edge_point:
+      break;
+  }
+  const fem::EdgeKey& edge = node.edge;
+  if (!cutter_.opened_.count(edge) && !trial.opening.count(edge)) return joined_node(edge, trial);
+  if (const auto copy = cutter_.edge_copies_.find({edge, node.vertex}); copy != cutter_.edge_copies_.end())
+    return copy->second;
+  // Opening now: the joined node stays on the side of the edge's first node.
+  if (const auto joined = cutter_.joined_.find(edge); joined != cutter_.joined_.end() && node.vertex == edge.nodes[0])
+    return joined->second;
+  const auto [it, made] = trial.new_copies.try_emplace({edge, node.vertex}, 0);
+  if (made) it->second = new_id(edge);
+  return it->second;
+}
+
+fem::NodeId NonProgressiveCutter::OpeningPrediction::joined_node(const fem::EdgeKey& edge, Trial& trial) {
+  if (const auto joined = cutter_.joined_.find(edge); joined != cutter_.joined_.end()) return joined->second;
+  const auto [it, made] = trial.new_joined.try_emplace(edge, 0);
+  if (made) it->second = new_id(edge);
+  return it->second;
+}
+
+// A waiting core tet is refined at the joined points of its cut edges that exist after the step
+// (made by a cut or progressive neighbour), as refine_waiting_tets() does.
+bool NonProgressiveCutter::OpeningPrediction::has_joined_point_after(const fem::EdgeKey& edge) const {
+  if (cutter_.joined_.count(edge)) return true;
+  const auto around = tets_of_edge_.find(edge);
+  if (around == tets_of_edge_.end()) return false;
+  return std::any_of(around->second.begin(), around->second.end(), [&](int index) {
+    const auto& cut = cut_edges_of_[static_cast<std::size_t>(index)];
+    return tets_[static_cast<std::size_t>(index)].pattern != Pattern::waiting_core &&
+           std::find(cut.begin(), cut.end(), edge) != cut.end();
+  });
+}
+
+const std::vector<fem::TetNodes>& NonProgressiveCutter::OpeningPrediction::pieces_of(int index, Trial& trial) {
+  if (const auto cached = trial.pieces.find(index); cached != trial.pieces.end()) return cached->second;
+  const TrackedTet& tet = tets_[static_cast<std::size_t>(index)];
+  std::vector<fem::TetNodes> pieces;
+  const CutState& state = cutter_.machine_.catalog().at(tet.state).state;
+  switch (tet.pattern) {
+    case Pattern::cut:
+      for (const auto& sub_tet : cutter_.cut_pattern(tet.nodes, tet.state)) {
+        fem::TetNodes ids{};
+        for (std::size_t k = 0; k < 4; ++k) ids[k] = node_of(sub_tet[k], trial);
+        pieces.push_back(ids);
+      }
+      break;
+    case Pattern::progressive:
+      for (const auto& sub_tet : ss_pattern(state, tet.nodes).tets) {
+        fem::TetNodes ids{};
+        for (std::size_t k = 0; k < 4; ++k) ids[k] = node_of(mesh_node(sub_tet[k], tet.nodes), trial);
+        pieces.push_back(ids);
+      }
+      break;
+    case Pattern::waiting_core: {
+      std::vector<EdgeSplit> splits;
+      std::vector<FaceSplit> face_splits;
+      for (int e = 0; e < 6; ++e) {
+        const fem::EdgeKey edge = fem::edge_key_of(tet.nodes, e);
+        if (state.edge_is_cut(e) && has_joined_point_after(edge)) splits.push_back({edge, joined_node(edge, trial)});
+      }
+      for (int f = 0; f < 4; ++f) {
+        const fem::FaceKey face = fem::face_key_of(tet.nodes, f);
+        if (const auto front = cutter_.front_nodes_.find(face); front != cutter_.front_nodes_.end())
+          face_splits.push_back({face, front->second});
+      }
+      pieces = refine_at_points(tet.nodes, face_splits, splits);
+      break;
+    }
+  }
+  return trial.pieces.emplace(index, std::move(pieces)).first->second;
+}
+
+// The tracked tets whose sub-tets may hold `node` after the edit.
+std::vector<int> NonProgressiveCutter::OpeningPrediction::tracked_around(fem::NodeId node) const {
+  std::vector<int> around;
+  const auto add_all = [&](const auto& map, const auto& key) {
+    if (const auto found = map.find(key); found != map.end())
+      around.insert(around.end(), found->second.begin(), found->second.end());
+  };
+  if (node >= first_new_id_) {
+    add_all(tets_of_edge_, new_edge_of_[static_cast<std::size_t>(node - first_new_id_)]);
+  } else {
+    if (in_mesh(node))
+      for (fem::TetId t : cutter_.mesh_.tets_of_node(node))
+        if (const auto owner = owner_of_piece_.find(t); owner != owner_of_piece_.end()) around.push_back(owner->second);
+    add_all(tets_of_vertex_, node);
+    if (const auto edge = edge_of_node_.find(node); edge != edge_of_node_.end()) add_all(tets_of_edge_, edge->second);
+    if (const auto z = vertex_of_copy_.find(node); z != vertex_of_copy_.end()) add_all(tets_of_vertex_, z->second);
+  }
+  std::sort(around.begin(), around.end());
+  around.erase(std::unique(around.begin(), around.end()), around.end());
+  return around;
+}
+
+// validate()'s two boundary checks at one node of the predicted mesh: its boundary faces must
+// form one fan (their opposite edges one connected link), and no edge at it may have more than
+// two boundary faces.
+int NonProgressiveCutter::OpeningPrediction::defects_at(fem::NodeId node, Trial& trial) {
+  // The faces at `node`, each as its other two nodes (sorted); a boundary face is held once.
+  std::vector<std::pair<fem::NodeId, fem::NodeId>> faces;
+  const auto add_faces = [&](const fem::TetNodes& tet) {
+    if (std::find(tet.begin(), tet.end(), node) == tet.end()) return;
+    std::array<fem::NodeId, 3> others{};
+    std::size_t m = 0;
+    for (fem::NodeId n : tet)
+      if (n != node) others[m++] = n;
+    for (std::size_t skip = 0; skip < 3; ++skip) {
+      const fem::NodeId a = others[(skip + 1) % 3], b = others[(skip + 2) % 3];
+      faces.emplace_back(std::min(a, b), std::max(a, b));
+    }
+  };
+  if (in_mesh(node))
+    for (fem::TetId t : cutter_.mesh_.tets_of_node(node))
+      if (!owner_of_piece_.count(t)) add_faces(cutter_.mesh_.tet(t));
+  for (int index : tracked_around(node))
+    for (const fem::TetNodes& piece : pieces_of(index, trial)) add_faces(piece);
+  std::sort(faces.begin(), faces.end());
+  std::vector<std::pair<fem::NodeId, fem::NodeId>> link;  // the boundary faces' opposite edges
+  for (std::size_t i = 0; i < faces.size();) {
+    std::size_t j = i;
+    while (j < faces.size() && faces[j] == faces[i]) ++j;
+    if (j - i == 1) link.push_back(faces[i]);
+    i = j;
+  }
+  // Boundary faces per edge at `node` (= link edges per link node), and link components.
+  std::vector<fem::NodeId> link_nodes;
+  for (const auto& [a, b] : link) link_nodes.insert(link_nodes.end(), {a, b});
+  std::sort(link_nodes.begin(), link_nodes.end());
+  int count = 0;
+  for (std::size_t i = 0; i < link_nodes.size();) {
+    std::size_t j = i;
+    while (j < link_nodes.size() && link_nodes[j] == link_nodes[i]) ++j;
+    count += j - i > 2 ? 1 : 0;
+    i = j;
+  }
+  link_nodes.erase(std::unique(link_nodes.begin(), link_nodes.end()), link_nodes.end());
+  std::vector<std::size_t> parent(link_nodes.size());
+  for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = i;
+  const auto root = [&](fem::NodeId n) {
+    std::size_t i = static_cast<std::size_t>(std::lower_bound(link_nodes.begin(), link_nodes.end(), n) - link_nodes.begin());
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  std::size_t fans = link_nodes.size();
+  for (const auto& [a, b] : link) {
+    const std::size_t ra = root(a), rb = root(b);
+    if (ra != rb) {
+      parent[ra] = rb;
+      --fans;
+    }
+  }
+  return count + (fans > 1 ? 1 : 0);
+}
+
+int NonProgressiveCutter::OpeningPrediction::defects(const std::set<fem::EdgeKey>& opening,
+                                                     const std::set<fem::EdgeKey>& region) {
+  Trial trial{opening, {}, {}, {}};
+  std::vector<fem::NodeId> nodes;
+  for (const fem::EdgeKey& edge : region) {
+    const auto around = tets_of_edge_.find(edge);
+    if (around == tets_of_edge_.end()) continue;
+    for (int index : around->second) {
+      if (tets_[static_cast<std::size_t>(index)].pattern == Pattern::waiting_core) continue;
+      for (const fem::TetNodes& piece : pieces_of(index, trial))
+        for (fem::NodeId n : piece)
+          if (may_pinch(n, trial)) nodes.push_back(n);
+    }
+  }
+  std::sort(nodes.begin(), nodes.end());
+  nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+  int count = 0;
+  for (fem::NodeId node : nodes) count += defects_at(node, trial);
+  return count;
+}
+
+int NonProgressiveCutter::OpeningPrediction::defects_at_nodes(const std::set<fem::EdgeKey>& opening,
+                                                              const std::vector<fem::NodeId>& nodes) {
+  Trial trial{opening, {}, {}, {}};
+  int count = 0;
+  for (fem::NodeId node : nodes) count += defects_at(node, trial);
+  return count;
+}
+
+// Opening points can only pinch at a node that stays shared by the crack's sides (a joined
+// point, a front node, a snapped vertex) in a tet whose sub-tets the openings change: without
+// such a tet no node that may pinch sees its star change.
+bool NonProgressiveCutter::may_pinch_when_opened(const std::set<fem::EdgeKey>& candidates,
+                                                 const std::vector<CutTet>& cut_now) const {
+  const StateCatalog& catalog = machine_.catalog();
+  const auto mixed = [&](const fem::TetNodes& nodes, StateId id) {
+    const CutState& state = catalog.at(id).state;
+    bool changes = false, keeps_shared = false;
+    for (int e = 0; e < 6; ++e) {
+      if (!state.edge_is_cut(e)) continue;
+      const fem::EdgeKey edge = fem::edge_key_of(nodes, e);
+      if (candidates.count(edge))
+        changes = true;
+      else if (!opened_.count(edge) && !cut_at_vertex_.count(edge))
+        keeps_shared = true;
+    }
+    if (!changes) return false;
+    if (keeps_shared || state.front_point_count() > 0) return true;
+    return std::any_of(nodes.begin(), nodes.end(), [&](fem::NodeId n) { return snapped_.count(n) > 0; });
+  };
+  for (const CutTet& tet : cut_now)
+    if (mixed(tet.nodes, tet.state)) return true;
+  for (const auto& [key, tet] : unopened_)
+    if (mixed(tet.nodes, tet.state)) return true;
+  for (const auto& [key, tet] : waiting_)
+    if (tet.progressive && mixed(tet.nodes, tet.state)) return true;
+  return false;
+}
+
+// All candidates open if that adds no defect (the usual case). Otherwise they are taken one at a
+// time, in edge order, and each opens only if it adds no defect around it; the others stay joined
+// and are tried again in the next step. Keeping a point joined never breaks conformity (a joined
+// point is one node), and a mesh without defects stays without them while points wait (a tet cut
+// now has only joined points, so its crack triangles are closed). At the withdrawal everything
+// opens (nothing is held any more), so nothing waits for ever.
+std::set<fem::EdgeKey> NonProgressiveCutter::manifold_openings(const std::set<fem::EdgeKey>& candidates,
+                                                               const std::vector<CutTet>& cut_now,
+                                                               CutStepReport& report) const {
+  if (candidates.empty() || !may_pinch_when_opened(candidates, cut_now)) return candidates;
+  OpeningPrediction prediction(*this, cut_now);
+  const int all_open = prediction.defects(candidates, candidates);
+  if (all_open == 0) return candidates;
+  std::set<fem::EdgeKey> accepted;
+  for (const fem::EdgeKey& edge : candidates) {
+    const std::set<fem::EdgeKey> region{edge};
+    std::set<fem::EdgeKey> trial = accepted;
+    trial.insert(edge);
+    if (prediction.defects(trial, region) <= prediction.defects(accepted, region)) accepted.swap(trial);
+  }
+  // Never worse than opening everything (a guard: the mesh before the step had no defect).
+  if (prediction.defects(accepted, candidates) > all_open) return candidates;
+  report.counters.openings_deferred += static_cast<int>(candidates.size() - accepted.size());
+  return accepted;
+}
+
+}  // namespace softcut::cutting

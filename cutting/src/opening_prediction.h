@@ -1,0 +1,86 @@
+#pragma once
+// The local mesh the non-progressive cutter's next edit would give, predicted without editing,
+// and the boundary defects validate() would report in it (NonProgressiveCutter, README
+// "Non-progressive": the opening order).
+//
+// Why: a crack triangle is open (its two sides are separate boundary faces) as soon as one of its
+// points is duplicated. Where the points that stay joined border open triangles on both sides of
+// a crack segment, that segment becomes a boundary edge of four faces, and a joined point can end
+// up between two open sheets (two fans of boundary faces at one node). Before edge points open,
+// or a vertex snaps, the cutter asks this prediction whether that would happen.
+//
+// The prediction builds the sub-tets the tracked tets would get with the same patterns and the
+// same node naming as the edit (NonProgressiveCutter::node_for without its side effects; nodes
+// the edit would create get provisional ids from `first_new_id` on), and takes every other tet
+// from the mesh as it is.
+
+#include <map>
+#include <set>
+#include <unordered_map>
+#include <vector>
+
+#include "softcut/cutting/non_progressive_cutter.h"
+
+namespace softcut::cutting {
+
+class NonProgressiveCutter::OpeningPrediction {
+ public:
+  enum class Pattern { cut, progressive, waiting_core };
+  struct TrackedTet {
+    fem::TetNodes nodes{};
+    StateId state = -1;
+    Pattern pattern = Pattern::cut;
+    std::vector<fem::TetId> pieces;  // in the mesh now
+  };
+
+  // Every tet the step tracks: the tets cut now, the cut tets with points still joined, and the
+  // waiting tets (the hull's progressive ones with their SS pattern).
+  OpeningPrediction(const NonProgressiveCutter& cutter, const std::vector<CutTet>& cut_now);
+  // Only `tracked` (e.g. the cut tets around a vertex about to snap); provisional ids from
+  // `first_new_id` (past the cutter's own provisional nodes).
+  OpeningPrediction(const NonProgressiveCutter& cutter, std::vector<TrackedTet> tracked,
+                    fem::NodeId first_new_id);
+
+  // Defects at the nodes that can pinch (points left joined, front nodes, snapped vertices and
+  // their copies) among the nodes of the sub-tets of the tracked tets that cut an edge of
+  // `region`, if the edges in `opening` (and those opened before) were open.
+  int defects(const std::set<fem::EdgeKey>& opening, const std::set<fem::EdgeKey>& region);
+  // Defects at the given nodes only.
+  int defects_at_nodes(const std::set<fem::EdgeKey>& opening, const std::vector<fem::NodeId>& nodes);
+
+ private:
+  // One prediction: the openings tried, the provisional ids of the nodes they would create, and
+  // the sub-tets built so far.
+  struct Trial {
+    const std::set<fem::EdgeKey>& opening;
+    std::map<std::pair<fem::EdgeKey, fem::NodeId>, fem::NodeId> new_copies;
+    std::map<fem::EdgeKey, fem::NodeId> new_joined;
+    std::unordered_map<int, std::vector<fem::TetNodes>> pieces;  // per tracked tet
+  };
+
+  void index(std::vector<TrackedTet> tracked);
+  bool in_mesh(fem::NodeId node) const;
+  bool may_pinch(fem::NodeId node, const Trial& trial) const;
+  fem::NodeId new_id(const fem::EdgeKey& edge);
+  fem::NodeId node_of(const MeshPatternNode& node, Trial& trial);
+  fem::NodeId joined_node(const fem::EdgeKey& edge, Trial& trial);
+  bool has_joined_point_after(const fem::EdgeKey& edge) const;
+  const std::vector<fem::TetNodes>& pieces_of(int tracked, Trial& trial);
+  std::vector<int> tracked_around(fem::NodeId node) const;
+  int defects_at(fem::NodeId node, Trial& trial);
+
+  const NonProgressiveCutter& cutter_;
+  fem::NodeId first_new_id_;
+  std::vector<TrackedTet> tets_;
+  std::vector<std::vector<fem::EdgeKey>> cut_edges_of_;  // per tracked tet
+  std::unordered_map<fem::TetId, int> owner_of_piece_;
+  std::unordered_map<fem::NodeId, std::vector<int>> tets_of_vertex_;
+  std::unordered_map<fem::EdgeKey, std::vector<int>, fem::EdgeKeyHash> tets_of_edge_;
+  std::unordered_map<fem::NodeId, fem::EdgeKey> edge_of_node_;    // joined points and copies
+  std::unordered_map<fem::NodeId, fem::EdgeKey> edge_of_joined_;  // joined points before the step
+  std::unordered_map<fem::NodeId, fem::NodeId> vertex_of_copy_;   // snapped copies
+  std::set<fem::NodeId> sharp_nodes_;  // front nodes, snapped vertices and their copies
+  std::vector<fem::EdgeKey> new_edge_of_;  // of the provisional ids, from first_new_id_ on
+};
+
+}  // namespace softcut::cutting

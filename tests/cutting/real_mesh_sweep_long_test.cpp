@@ -1,0 +1,17 @@
+// The random non-progressive sweeps of real_mesh_sweeps.h at length: 400 seeds per mesh (label
+// long, skipped by CI; about 4 minutes on one core).
+#include <gtest/gtest.h>
+
+#include "real_mesh_sweeps.h"
+
+namespace softcut::cutting {
+namespace {
+
+TEST(RealMeshCutSweepsLong, FourHundredRandomNonProgressiveSweepsPerMeshKeepTheBoundaryManifold) {
+  const SweepTotals totals = check_random_non_progressive_sweeps(400);
+  RecordProperty("steps_checked", totals.steps_checked);
+  RecordProperty("openings_deferred", totals.openings_deferred);
+}
+
+}  // namespace
+}  // namespace softcut::cutting
