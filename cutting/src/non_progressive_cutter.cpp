@@ -405,6 +405,11 @@ void NonProgressiveCutter::keep_if_unopened(const CutTet& tet) {
   for (fem::TetId t : tet.pieces) unopened_of_piece_[t] = key;
 }
 
+fem::NodeId NonProgressiveCutter::snapped_vertex_of(fem::NodeId node) const {
+  const auto z = vertex_of_snapped_copy_.find(node);
+  return z == vertex_of_snapped_copy_.end() ? fem::kInvalidNode : z->second;
+}
+
 bool NonProgressiveCutter::has_joined_edge(const fem::TetNodes& nodes, StateId state) const {
   const CutState& cut = machine_.catalog().at(state).state;
   for (int e = 0; e < 6; ++e)
@@ -615,6 +620,7 @@ void NonProgressiveCutter::decide_snaps(const std::vector<CutTet>& cut_now,
       // boundary faces in two fans, e.g. a surface vertex whose side of the cut is two wedges.
       const auto provisional_copy = static_cast<fem::NodeId>(mesh_.num_nodes());
       snapped_copy_[z] = provisional_copy;
+      vertex_of_snapped_copy_[provisional_copy] = z;
       std::vector<OpeningPrediction::TrackedTet> cut_around;
       for (const auto& [key, tet] : unopened_)
         if (std::count(tet.nodes.begin(), tet.nodes.end(), z))
@@ -622,9 +628,10 @@ void NonProgressiveCutter::decide_snaps(const std::vector<CutTet>& cut_now,
       for (const CutTet& tet : cut_now)
         if (std::count(tet.nodes.begin(), tet.nodes.end(), z))
           cut_around.push_back({tet.nodes, tet.state, OpeningPrediction::Pattern::cut, tet.pieces});
-      OpeningPrediction prediction(*this, std::move(cut_around), provisional_copy + 1);
+      OpeningPrediction prediction(*this, std::move(cut_around), z, provisional_copy);
       accepted = prediction.defects_at_nodes(opening, {z, provisional_copy}) == 0;
       snapped_copy_.erase(z);
+      vertex_of_snapped_copy_.erase(provisional_copy);
     }
     if (!accepted) {
       snapped_.erase(z);
@@ -641,6 +648,7 @@ void NonProgressiveCutter::decide_snaps(const std::vector<CutTet>& cut_now,
     CutNode copy = placement;
     copy.node = fem::kInvalidNode;
     snapped_copy_[z] = add_node(copy, rest_target, current_target, report);
+    vertex_of_snapped_copy_[snapped_copy_[z]] = z;
     for (const auto& [edge, parameter] : edge_parameter_) {
       (void)parameter;
       if (edge.nodes[0] != z && edge.nodes[1] != z) continue;

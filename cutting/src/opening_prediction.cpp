@@ -11,22 +11,45 @@
 namespace softcut::cutting {
 
 NonProgressiveCutter::OpeningPrediction::OpeningPrediction(const NonProgressiveCutter& cutter,
-                                                           const std::vector<CutTet>& cut_now)
+                                                           const std::vector<CutTet>& cut_now,
+                                                           const std::set<fem::EdgeKey>& candidates)
     : cutter_(cutter), first_new_id_(static_cast<fem::NodeId>(cutter.mesh_.num_nodes())) {
-  std::vector<TrackedTet> tracked;
-  for (const CutTet& tet : cut_now) tracked.push_back({tet.nodes, tet.state, Pattern::cut, tet.pieces});
-  for (const auto& [key, tet] : cutter.unopened_)
-    tracked.push_back({tet.nodes, tet.state, Pattern::cut, tet.pieces});
+  const StateCatalog& catalog = cutter.machine_.catalog();
+  // Only the tracked tets that share a vertex with a tet the candidates change: every node whose
+  // star an opening changes lies in a changed tet, and its star in tets sharing that vertex.
+  // (A long blade leaves thousands of tets waiting; a step changes the few dozen behind it.)
+  std::set<fem::NodeId> near;
+  const auto note_if_changed = [&](const fem::TetNodes& nodes, StateId id) {
+    const CutState& state = catalog.at(id).state;
+    for (int e = 0; e < 6; ++e)
+      if (state.edge_is_cut(e) && candidates.count(fem::edge_key_of(nodes, e))) {
+        near.insert(nodes.begin(), nodes.end());
+        return;
+      }
+  };
+  for (const CutTet& tet : cut_now) note_if_changed(tet.nodes, tet.state);
+  for (const auto& [key, tet] : cutter.unopened_) note_if_changed(tet.nodes, tet.state);
   for (const auto& [key, tet] : cutter.waiting_)
-    tracked.push_back({tet.nodes, tet.state, tet.progressive ? Pattern::progressive : Pattern::waiting_core,
-                       tet.pieces});
+    if (tet.progressive) note_if_changed(tet.nodes, tet.state);
+  const auto is_near = [&](const fem::TetNodes& nodes) {
+    return std::any_of(nodes.begin(), nodes.end(), [&](fem::NodeId n) { return near.count(n) > 0; });
+  };
+  std::vector<TrackedTet> tracked;
+  for (const CutTet& tet : cut_now)
+    if (is_near(tet.nodes)) tracked.push_back({tet.nodes, tet.state, Pattern::cut, tet.pieces});
+  for (const auto& [key, tet] : cutter.unopened_)
+    if (is_near(tet.nodes)) tracked.push_back({tet.nodes, tet.state, Pattern::cut, tet.pieces});
+  for (const auto& [key, tet] : cutter.waiting_)
+    if (is_near(tet.nodes))
+      tracked.push_back({tet.nodes, tet.state, tet.progressive ? Pattern::progressive : Pattern::waiting_core,
+                         tet.pieces});
   index(std::move(tracked));
 }
 
 NonProgressiveCutter::OpeningPrediction::OpeningPrediction(const NonProgressiveCutter& cutter,
                                                            std::vector<TrackedTet> tracked,
-                                                           fem::NodeId first_new_id)
-    : cutter_(cutter), first_new_id_(first_new_id) {
+                                                           fem::NodeId snapping, fem::NodeId provisional_copy)
+    : cutter_(cutter), first_new_id_(provisional_copy + 1), snapping_(snapping), provisional_copy_(provisional_copy) {
   index(std::move(tracked));
 }
 
@@ -46,13 +69,6 @@ void NonProgressiveCutter::OpeningPrediction::index(std::vector<TrackedTet> trac
       if (cut.edge_is_cut(e)) cut_edges_of_[index].push_back(edge);
     }
   }
-  for (const auto& [edge, node] : cutter_.joined_) edge_of_node_[node] = edge_of_joined_[node] = edge;
-  for (const auto& [edge_and_side, node] : cutter_.edge_copies_) edge_of_node_[node] = edge_and_side.first;
-  for (const auto& [face, node] : cutter_.front_nodes_) sharp_nodes_.insert(node);
-  for (const auto& [z, copy] : cutter_.snapped_copy_) {
-    vertex_of_copy_[copy] = z;
-    sharp_nodes_.insert({z, copy});
-  }
 }
 
 bool NonProgressiveCutter::OpeningPrediction::in_mesh(fem::NodeId node) const {
@@ -61,15 +77,10 @@ bool NonProgressiveCutter::OpeningPrediction::in_mesh(fem::NodeId node) const {
 
 // Where a defect can appear: at the points the crack's two sides still share, i.e. edge points
 // left joined, front nodes (crack tips), and snapped vertices. An opened copy keeps one side of
-// its edge's ring (one fan), and an original vertex off the cut keeps its tets' faces.
+// its edge's ring (one fan), and an original vertex off the cut keeps its tets' faces. node_of()
+// records them as it names the sub-tets' nodes.
 bool NonProgressiveCutter::OpeningPrediction::may_pinch(fem::NodeId node, const Trial& trial) const {
-  if (node >= first_new_id_) {
-    const auto joined = trial.new_joined.find(new_edge_of_[static_cast<std::size_t>(node - first_new_id_)]);
-    return joined != trial.new_joined.end() && joined->second == node;
-  }
-  if (const auto joined = edge_of_joined_.find(node); joined != edge_of_joined_.end())
-    return !trial.opening.count(joined->second);
-  return sharp_nodes_.count(node) > 0;
+  return trial.shared.count(node) > 0;
 }
 
 fem::NodeId NonProgressiveCutter::OpeningPrediction::new_id(const fem::EdgeKey& edge) {
@@ -82,14 +93,24 @@ fem::NodeId NonProgressiveCutter::OpeningPrediction::new_id(const fem::EdgeKey& 
 fem::NodeId NonProgressiveCutter::OpeningPrediction::node_of(const MeshPatternNode& node, Trial& trial) {
   switch (node.kind) {
     case PatternNodeKind::vertex:
+      // A snapped vertex, or its copy (cut_pattern() names the copy as a vertex).
+      if (cutter_.snapped_.count(node.vertex) || cutter_.snapped_.count(cutter_.snapped_vertex_of(node.vertex)))
+        trial.shared.insert(node.vertex);
       return node.vertex;
-    case PatternNodeKind::face_point:
-      return cutter_.front_nodes_.at(node.face);
+    case PatternNodeKind::face_point: {
+      const fem::NodeId front = cutter_.front_nodes_.at(node.face);
+      trial.shared.insert(front);
+      return front;
+    }
     case PatternNodeKind::edge_point:
       break;
   }
   const fem::EdgeKey& edge = node.edge;
-  if (!cutter_.opened_.count(edge) && !trial.opening.count(edge)) return joined_node(edge, trial);
+  if (!cutter_.opened_.count(edge) && !trial.opening.count(edge)) {
+    const fem::NodeId joined = joined_node(edge, trial);
+    trial.shared.insert(joined);
+    return joined;
+  }
   if (const auto copy = cutter_.edge_copies_.find({edge, node.vertex}); copy != cutter_.edge_copies_.end())
     return copy->second;
   // Opening now: the joined node stays on the side of the edge's first node.
@@ -168,13 +189,14 @@ std::vector<int> NonProgressiveCutter::OpeningPrediction::tracked_around(fem::No
   };
   if (node >= first_new_id_) {
     add_all(tets_of_edge_, new_edge_of_[static_cast<std::size_t>(node - first_new_id_)]);
+  } else if (node == provisional_copy_) {
+    add_all(tets_of_vertex_, snapping_);
   } else {
-    if (in_mesh(node))
-      for (fem::TetId t : cutter_.mesh_.tets_of_node(node))
-        if (const auto owner = owner_of_piece_.find(t); owner != owner_of_piece_.end()) around.push_back(owner->second);
+    // A node in the mesh is in a current piece of every tracked tet it will be in (a joined
+    // point or copy is in every piece around its edge: conformity), or is one of its vertices.
+    for (fem::TetId t : cutter_.mesh_.tets_of_node(node))
+      if (const auto owner = owner_of_piece_.find(t); owner != owner_of_piece_.end()) around.push_back(owner->second);
     add_all(tets_of_vertex_, node);
-    if (const auto edge = edge_of_node_.find(node); edge != edge_of_node_.end()) add_all(tets_of_edge_, edge->second);
-    if (const auto z = vertex_of_copy_.find(node); z != vertex_of_copy_.end()) add_all(tets_of_vertex_, z->second);
   }
   std::sort(around.begin(), around.end());
   around.erase(std::unique(around.begin(), around.end()), around.end());
@@ -243,7 +265,7 @@ int NonProgressiveCutter::OpeningPrediction::defects_at(fem::NodeId node, Trial&
 
 int NonProgressiveCutter::OpeningPrediction::defects(const std::set<fem::EdgeKey>& opening,
                                                      const std::set<fem::EdgeKey>& region) {
-  Trial trial{opening, {}, {}, {}};
+  Trial trial{opening, {}, {}, {}, {}};
   std::vector<fem::NodeId> nodes;
   for (const fem::EdgeKey& edge : region) {
     const auto around = tets_of_edge_.find(edge);
@@ -264,7 +286,7 @@ int NonProgressiveCutter::OpeningPrediction::defects(const std::set<fem::EdgeKey
 
 int NonProgressiveCutter::OpeningPrediction::defects_at_nodes(const std::set<fem::EdgeKey>& opening,
                                                               const std::vector<fem::NodeId>& nodes) {
-  Trial trial{opening, {}, {}, {}};
+  Trial trial{opening, {}, {}, {}, {}};
   int count = 0;
   for (fem::NodeId node : nodes) count += defects_at(node, trial);
   return count;
@@ -310,7 +332,7 @@ std::set<fem::EdgeKey> NonProgressiveCutter::manifold_openings(const std::set<fe
                                                                const std::vector<CutTet>& cut_now,
                                                                CutStepReport& report) const {
   if (candidates.empty() || !may_pinch_when_opened(candidates, cut_now)) return candidates;
-  OpeningPrediction prediction(*this, cut_now);
+  OpeningPrediction prediction(*this, cut_now, candidates);
   const int all_open = prediction.defects(candidates, candidates);
   if (all_open == 0) return candidates;
   std::set<fem::EdgeKey> accepted;

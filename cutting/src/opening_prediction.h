@@ -33,13 +33,15 @@ class NonProgressiveCutter::OpeningPrediction {
     std::vector<fem::TetId> pieces;  // in the mesh now
   };
 
-  // Every tet the step tracks: the tets cut now, the cut tets with points still joined, and the
-  // waiting tets (the hull's progressive ones with their SS pattern).
-  OpeningPrediction(const NonProgressiveCutter& cutter, const std::vector<CutTet>& cut_now);
-  // Only `tracked` (e.g. the cut tets around a vertex about to snap); provisional ids from
-  // `first_new_id` (past the cutter's own provisional nodes).
+  // The tets the step tracks (the tets cut now, the cut tets with points still joined, and the
+  // waiting tets, the hull's progressive ones with their SS pattern) around those that cut one of
+  // the `candidates` edges: enough for the defects of any subset of the candidates.
+  OpeningPrediction(const NonProgressiveCutter& cutter, const std::vector<CutTet>& cut_now,
+                    const std::set<fem::EdgeKey>& candidates);
+  // Only `tracked`: the cut tets around vertex `snapping` about to snap, whose copy would be
+  // `provisional_copy` (snapped_copy_ holds it while the prediction is used).
   OpeningPrediction(const NonProgressiveCutter& cutter, std::vector<TrackedTet> tracked,
-                    fem::NodeId first_new_id);
+                    fem::NodeId snapping, fem::NodeId provisional_copy);
 
   // Defects at the nodes that can pinch (points left joined, front nodes, snapped vertices and
   // their copies) among the nodes of the sub-tets of the tracked tets that cut an edge of
@@ -56,6 +58,7 @@ class NonProgressiveCutter::OpeningPrediction {
     std::map<std::pair<fem::EdgeKey, fem::NodeId>, fem::NodeId> new_copies;
     std::map<fem::EdgeKey, fem::NodeId> new_joined;
     std::unordered_map<int, std::vector<fem::TetNodes>> pieces;  // per tracked tet
+    std::set<fem::NodeId> shared;  // nodes named so far that both sides of the crack share
   };
 
   void index(std::vector<TrackedTet> tracked);
@@ -76,11 +79,9 @@ class NonProgressiveCutter::OpeningPrediction {
   std::unordered_map<fem::TetId, int> owner_of_piece_;
   std::unordered_map<fem::NodeId, std::vector<int>> tets_of_vertex_;
   std::unordered_map<fem::EdgeKey, std::vector<int>, fem::EdgeKeyHash> tets_of_edge_;
-  std::unordered_map<fem::NodeId, fem::EdgeKey> edge_of_node_;    // joined points and copies
-  std::unordered_map<fem::NodeId, fem::EdgeKey> edge_of_joined_;  // joined points before the step
-  std::unordered_map<fem::NodeId, fem::NodeId> vertex_of_copy_;   // snapped copies
-  std::set<fem::NodeId> sharp_nodes_;  // front nodes, snapped vertices and their copies
   std::vector<fem::EdgeKey> new_edge_of_;  // of the provisional ids, from first_new_id_ on
+  fem::NodeId snapping_ = fem::kInvalidNode;
+  fem::NodeId provisional_copy_ = fem::kInvalidNode;
 };
 
 }  // namespace softcut::cutting

@@ -1,5 +1,5 @@
 // The random non-progressive sweeps of real_mesh_sweeps.h at length: 400 seeds per mesh (label
-// long, skipped by CI; about 4 minutes on one core).
+// long, skipped by CI; 1.5 to 3.5 minutes on the shared machine).
 #include <gtest/gtest.h>
 
 #include "real_mesh_sweeps.h"

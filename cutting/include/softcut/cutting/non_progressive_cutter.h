@@ -161,6 +161,8 @@ class NonProgressiveCutter {
                                            const std::vector<CutTet>& cut_now,
                                            CutStepReport& report) const;
   bool has_joined_edge(const fem::TetNodes& nodes, StateId state) const;
+  // The snapped vertex `node` is the copy of, or kInvalidNode.
+  fem::NodeId snapped_vertex_of(fem::NodeId node) const;
   bool is_crossed(fem::NodeId a, fem::NodeId b) const;
   std::vector<std::array<fem::Vec3, 4>> sub_tet_corners(
       const fem::TetNodes& nodes, const std::array<fem::Vec3, 10>& positions) const;
@@ -192,6 +194,7 @@ class NonProgressiveCutter {
   std::map<fem::NodeId, std::vector<std::pair<fem::EdgeKey, double>>> snap_candidates_;
   std::set<fem::NodeId> snapped_;                  // vertices on the cut
   std::map<fem::NodeId, fem::NodeId> snapped_copy_;  // their copy for the side across the cut
+  std::map<fem::NodeId, fem::NodeId> vertex_of_snapped_copy_;  // the reverse
   std::set<fem::EdgeKey> cut_at_vertex_;           // crossed edges whose crossing is a snapped end
   std::set<fem::NodeId> finished_;                 // vertices of cut tets no longer tracked
   int promoted_ = 0;
