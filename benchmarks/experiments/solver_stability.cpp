@@ -3,7 +3,7 @@
 //
 // The cut: the scene's mesh and blade (default scenes/kidney-hybrid-cut.json), cut on the rest
 // shape by every variant coupling::cutter_variants() lists (so a new variant appears by itself;
-// those that snap, mes and hybrid, also with 5 % and 15 % snapping, named "variant:0.05" and
+// those that snap (all but the baselines) also with 5 % and 15 % snapping, named "variant:0.05" and
 // "variant:0.15"),
 // stepping the blade over the scene's keyframes at the scene's dt exactly as Simulation does,
 // then withdrawing it; "uncut" is the reference. A cut through the whole organ leaves two halves,
@@ -107,7 +107,7 @@ CutMesh cut_with(const std::string& variant, const fem::TetMesh& original, const
     if (variant != kUncut) {
       if (!scene.cutter) throw std::invalid_argument("the scene has no cutter");
       const coupling::BladeTrajectory trajectory = scene_trajectory(*scene.cutter);
-      // "name:delta" runs the variant with a snap threshold (mes, hybrid).
+      // "name:delta" runs the variant with a snap threshold (a variant that snaps).
       const auto colon = variant.find(':');
       const double snap = colon == std::string::npos
                               ? 0.0
@@ -307,8 +307,8 @@ Options parse_options(int argc, char** argv) {
                    "  (E 1e3,1e5,1e7 Pa; nu 0.45,0.49,0.499; dt 1e-4,1e-3,1e-2 s);\n"
                    "  --full: 500 steps (10 for PCG); --quick: the 8 corners of the grid, 20 steps;\n"
                    "  --youngs-moduli / --poisson-ratios / --time-steps replace one axis of the grid;\n"
-                   "  variants: uncut, a cutter variant, or variant:threshold (snapping, mes and hybrid);\n"
-                   "  default: uncut, every variant, and mes and hybrid with 5 % and 15 % snapping\n";
+                   "  variants: uncut, a cutter variant, or variant:threshold (a variant that snaps);\n"
+                   "  default: uncut, every variant, and those that snap with 5 % and 15 % snapping\n";
       std::exit(0);
     } else {
       throw std::invalid_argument("unknown option '" + arg + "' (see --help)");

@@ -11,7 +11,7 @@
 #                                              findings.md, if present, is written by hand and
 #                                              goes into report.md as it is)
 # Usage: benchmarks/experiments/solver_stability.sh [--build DIR] [--out DIR] [--full] [DRIVER OPTIONS]
-#   Variants: uncut, every cutter variant, mes and hybrid also with 5 % and 15 % snapping
+#   Variants: uncut, every cutter variant, those that snap (all but the baselines) also with 5 % and 15 % snapping
 #   ("mes:0.15"; --variants picks others). --full: 500 steps per run (about 10x longer); --quick:
 #   the 8 corners of the grid, 20 steps; --youngs-moduli / --poisson-ratios / --time-steps
 #   replace an axis of the grid; other options go to the driver (see solver_stability --help).

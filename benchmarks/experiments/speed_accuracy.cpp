@@ -3,7 +3,7 @@
 // time per step against its error relative to a reference run.
 //
 // Knobs (--set overrides on the scene, as `softcut run` takes them): integrator, linear solver and
-// tolerance, dt, cutting variant (those that do not snap), snap threshold (mes and hybrid at 0, 5,
+// tolerance, dt, cutting variant (those that do not snap), snap threshold (the variants that snap at 0, 5,
 // 15 and 30 % of the edge length), and mesh resolution (--meshes: the scene's mesh at other
 // resolutions, e.g. the gmsh source meshed coarser and finer; speed_accuracy.sh makes them).
 //
@@ -311,7 +311,7 @@ std::vector<Knob> knobs(const scenes::Scene& scene, const Options& options, std:
     const std::string value = csv_number(dt * factor);
     list.push_back({"dt", "dt " + value, {"time.dt=" + value}, {}});
   }
-  // Variants that snap (mes, hybrid) are swept over the snap threshold; the others once.
+  // Variants that snap (all but the baselines) are swept over the snap threshold; the others once.
   std::vector<std::string> snapping;
   for (const std::string& variant : coupling::cutter_variants()) {
     if (cutting::Cutter::snaps(cutting::parse_cutter_variant(variant))) {

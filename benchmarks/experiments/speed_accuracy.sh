@@ -205,7 +205,7 @@ fi
 The scene `scenes/kidney-hybrid-cut.json` as shipped (hybrid with 15 % snapping), run with one
 setting changed from a base of backward Euler + CHOLMOD at the scene's dt. Knobs: integrator,
 linear solver and tolerance, dt, cutting variant (the variants that do not snap, without
-snapping), snap threshold (mes and hybrid at 0, 5, 15 and 30 % of the edge length), mesh
+snapping), snap threshold (every variant that snaps, at 0, 5, 15 and 30 % of the edge length), mesh
 resolution (the kidney meshed coarser and finer by gmsh from the same .geo; at the base settings).
 
 Two references, both backward Euler + CHOLMOD (a direct solve) at dt / 4: the **same-mesh

@@ -43,14 +43,20 @@ Cutter::Cutter(CutterVariant variant, fem::TetMesh& mesh,
     : variant_(variant) {
   if (snap_threshold != 0.0 && !snaps(variant))
     throw std::invalid_argument("cutter variant '" + std::string(to_string(variant)) +
-                                "' has no snapping (built for mes and hybrid); snap threshold must be 0");
+                                "' has no snapping (built for mes, hybrid and the progressive variants); "
+                                "snap threshold must be 0");
   switch (variant) {
     case CutterVariant::progressive_ss:
-      cutter_ = std::make_unique<ProgressiveCutter>(mesh, ShortcutMode::off, current_positions);
+    case CutterVariant::progressive_ss_shortcut: {
+      const ShortcutMode shortcuts =
+          variant == CutterVariant::progressive_ss ? ShortcutMode::off : ShortcutMode::on;
+      if (snap_threshold > 0.0)  // snapping is built on the non-progressive machinery
+        cutter_ = std::make_unique<NonProgressiveCutter>(mesh, current_positions, snap_threshold,
+                                                         HullCutting::everywhere, shortcuts);
+      else
+        cutter_ = std::make_unique<ProgressiveCutter>(mesh, shortcuts, current_positions);
       return;
-    case CutterVariant::progressive_ss_shortcut:
-      cutter_ = std::make_unique<ProgressiveCutter>(mesh, ShortcutMode::on, current_positions);
-      return;
+    }
     case CutterVariant::hybrid:
       cutter_ = std::make_unique<NonProgressiveCutter>(mesh, current_positions, snap_threshold,
                                                        HullCutting::progressive);

@@ -17,14 +17,16 @@ namespace softcut::cutting {
 
 NonProgressiveCutter::NonProgressiveCutter(fem::TetMesh& mesh,
                                            std::span<const fem::Vec3> current_positions,
-                                           double snap_threshold, HullCutting hull)
+                                           double snap_threshold, HullCutting hull,
+                                           ShortcutMode shortcuts)
     : mesh_(mesh),
       grid_(mesh, current_positions.empty() ? mesh.rest_positions() : current_positions),
       grid_at_rest_(current_positions.empty()),
       machine_(cut_state_machine()),
       original_surface_(mesh.surface_node_flags()),
       snap_threshold_(snap_threshold),
-      hull_cutting_(hull) {
+      hull_cutting_(hull),
+      shortcuts_(shortcuts) {
   if (!(snap_threshold >= 0.0 && snap_threshold < 0.5))
     throw std::invalid_argument("NonProgressiveCutter: snap threshold " +
                                 std::to_string(snap_threshold) + " is not in [0, 0.5)");
@@ -99,7 +101,7 @@ CutStepReport NonProgressiveCutter::step(const BladePose& from, const BladePose&
     } else if (snap_threshold_ > 0.0) {
       // The hybrid snaps in the core only (paper §2.1): not a vertex of the original surface.
       const auto may_snap = [&](fem::NodeId v) {
-        return hull_cutting_ == HullCutting::non_progressive || !is_hull(std::span(&v, 1));
+        return hull_cutting_ != HullCutting::progressive || !is_hull(std::span(&v, 1));
       };
       // A vertex of a tet whose cut is finished (pieces no longer tracked) cannot move onto
       // the cut: that tet's edge points at it could not be taken back.
@@ -165,7 +167,7 @@ void NonProgressiveCutter::apply(const std::vector<Plan>& plans, CutStepReport& 
       int key = plan.waiting;
       if (key < 0) {
         key = next_key_++;
-        const bool progressive = hull_cutting_ == HullCutting::progressive && is_hull(plan.nodes);
+        const bool progressive = is_progressive(plan.nodes);
         waiting_[key] = {plan.nodes, plan.to, 0, 0, progressive, {plan.ordinary}};
         waiting_of_piece_[plan.ordinary] = key;
       }
@@ -192,8 +194,13 @@ void NonProgressiveCutter::apply(const std::vector<Plan>& plans, CutStepReport& 
       waiting_.erase(plan.waiting);
     }
     if (phase == CutPhase::start) continue;  // withdrawn before any edge was cut: still whole
-    if (plan.waiting < 0 && hull_cutting_ == HullCutting::progressive && is_hull(plan.nodes))
-      ++counters.shortcuts;  // a hull tet from start to end within one step: MES at once
+    if (plan.waiting < 0 && is_progressive(plan.nodes)) {
+      // A progressive tet from start to end within one step: MES at once.
+      if (shortcuts_ == ShortcutMode::on)
+        ++counters.shortcuts;
+      else
+        counters.transitions += static_cast<int>(machine_.shortest_transitions(plan.from, plan.to)->size());
+    }
     cut_now.push_back({plan.nodes, plan.to, pieces});
   }
 
@@ -231,7 +238,7 @@ void NonProgressiveCutter::apply(const std::vector<Plan>& plans, CutStepReport& 
     if (tet.progressive) open_unheld(tet.nodes, tet.state);
   // The hull's front nodes follow the blade (hybrid; not on withdrawal: they become crack tips).
   // Before the openings are chosen: the prediction below reads the front nodes.
-  if (fronts && hull_cutting_ == HullCutting::progressive) update_hull_fronts(*fronts, report);
+  if (fronts && hull_cutting_ != HullCutting::non_progressive) update_hull_fronts(*fronts, report);
   // Points that would pinch the crack wait (not on withdrawal: then everything opens).
   if (fronts) opening = manifold_openings(opening, cut_now, report);
   if (snap_threshold_ > 0.0) {
@@ -347,6 +354,11 @@ void NonProgressiveCutter::promote_core_tets(std::set<int>& hull_rebuild) {
 
 bool NonProgressiveCutter::is_hull(std::span<const fem::NodeId> nodes) const {
   return detail::touches_surface(nodes, original_surface_);
+}
+
+bool NonProgressiveCutter::is_progressive(std::span<const fem::NodeId> nodes) const {
+  return hull_cutting_ == HullCutting::everywhere ||
+         (hull_cutting_ == HullCutting::progressive && is_hull(nodes));
 }
 
 // The front nodes the hull tets' SS patterns use: made where new, moved with the blade where they

@@ -1,7 +1,8 @@
 #pragma once
-// Property test of the non-progressive cutters on real meshes (README "Opening order"): random
+// Property test of the non-progressive machinery on real meshes (README "Opening order"): random
 // planar sweeps over two unstructured meshes of ../shared/data (liver2, bar-2523), with `mes` and
-// `hybrid` at 0 and 15 % snapping; validate() must be clean after every step and after the
+// `hybrid` (and, at length, the progressive variants, which snap on the same machinery) at 0 and
+// 15 % snapping; validate() must be clean after every step and after the
 // withdrawal. A failure names its mesh and seed for replay. (The structured box of the other
 // sweeps never pinched; these meshes did, 1 sweep in 12, before the opening order.)
 
@@ -11,6 +12,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "softcut/cutting/cutter_variant.h"
 #include "softcut/scenes/mesh_reader.h"
@@ -25,8 +27,9 @@ struct SweepTotals {
 
 // Seeds 1..seeds_per_mesh on each mesh: a random plane through a random centre in the middle 40 %
 // of the bounding box, swept from outside in 6 to 29 steps, through the mesh or stopping midway,
-// then withdrawn; the seed's parity picks the variant, seed % 4 the snap threshold.
-inline SweepTotals check_random_non_progressive_sweeps(unsigned seeds_per_mesh) {
+// then withdrawn; seed % (number of variants) picks the variant, seed % 4 the snap threshold.
+inline SweepTotals check_random_non_progressive_sweeps(
+    unsigned seeds_per_mesh, const std::vector<CutterVariant>& variants = {CutterVariant::hybrid, CutterVariant::mes}) {
   SweepTotals totals;
   for (const char* file : {"sofa/liver2.msh", "ipc/bar-2523.msh"}) {
     // A missing file is a recorded failure when SOFTCUT_EXTERNAL_DATA is set; otherwise skipped.
@@ -53,7 +56,7 @@ inline SweepTotals check_random_non_progressive_sweeps(unsigned seeds_per_mesh) 
         const fem::Vec3 at = centre + (-reach + (stop + reach) * k / steps) * across;
         return BladePose{{at - reach * along, at + reach * along}};
       };
-      const CutterVariant variant = seed % 2 ? CutterVariant::mes : CutterVariant::hybrid;
+      const CutterVariant variant = variants[seed % variants.size()];
       const double snap_threshold = seed % 4 < 2 ? 0.0 : 0.15;
       fem::TetMesh mesh = original;
       Cutter cutter(variant, mesh, {}, snap_threshold);

@@ -6,11 +6,13 @@
 #include "cut_checks.h"
 
 #include <algorithm>
+#include <array>
 #include <random>
 #include <string>
 
 #include "softcut/cutting/cutter_variant.h"
 #include "softcut/cutting/non_progressive_cutter.h"
+#include "softcut/cutting/progressive_cutter.h"
 #include "softcut/cutting/snapped_cut_pattern.h"
 #include "softcut/fem/mesh_generators.h"
 #include "softcut/fem/mesh_quality.h"
@@ -134,44 +136,86 @@ double min_mean_ratio(const fem::TetMesh& mesh) {
   return worst;
 }
 
-// The same 40-step cut with 0 %, 5 % and 15 % snapping: valid after every step, two pieces;
-// snapping leaves fewer tets and a better worst tet, more so at 15 %.
+// The same 40-step cut with 0 %, 5 % and 15 % snapping, for mes and the two progressive variants
+// (which snap on the non-progressive machinery with every tet progressive): valid after every
+// step, two pieces; snapping leaves fewer tets and a better worst tet, more so at 15 %.
 TEST(Snapping, FewerAndBetterTetsWithAGrowingThreshold) {
   const int steps = 40;
-  std::size_t tets[3] = {0, 0, 0};
-  double worst[3] = {0, 0, 0};
-  int snapped[3] = {0, 0, 0};
-  const double thresholds[3] = {0.0, 0.05, 0.15};
-  for (int k = 0; k < 3; ++k) {
-    fem::TetMesh mesh = box_mesh(6);
-    const double volume = mesh.total_volume();
-    NonProgressiveCutter cutter(mesh, {}, thresholds[k]);
-    for (int s = 0; s < steps; ++s) {
-      const std::string context = "delta " + std::to_string(thresholds[k]) + " step " + std::to_string(s);
-      const auto report = cutter.step(tilted_blade(-0.45 + 1.95 * s / steps),
-                                      tilted_blade(-0.45 + 1.95 * (s + 1) / steps));
-      expect_valid_mesh(mesh, context);
-      const auto problems = fem::check_topology_change(mesh, to_fem_change(report.change, mesh));
-      ASSERT_TRUE(problems.empty()) << context << ": " << problems.front();
+  for (const CutterVariant variant :
+       {CutterVariant::mes, CutterVariant::progressive_ss_shortcut, CutterVariant::progressive_ss}) {
+    std::size_t tets[3] = {0, 0, 0};
+    double worst[3] = {0, 0, 0};
+    int snapped[3] = {0, 0, 0};
+    const double thresholds[3] = {0.0, 0.05, 0.15};
+    for (int k = 0; k < 3; ++k) {
+      fem::TetMesh mesh = box_mesh(6);
+      const double volume = mesh.total_volume();
+      Cutter cutter(variant, mesh, {}, thresholds[k]);
+      for (int s = 0; s < steps; ++s) {
+        const std::string context = std::string(to_string(variant)) + " delta " +
+                                    std::to_string(thresholds[k]) + " step " + std::to_string(s);
+        const auto report = cutter.step(tilted_blade(-0.45 + 1.95 * s / steps),
+                                        tilted_blade(-0.45 + 1.95 * (s + 1) / steps));
+        expect_valid_mesh(mesh, context);
+        const auto problems = fem::check_topology_change(mesh, to_fem_change(report.change, mesh));
+        ASSERT_TRUE(problems.empty()) << context << ": " << problems.front();
+      }
+      EXPECT_EQ(mesh.connected_components().count, 2) << to_string(variant);
+      // The tilted plane crosses the box's faces too, so boundary vertices move onto it: the
+      // volume changes by the slivers moved across, bounded by delta times a cell's volume per
+      // vertex.
+      EXPECT_NEAR(mesh.total_volume(), volume, 0.01 * volume) << to_string(variant);
+      tets[k] = mesh.num_tets();
+      worst[k] = min_mean_ratio(mesh);
+      snapped[k] = cutter.totals().snapped_vertices;
     }
-    EXPECT_EQ(mesh.connected_components().count, 2);
-    // The tilted plane crosses the box's faces too, so boundary vertices move onto it: the volume
-    // changes by the slivers moved across, bounded by delta times a cell's volume per vertex.
-    EXPECT_NEAR(mesh.total_volume(), volume, 0.01 * volume);
-    tets[k] = mesh.num_tets();
-    worst[k] = min_mean_ratio(mesh);
-    snapped[k] = cutter.totals().snapped_vertices;
+    const std::string name(to_string(variant));
+    EXPECT_EQ(snapped[0], 0) << name;
+    EXPECT_GT(snapped[1], 0) << name;
+    EXPECT_GT(snapped[2], snapped[1]) << name;
+    EXPECT_LT(tets[1], tets[0]) << name;
+    EXPECT_LT(tets[2], tets[1]) << name;
+    EXPECT_GE(worst[1], worst[0]) << name;
+    EXPECT_GE(worst[2], std::min(worst[1], NonProgressiveCutter::kSnapQualityFloor)) << name;
+    RecordProperty("tets_0_5_15_" + name,
+                   std::to_string(tets[0]) + " " + std::to_string(tets[1]) + " " + std::to_string(tets[2]));
+    RecordProperty("worst_mean_ratio_0_5_15_" + name,
+                   std::to_string(worst[0]) + " " + std::to_string(worst[1]) + " " + std::to_string(worst[2]));
   }
-  EXPECT_EQ(snapped[0], 0);
-  EXPECT_GT(snapped[1], 0);
-  EXPECT_GT(snapped[2], snapped[1]);
-  EXPECT_LT(tets[1], tets[0]);
-  EXPECT_LT(tets[2], tets[1]);
-  EXPECT_GE(worst[1], worst[0]);
-  EXPECT_GE(worst[2], std::min(worst[1], NonProgressiveCutter::kSnapQualityFloor));
-  RecordProperty("tets_0_5_15", std::to_string(tets[0]) + " " + std::to_string(tets[1]) + " " + std::to_string(tets[2]));
-  RecordProperty("worst_mean_ratio_0_5_15", std::to_string(worst[0]) + " " + std::to_string(worst[1]) + " " +
-                                                std::to_string(worst[2]));
+}
+
+// Every tet progressive on the non-progressive machinery (what the progressive variants snap on)
+// cuts as ProgressiveCutter does without snapping: after each step of random sweeps the same tet
+// count, and at the end the same pieces; the incision opens behind the blade (no joined point
+// stays joined after any step).
+TEST(Snapping, EveryTetProgressiveCutsAsTheProgressiveCutter) {
+  int compared = 0;
+  for (unsigned seed = 1; seed <= 30; ++seed) {
+    const RandomSweep sweep = random_sweep(seed);
+    fem::TetMesh mesh = sweep_box(), reference = sweep_box();
+    NonProgressiveCutter everywhere(mesh, {}, 0.0, HullCutting::everywhere, ShortcutMode::on);
+    ProgressiveCutter progressive(reference, ShortcutMode::on);
+    try {
+      for (int k = 0; k < sweep.steps; ++k) {
+        progressive.step(sweep.pose(k), sweep.pose(k + 1));
+        everywhere.step(sweep.pose(k), sweep.pose(k + 1));
+        const std::string context = "seed " + std::to_string(seed) + " step " + std::to_string(k);
+        expect_valid_mesh(mesh, context);
+        ASSERT_EQ(mesh.num_tets(), reference.num_tets()) << context;
+        ASSERT_EQ(everywhere.joined_edge_count(), 0u) << context;  // open right behind the blade
+      }
+      everywhere.withdraw();
+      progressive.withdraw();
+      expect_valid_mesh(mesh, "seed " + std::to_string(seed) + " withdrawn");
+      EXPECT_EQ(mesh.num_tets(), reference.num_tets()) << "seed " << seed;
+      EXPECT_EQ(mesh.connected_components().count, reference.connected_components().count) << "seed " << seed;
+      ++compared;
+    } catch (const std::runtime_error& error) {
+      EXPECT_NE(std::string(error.what()).find("degenerate"), std::string::npos)
+          << "seed " << seed << ": " << error.what();
+    }
+  }
+  EXPECT_GE(compared, 28);
 }
 
 // Random sweeps with snapping, through or withdrawn midway: valid after every step. A failure
@@ -183,11 +227,15 @@ TEST(Snapping, RandomSweepsKeepTheMeshValid) {
     const int steps = sweep.steps;
     const auto pose = [&](int k) { return sweep.pose(k); };
     fem::TetMesh mesh = sweep_box();
-    NonProgressiveCutter cutter(mesh, {}, seed % 2 ? 0.15 : 0.05);
+    // mes, progressive-ss-shortcut and progressive-ss in turn.
+    const CutterVariant variant = std::array{CutterVariant::mes, CutterVariant::progressive_ss_shortcut,
+                                             CutterVariant::progressive_ss}[seed % 3];
+    Cutter cutter(variant, mesh, {}, seed % 2 ? 0.15 : 0.05);
     try {
       for (int k = 0; k < steps; ++k) {
         const CutStepReport report = cutter.step(pose(k), pose(k + 1));
-        const std::string context = "seed " + std::to_string(seed) + " step " + std::to_string(k);
+        const std::string context = std::string(to_string(variant)) + " seed " + std::to_string(seed) +
+                                    " step " + std::to_string(k);
         expect_valid_mesh(mesh, context);
         const auto problems = fem::check_topology_change(mesh, to_fem_change(report.change, mesh));
         ASSERT_TRUE(problems.empty()) << context << ": " << problems.front();
@@ -206,9 +254,12 @@ TEST(Snapping, RandomSweepsKeepTheMeshValid) {
   EXPECT_GT(snapped, 0);
 }
 
-TEST(Snapping, OnlyMesSnapsAndThresholdsAreChecked) {
+TEST(Snapping, BaselinesDoNotSnapAndThresholdsAreChecked) {
   fem::TetMesh mesh = box_mesh(6);
-  EXPECT_THROW(Cutter(CutterVariant::progressive_ss, mesh, {}, 0.05), std::invalid_argument);
+  EXPECT_THROW(Cutter(CutterVariant::element_deletion, mesh, {}, 0.05), std::invalid_argument);
+  EXPECT_THROW(Cutter(CutterVariant::nearest_node, mesh, {}, 0.05), std::invalid_argument);
+  EXPECT_THROW(Cutter(CutterVariant::progressive_ss, mesh, {}, 0.5), std::invalid_argument);
+  EXPECT_NO_THROW(Cutter(CutterVariant::progressive_ss, mesh, {}, 0.05));
   EXPECT_THROW(Cutter(CutterVariant::mes, mesh, {}, 0.5), std::invalid_argument);
   EXPECT_THROW(Cutter(CutterVariant::mes, mesh, {}, -0.1), std::invalid_argument);
   EXPECT_NO_THROW(Cutter(CutterVariant::mes, mesh, {}, 0.15));

@@ -44,14 +44,17 @@ std::vector<CutterVariant> all_cutter_variants();
 class Cutter {
  public:
   // The mesh must outlive the cutter and be edited only through it. `snap_threshold` (a fraction
-  // of the edge length, 0 = off) is built for mes and hybrid: std::invalid_argument for another
-  // variant with a threshold > 0, or a threshold outside [0, 0.5).
+  // of the edge length, 0 = off) is built for mes, hybrid and the progressive variants (these
+  // then run on NonProgressiveCutter with every tet progressive, HullCutting::everywhere; at 0
+  // they run on ProgressiveCutter): std::invalid_argument for a baseline with a threshold > 0, or
+  // a threshold outside [0, 0.5).
   Cutter(CutterVariant variant, fem::TetMesh& mesh,
          std::span<const fem::Vec3> current_positions = {}, double snap_threshold = 0.0);
 
   // Whether `variant` supports snapping.
   static bool snaps(CutterVariant variant) {
-    return variant == CutterVariant::mes || variant == CutterVariant::hybrid;
+    return variant == CutterVariant::mes || variant == CutterVariant::hybrid ||
+           variant == CutterVariant::progressive_ss || variant == CutterVariant::progressive_ss_shortcut;
   }
 
   CutStepReport step(const BladePose& from, const BladePose& to,

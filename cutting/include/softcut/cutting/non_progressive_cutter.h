@@ -67,17 +67,23 @@ struct FrontPoint;  // cut_geometry.h
 //                    once where no core tet waits), the core non-progressively. A waiting core tet
 //                    beside a hull tet is refined, unopened, at the hull tet's front node on their
 //                    shared face as well (refine_at_points), so the mesh conforms after every step.
-enum class HullCutting { non_progressive, progressive };
+//   everywhere:      every tet as the hybrid's hull tets (nothing waits to be cut after the
+//                    blade): progressive cutting with the machinery of this class, which is what
+//                    gives the progressive variants their snapping (cutter_variant.h).
+enum class HullCutting { non_progressive, progressive, everywhere };
 
 class NonProgressiveCutter {
  public:
   // Cuts `mesh` in place; the mesh must outlive the cutter and be edited only through it.
   // `current_positions`: the deformed shape to build the grid over (empty = rest positions).
   // Throws std::invalid_argument for a snap threshold outside [0, 0.5).
+  // `shortcuts`: how a progressive tet cut from start to end within one step is counted (a
+  // shortcut, or the transitions of its shortest path); its pattern is the end's MES either way.
   explicit NonProgressiveCutter(fem::TetMesh& mesh,
                                 std::span<const fem::Vec3> current_positions = {},
                                 double snap_threshold = 0.0,
-                                HullCutting hull = HullCutting::non_progressive);
+                                HullCutting hull = HullCutting::non_progressive,
+                                ShortcutMode shortcuts = ShortcutMode::on);
 
   // Mean ratio below which a snap may not push a tet (unless it was already lower): Sandia's
   // krino uses 0.2 for the same decision.
@@ -140,6 +146,9 @@ class NonProgressiveCutter {
   void update_hull_fronts(const std::map<fem::FaceKey, detail::FrontPoint>& fronts,
                           CutStepReport& report);
   bool is_hull(std::span<const fem::NodeId> nodes) const;
+  // Cut progressively (SS pattern while the blade is in it): the hull's tets in the hybrid, every
+  // tet with HullCutting::everywhere.
+  bool is_progressive(std::span<const fem::NodeId> nodes) const;
   void promote_core_tets(std::set<int>& hull_rebuild);
   fem::NodeId add_node(const CutNode& placement, fem::Vec3 rest, fem::Vec3 current,
                        CutStepReport& report);
@@ -190,6 +199,7 @@ class NonProgressiveCutter {
   std::map<fem::FaceKey, fem::NodeId> front_nodes_;  // hull fronts (hybrid), and withdraw()'s
   double snap_threshold_ = 0.0;
   HullCutting hull_cutting_ = HullCutting::non_progressive;
+  ShortcutMode shortcuts_ = ShortcutMode::on;
   // Snap candidates: vertex -> crossed edges at it and the crossing's distance from it (fraction).
   std::map<fem::NodeId, std::vector<std::pair<fem::EdgeKey, double>>> snap_candidates_;
   std::set<fem::NodeId> snapped_;                  // vertices on the cut
