@@ -22,6 +22,7 @@
 #include "softcut/fem/edge_bisection.h"
 #include "softcut/fem/corotational_assembler.h"
 #include "softcut/fem/corotational_tet.h"
+#include "softcut/fem/corotational_tet_batch.h"
 #include "softcut/fem/fem_state.h"
 #include "softcut/fem/fem_system.h"
 #include "softcut/fem/integrator.h"
@@ -67,6 +68,39 @@ void BM_ElementKernelExactTangent(benchmark::State& state) {
   set_per_tet_counter(state, tets.size());
 }
 BENCHMARK(BM_ElementKernelExactTangent)->Unit(benchmark::kMicrosecond);
+
+// The batched kernel (what the assembler calls): the same tets, kTetBatchWidth at a time; arg:
+// lanes per vector (8 needs AVX-512; 4 is the AVX2 path, also what the assembler runs on a CPU
+// without AVX-512).
+void BM_ElementKernelBatchedExactTangent(benchmark::State& state) {
+  const int width = static_cast<int>(state.range(0));
+  if (width == 8 && tet_batch_vector_width() != 8) {
+    state.SkipWithError("no AVX-512 on this CPU");
+    return;
+  }
+  set_tet_batch_vector_width(width);
+  const TetMesh mesh = make_beam_mesh(4);
+  const ElasticBody body(mesh, kMaterial);
+  const Eigen::VectorXd x = deformed_positions(mesh);
+  const std::vector<TetId> tets = mesh.live_tets();
+  TetBatchInput input;
+  CorotationalTetBatch batch;
+  for (auto _ : state) {
+    for (std::size_t first = 0; first < tets.size(); first += kTetBatchWidth) {
+      input.size = static_cast<int>(std::min<std::size_t>(kTetBatchWidth, tets.size() - first));
+      for (int lane = 0; lane < input.size; ++lane) {
+        const TetId tet = tets[first + static_cast<std::size_t>(lane)];
+        input.rest[static_cast<std::size_t>(lane)] = &body.rest_data(tet);
+        input.positions[static_cast<std::size_t>(lane)] = gather_tet_positions(mesh.tet(tet), x);
+      }
+      corotational_tet_tangent_batch(input, StiffnessMode::exact_tangent, ElementModel::corotational, batch);
+      benchmark::DoNotOptimize(batch.stiffness);
+    }
+  }
+  set_tet_batch_vector_width(0);
+  set_per_tet_counter(state, tets.size());
+}
+BENCHMARK(BM_ElementKernelBatchedExactTangent)->Arg(4)->Arg(8)->ArgName("lanes")->Unit(benchmark::kMicrosecond);
 
 // Forces + exact tangent assembled into the CSR matrix; args: cells across, threads.
 void BM_AssembleForcesAndExactTangent(benchmark::State& state) {

@@ -13,6 +13,7 @@ set(fem_sources
   src/tet_rest_data.cpp
   src/polar_decomposition.cpp
   src/corotational_tet.cpp
+  src/corotational_tet_batch.cpp
   src/fem_state.cpp
   src/elastic_body.cpp
   src/stiffness_pattern.cpp

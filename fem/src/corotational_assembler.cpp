@@ -1,12 +1,14 @@
 #include "softcut/fem/corotational_assembler.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <array>
 #include <stdexcept>
 #include <thread>
-#include <type_traits>
 #include <string>
 
+#include "softcut/fem/corotational_tet_batch.h"
 #include "softcut/fem/fem_state.h"
 
 namespace softcut::fem {
@@ -38,16 +40,28 @@ void CorotationalAssembler::set_num_threads(int num_threads) {
 void CorotationalAssembler::partition() {
   const TetMesh& mesh = body_->mesh();
   const std::size_t num_nodes = mesh.num_nodes();
-  // Range boundaries: node n belongs to the first thread t with n < first_node[t + 1], chosen so
-  // each range holds about 1/T of the tet incidences (the kernel work).
+  // Slabs: the nodes in order along the longest axis of the rest bounding box (ties by id), cut
+  // into num_threads runs holding about 1/T of the tet incidences (the kernel work) each.
   const auto threads = static_cast<std::size_t>(num_threads_);
   std::vector<std::size_t> owner(num_nodes, 0);
+  std::vector<NodeId> order(num_nodes);
+  for (std::size_t node = 0; node < num_nodes; ++node) order[node] = static_cast<NodeId>(node);
+  if (threads > 1 && num_nodes > 0) {
+    Eigen::AlignedBox3d box;
+    for (const Vec3& p : mesh.rest_positions()) box.extend(p);
+    Eigen::Index axis = 0;
+    box.diagonal().maxCoeff(&axis);
+    std::stable_sort(order.begin(), order.end(), [&](NodeId a, NodeId b) {
+      return mesh.rest_position(a)(axis) < mesh.rest_position(b)(axis);
+    });
+  }
   const double total_incidences = 4.0 * static_cast<double>(mesh.num_tets());
   double running = 0.0;
-  for (std::size_t node = 0; node < num_nodes; ++node) {
-    owner[node] = std::min(threads - 1, static_cast<std::size_t>(running * static_cast<double>(threads) /
-                                                                 std::max(total_incidences, 1.0)));
-    running += static_cast<double>(mesh.tets_of_node(static_cast<NodeId>(node)).size());
+  for (NodeId node : order) {
+    owner[static_cast<std::size_t>(node)] =
+        std::min(threads - 1, static_cast<std::size_t>(running * static_cast<double>(threads) /
+                                                       std::max(total_incidences, 1.0)));
+    running += static_cast<double>(mesh.tets_of_node(node).size());
   }
   owner_ = owner;
   shares_.assign(threads, ThreadShare{});
@@ -142,10 +156,7 @@ void CorotationalAssembler::assemble(const Eigen::VectorXd& positions, Stiffness
   out.forces.setZero(positions.size());
   out.tet_energies.assign(mesh.tet_slot_count(), 0.0);
   double* stiffness_values = nullptr;
-  if constexpr (with_stiffness) {
-    stiffness_values = stiffness->valuePtr();
-    std::fill(stiffness_values, stiffness_values + pattern_.num_entries(), 0.0);
-  }
+  if constexpr (with_stiffness) stiffness_values = stiffness->valuePtr();  // cleared per thread below
   double* forces = out.forces.data();
   double* energies = out.tet_energies.data();
   const std::size_t num_shares = shares_.size();
@@ -153,41 +164,60 @@ void CorotationalAssembler::assemble(const Eigen::VectorXd& positions, Stiffness
 
   const auto assemble_share = [&](std::size_t share_index) {
     const ThreadShare& share = shares_[share_index];
-    for (std::size_t k = 0; k < share.tets.size(); ++k) {
-      const TetId tet = share.tets[k];
-      const unsigned owned = share.owned_nodes[k];
-      const TetNodes& nodes = mesh.tet(tet);
-      const TetPositions tet_positions = gather_tet_positions(nodes, positions);
-      const TetRestData& rest = body_->rest_data(tet);
-
-      // Built in place (no copy of the 12 x 12 block per tet).
-      using ElementResult = std::conditional_t<with_stiffness, CorotationalTetTangent, CorotationalTetForces>;
-      const ElementResult result = [&]() -> ElementResult {
-        if constexpr (with_stiffness)
-          return corotational_tet_tangent(rest, tet_positions, mode, element_model_);
-        else
-          return corotational_tet_forces(rest, tet_positions, element_model_);
-      }();
-      if constexpr (with_stiffness) {
-        const auto& entries = pattern_.tet_local_entries(tet);
-        const double* element = result.stiffness.data();  // column-major, matches entries
-        for (int a = 0; a < 4; ++a) {
-          if ((owned & (1u << a)) == 0) continue;
-          double* block = stiffness_values + pattern_.node_offset(nodes[a]);  // rows of node a
-          for (int column = 0; column < 12; ++column)
-            for (int row = 3 * a; row < 3 * a + 3; ++row) {
-              const auto e = static_cast<std::size_t>(12 * column + row);
-              block[entries[e]] += element[e];
-            }
-        }
+    if constexpr (with_stiffness) {
+      // Each thread clears the rows it owns (a node's 3 rows are one contiguous block), so the
+      // clearing is split like the scatter and touches memory the same thread then writes.
+      for (std::size_t node = 0; node < owner_.size(); ++node) {
+        if (owner_[node] != share_index) continue;
+        const auto id = static_cast<NodeId>(node);
+        double* block = stiffness_values + pattern_.node_offset(id);
+        std::fill(block, block + 3 * pattern_.node_row_width(id), 0.0);
       }
-      for (int a = 0; a < 4; ++a)
-        if ((owned & (1u << a)) != 0)
-          for (int k3 = 0; k3 < 3; ++k3) forces[3 * nodes[a] + k3] += result.forces(3 * a + k3);
-      if ((owned & 1u) != 0) {  // the owner of local node 0 records the per-tet results
-        energies[static_cast<std::size_t>(tet)] = result.elastic_energy;
-        inverted[share_index] += result.deformation_determinant <= 0.0 ? 1 : 0;
-        if constexpr (with_stiffness) fallbacks[share_index] += result.used_warped_fallback ? 1 : 0;
+    }
+    TetBatchInput input;
+    CorotationalTetBatch batch;
+    for (std::size_t first = 0; first < share.tets.size(); first += kTetBatchWidth) {
+      input.size = static_cast<int>(std::min<std::size_t>(kTetBatchWidth, share.tets.size() - first));
+      for (int lane = 0; lane < input.size; ++lane) {
+        const TetId tet = share.tets[first + static_cast<std::size_t>(lane)];
+        input.rest[static_cast<std::size_t>(lane)] = &body_->rest_data(tet);
+        input.positions[static_cast<std::size_t>(lane)] = gather_tet_positions(mesh.tet(tet), positions);
+      }
+      if constexpr (with_stiffness)
+        corotational_tet_tangent_batch(input, mode, element_model_, batch);
+      else
+        corotational_tet_forces_batch(input, element_model_, batch);
+
+      // Scatter lane by lane (so every entry still sums its tets in increasing id order). Element
+      // entry (3 a + k, 3 b + l) goes to row k of node a's block, at node b's columns.
+      for (int lane = 0; lane < input.size; ++lane) {
+        const std::size_t k = first + static_cast<std::size_t>(lane);
+        const TetId tet = share.tets[k];
+        const unsigned owned = share.owned_nodes[k];
+        const TetNodes& nodes = mesh.tet(tet);
+        if constexpr (with_stiffness) {
+          const auto& block_columns = pattern_.tet_block_columns(tet);
+          for (int a = 0; a < 4; ++a) {
+            if ((owned & (1u << a)) == 0) continue;
+            double* rows = stiffness_values + pattern_.node_offset(nodes[a]);
+            const int width = pattern_.node_row_width(nodes[a]);
+            for (int b = 0; b < 4; ++b) {
+              double* block = rows + block_columns[static_cast<std::size_t>(4 * a + b)];
+              for (int row = 0; row < 3; ++row)
+                for (int column = 0; column < 3; ++column)
+                  block[row * width + column] += batch.stiffness[12 * (3 * b + column) + 3 * a + row][lane];
+            }
+          }
+        }
+        for (int a = 0; a < 4; ++a)
+          if ((owned & (1u << a)) != 0)
+            for (int k3 = 0; k3 < 3; ++k3) forces[3 * nodes[a] + k3] += batch.forces[3 * a + k3][lane];
+        if ((owned & 1u) != 0) {  // the owner of local node 0 records the per-tet results
+          energies[static_cast<std::size_t>(tet)] = batch.elastic_energy[lane];
+          inverted[share_index] += batch.deformation_determinant[lane] <= 0.0 ? 1 : 0;
+          if constexpr (with_stiffness)
+            fallbacks[share_index] += batch.used_warped_fallback[static_cast<std::size_t>(lane)] ? 1 : 0;
+        }
       }
     }
   };

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "softcut/fem/polar_decomposition.h"
+#include "corotational_tet_limits.h"
 
 // Exact tangent, derived here (index-free; g_a = grad N_a, h_a = R g_a, W = R^T dR skew).
 //
@@ -39,9 +40,9 @@ namespace {
 // a meshed element reaches unless it is collapsing.
 constexpr double kSingularPairSumTolerance = 1e-8;
 
-// The fast path (Higham's iteration) is taken when det F > kFastPathDeterminant |F|_F^3 / 3^1.5,
-// i.e. the element is not inverted and not close to flat; otherwise the signed SVD decides.
-constexpr double kFastPathDeterminant = 1e-3;
+// The fast path (an iteration) is taken when det F > kFastPathDeterminant |F|_F^3 / 3^1.5, i.e.
+// the element is not inverted and not close to flat; otherwise the signed SVD decides.
+using corotational_limits::kFastPathDeterminant;
 
 struct ElementKinematics {
   Eigen::Matrix3d deformation_gradient;
@@ -77,12 +78,12 @@ Eigen::Matrix3d cofactor_matrix(const Eigen::Matrix3d& x) {
 // dominate an iteration's latency. Returns false if it did not converge.
 bool higham_rotation(const Eigen::Matrix3d& f, Eigen::Matrix3d& rotation) {
   // Squared Frobenius change (1e-6)^2 after which the new iterate is within 5e-13 of R.
-  constexpr double kConvergedSquaredChange = 1e-12;
+  constexpr double kConvergedSquaredChange = corotational_limits::kHighamConverged;
   // Squared change (1e-2)^2 below which the scaling is left out.
-  constexpr double kUnscaledSquaredChange = 1e-4;
+  constexpr double kUnscaledSquaredChange = corotational_limits::kHighamUnscaledChange;
   Eigen::Matrix3d x = f;
   bool scaled = true;
-  for (int iteration = 0; iteration < 30; ++iteration) {
+  for (int iteration = 0; iteration < corotational_limits::kHighamMaxIterations; ++iteration) {
     const Eigen::Matrix3d cofactors = cofactor_matrix(x);
     const double determinant = x.col(0).dot(cofactors.col(0));
     if (!(determinant > 0.0)) return false;
@@ -98,7 +99,7 @@ bool higham_rotation(const Eigen::Matrix3d& f, Eigen::Matrix3d& rotation) {
       rotation = x;
       return true;
     }
-    scaled = iteration < 6 && change > kUnscaledSquaredChange;
+    scaled = iteration < corotational_limits::kHighamScaledIterations && change > kUnscaledSquaredChange;
   }
   return false;
 }
@@ -112,10 +113,10 @@ bool higham_rotation(const Eigen::Matrix3d& f, Eigen::Matrix3d& rotation) {
 // when |E|_F <= 1/2 (strains up to about 20 %) and hands anything farther to Higham's iteration.
 // Stops after the update made with |E|_F <= 1e-6 (error then about 4e-13).
 bool newton_schulz_rotation(const Eigen::Matrix3d& f, Eigen::Matrix3d& rotation) {
-  constexpr double kLargestSquaredOrthogonalityError = 0.25;  // |E|_F <= 1/2
-  constexpr double kConvergedSquaredOrthogonalityError = 1e-12;
+  constexpr double kLargestSquaredOrthogonalityError = corotational_limits::kNewtonSchulzLargestSquaredError;
+  constexpr double kConvergedSquaredOrthogonalityError = corotational_limits::kNewtonSchulzConverged;
   Eigen::Matrix3d x = f;
-  for (int iteration = 0; iteration < 8; ++iteration) {
+  for (int iteration = 0; iteration < corotational_limits::kNewtonSchulzMaxIterations; ++iteration) {
     Eigen::Matrix3d orthogonality_error = x.transpose().lazyProduct(x);
     orthogonality_error.diagonal().array() -= 1.0;
     const double squared_error = orthogonality_error.squaredNorm();

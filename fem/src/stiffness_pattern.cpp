@@ -87,7 +87,7 @@ StiffnessPattern::StiffnessPattern(const TetMesh& mesh) : pattern_id_(next_patte
   for (std::size_t node = 0; node < num_nodes; ++node)
     for (NodeId other : neighbours_[node]) set_local_transposes(static_cast<NodeId>(node), other);
 
-  grow_with_headroom(tet_local_entries_, mesh.tet_slot_count());
+  grow_with_headroom(tet_block_columns_, mesh.tet_slot_count());
   grow_with_headroom(tet_nodes_, mesh.tet_slot_count(), kNoNodes);
   grow_with_headroom(slot_indexed_, mesh.tet_slot_count(), char{0});
   mesh.for_each_tet([&](TetId tet, const TetNodes& nodes) { index_tet(tet, nodes); });
@@ -107,23 +107,26 @@ void StiffnessPattern::set_local_transposes(NodeId i, NodeId j) {
 
 void StiffnessPattern::index_tet(TetId tet, const TetNodes& nodes) {
   const auto slot = static_cast<std::size_t>(tet);
-  auto& entries = tet_local_entries_[slot];
+  auto& columns = tet_block_columns_[slot];
   for (int a = 0; a < 4; ++a)
     for (int b = 0; b < 4; ++b)
-      for (int k = 0; k < 3; ++k)
-        for (int l = 0; l < 3; ++l)
-          entries[static_cast<std::size_t>((3 * b + l) * 12 + 3 * a + k)] = local_entry(nodes[a], nodes[b], k, l);
+      columns[static_cast<std::size_t>(4 * a + b)] = local_entry(nodes[a], nodes[b], 0, 0);
   tet_nodes_[slot] = nodes;
   slot_indexed_[slot] = 1;
 }
 
 std::array<int, 144> StiffnessPattern::tet_entries(TetId tet) const {
-  std::array<int, 144> entries = tet_local_entries(tet);
+  std::array<int, 144> entries{};
+  const auto& columns = tet_block_columns_[static_cast<std::size_t>(tet)];
   const TetNodes& nodes = tet_nodes_[static_cast<std::size_t>(tet)];
   for (int a = 0; a < 4; ++a) {
     const int offset = node_offset(nodes[a]);
-    for (int column = 0; column < 12; ++column)
-      for (int row = 3 * a; row < 3 * a + 3; ++row) entries[static_cast<std::size_t>(12 * column + row)] += offset;
+    const int width = node_row_width(nodes[a]);
+    for (int b = 0; b < 4; ++b)
+      for (int k = 0; k < 3; ++k)
+        for (int l = 0; l < 3; ++l)
+          entries[static_cast<std::size_t>((3 * b + l) * 12 + 3 * a + k)] =
+              offset + k * width + columns[static_cast<std::size_t>(4 * a + b)] + l;
   }
   return entries;
 }
@@ -168,8 +171,8 @@ PatternPatch StiffnessPattern::patch(const TetMesh& mesh, std::span<const TetId>
 
   // Slot bookkeeping: removed slots are forgotten, then added ones indexed (a re-used slot is in
   // both lists).
-  const std::size_t slots = std::max(mesh.tet_slot_count(), tet_local_entries_.size());
-  grow_with_headroom(tet_local_entries_, slots);
+  const std::size_t slots = std::max(mesh.tet_slot_count(), tet_block_columns_.size());
+  grow_with_headroom(tet_block_columns_, slots);
   grow_with_headroom(tet_nodes_, slots, kNoNodes);
   grow_with_headroom(slot_indexed_, slots, char{0});
   for (TetId tet : removed_tets) slot_indexed_[static_cast<std::size_t>(tet)] = 0;

@@ -17,7 +17,7 @@ softcut_add_test(fem_validation_sweeps
   LIBS softcut::fem
   LABELS long)
 softcut_add_test(fem_real_mesh_tests
-  SOURCES real_mesh_physics_test.cpp
+  SOURCES real_mesh_physics_test.cpp assembly_reference_test.cpp
   LIBS softcut::fem softcut::scenes)
 # The local update after a cut against a rebuild: random edits, and real cuts made by the cutter
 # on box meshes and the real meshes of ../shared/data.

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "softcut/fem/corotational_tet.h"
+#include "softcut/fem/corotational_tet_batch.h"
 #include "softcut/fem/polar_decomposition.h"
 #include "softcut/fem/tet_rest_data.h"
 
@@ -282,6 +283,176 @@ TEST(CorotationalTet, FlatAndCollapsedElementsStayFinite) {
   }
   EXPECT_TRUE(corotational_tet_tangent(rest, line, StiffnessMode::exact_tangent).used_warped_fallback);
   EXPECT_FALSE(corotational_tet_tangent(rest, flat, StiffnessMode::exact_tangent).used_warped_fallback);
+}
+
+// The batched kernel equals the scalar kernel on every lane. Each batch mixes lanes of five kinds:
+// near a rotation (Newton-Schulz, strains 1e-6 to 0.06) and far from it (stretches 1.9 / 0.45:
+// Higham's iteration), both in the batch; inverted and flat (signed SVD in the scalar kernel),
+// and collapsed to a line (SVD and the warped fallback of the exact tangent); batch sizes 1 to
+// kTetBatchWidth cover the tail of a tet list that is not a multiple of the width, and both
+// vector widths (two halves of 4 lanes: AVX2 / SSE2; 8: AVX-512, where the CPU has it) are
+// checked. Batch lanes run the scalar
+// kernel's iterations with the same stopping rules, in a different operation order, so they differ
+// by rounding only: 1e-12 relative to each quantity's scale. For the stiffness that is its norm;
+// rotation and determinant are of order 1 (absolute). Forces and energy are small differences of
+// large terms near rest (P = 2 mu (F - R) + ...), so their rounding is relative to the terms
+// before the cancellation: V (2 mu + 3 lambda) |F| |grad N| for forces and V mu |F|^2 for the
+// energy (at strain 1e-6 that is 1e6 times the force itself). Lanes the batch hands over must be
+// bitwise the scalar result.
+void expect_batch_equals_scalar(StiffnessMode mode);
+
+TEST_P(CorotationalTetModes, BatchedKernelEqualsTheScalarKernelOnEveryLane) {
+  for (int width : {4, 8}) {
+    if (width == 8 && tet_batch_vector_width() != 8) continue;  // no AVX-512 here
+    SCOPED_TRACE(::testing::Message() << width << " lanes per vector");
+    set_tet_batch_vector_width(width);
+    expect_batch_equals_scalar(GetParam());
+  }
+  set_tet_batch_vector_width(0);
+}
+
+TEST(CorotationalTetBatch, RejectsVectorWidthsItDoesNotHave) {
+  EXPECT_THROW(set_tet_batch_vector_width(2), std::invalid_argument);
+  EXPECT_THROW(set_tet_batch_vector_width(16), std::invalid_argument);
+}
+
+void expect_batch_equals_scalar(StiffnessMode mode) {
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  const std::array<Vec3, 4> points = reference_tet();
+  enum class Kind { near_rotation, far_from_rotation, inverted, flat, line };
+  constexpr std::array<Kind, 5> kKinds{Kind::near_rotation, Kind::far_from_rotation, Kind::inverted, Kind::flat,
+                                       Kind::line};
+  constexpr std::array<double, 4> kNearStrains{1e-6, 1e-3, 0.02, 0.06};
+  int batch_lanes = 0, scalar_lanes = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    TetBatchInput input;
+    input.size = 1 + trial % kTetBatchWidth;
+    std::array<TetRestData, kTetBatchWidth> rest;
+    std::array<Kind, kTetBatchWidth> kinds{};
+    for (int l = 0; l < input.size; ++l) {
+      // A different rest tet per lane (and materials), so lanes cannot be confused.
+      std::array<Vec3, 4> lane_points = points;
+      for (Vec3& p : lane_points) p += 0.05 * Vec3(uniform(rng), uniform(rng), uniform(rng));
+      rest[l] = compute_tet_rest_data(lane_points, LameParameters{.mu = kLame.mu * (1.0 + 0.5 * l),
+                                                                  .lambda = kLame.lambda * (1.0 - 0.1 * l)});
+      input.rest[l] = &rest[l];
+      const Kind kind = kinds[l] = kKinds[static_cast<std::size_t>(trial + 3 * l) % kKinds.size()];
+      const double strain = kind == Kind::near_rotation ? kNearStrains[static_cast<std::size_t>(trial) % 4] : 0.7;
+      Eigen::Matrix3d stretch = Eigen::Matrix3d::Identity();
+      for (int i = 0; i < 9; ++i) stretch(i) += strain * uniform(rng);
+      if (kind == Kind::far_from_rotation) stretch = Eigen::Vector3d(1.9, 1.0, 0.45).asDiagonal();
+      const Eigen::Matrix3d rotation = random_rotation(rng);
+      const Vec3 translation(uniform(rng), uniform(rng), uniform(rng));
+      TetPositions x;
+      for (int a = 0; a < 4; ++a) x.col(a) = lane_points[a];
+      if (kind == Kind::inverted) x.col(3) = x.col(0) - 0.5 * (x.col(3) - x.col(0));
+      if (kind == Kind::flat) x.row(2).setConstant(0.3);
+      if (kind == Kind::line) x.bottomRows(2).setZero();
+      for (int a = 0; a < 4; ++a) x.col(a) = rotation * stretch * x.col(a) + translation;
+      input.positions[l] = x;
+    }
+    CorotationalTetBatch tangent_batch, forces_batch;
+    corotational_tet_tangent_batch(input, mode, ElementModel::corotational, tangent_batch);
+    corotational_tet_forces_batch(input, ElementModel::corotational, forces_batch);
+    for (int l = 0; l < input.size; ++l) {
+      SCOPED_TRACE(::testing::Message() << "trial " << trial << ", lane " << l << ", kind "
+                                        << static_cast<int>(kinds[l]));
+      const CorotationalTetTangent expected = corotational_tet_tangent(rest[l], input.positions[l], mode);
+      const CorotationalTetTangent batched = tangent_batch.lane(l);
+      // Well-shaped lanes are the batch's; inverted, flat and collapsed ones the scalar kernel's.
+      const bool well_shaped = kinds[l] == Kind::near_rotation || kinds[l] == Kind::far_from_rotation;
+      EXPECT_EQ(tangent_batch.used_scalar_kernel[l], !well_shaped);
+      EXPECT_EQ(forces_batch.used_scalar_kernel[l], !well_shaped);
+      (tangent_batch.used_scalar_kernel[l] ? scalar_lanes : batch_lanes) += 1;
+      if (kinds[l] == Kind::line && mode == StiffnessMode::exact_tangent) {
+        EXPECT_TRUE(batched.used_warped_fallback);
+      }
+      EXPECT_EQ(batched.used_warped_fallback, expected.used_warped_fallback);
+      const double energy_scale =
+          rest[l].volume * rest[l].lame.mu * deformation_gradient(rest[l], input.positions[l]).squaredNorm();
+      EXPECT_LT((batched.rotation - expected.rotation).norm(), 1e-12);
+      const double force_scale = rest[l].volume * (2.0 * rest[l].lame.mu + 3.0 * rest[l].lame.lambda) *
+                                 deformation_gradient(rest[l], input.positions[l]).norm() *
+                                 rest[l].shape_gradients.norm();
+      EXPECT_LT((batched.forces - expected.forces).norm(), 1e-12 * force_scale);
+      EXPECT_LT(relative_difference(batched.stiffness, expected.stiffness), 1e-12);
+      EXPECT_NEAR(batched.elastic_energy, expected.elastic_energy, 1e-12 * energy_scale);
+      EXPECT_NEAR(batched.deformation_determinant, expected.deformation_determinant, 1e-12);
+      if (tangent_batch.used_scalar_kernel[l]) {
+        EXPECT_EQ(batched.forces, expected.forces);
+        EXPECT_EQ(batched.stiffness, expected.stiffness);
+      }
+      // The forces-only batch gives bitwise the same forces, rotation and energy.
+      const CorotationalTetTangent forces_only = forces_batch.lane(l);
+      EXPECT_EQ(forces_only.forces, batched.forces);
+      EXPECT_EQ(forces_only.rotation, batched.rotation);
+      EXPECT_EQ(forces_only.elastic_energy, batched.elastic_energy);
+      // The batch's K is exactly symmetric (its lower blocks are copies); the scalar one is to rounding.
+      if (!tangent_batch.used_scalar_kernel[l]) {
+        EXPECT_EQ(batched.stiffness, batched.stiffness.transpose().eval());
+      }
+    }
+  }
+  EXPECT_GE(batch_lanes, 55);
+  EXPECT_GE(scalar_lanes, 85);
+}
+
+TEST(CorotationalTetBatch, ARunOfOneLaneEqualsTheSameLaneInAFullBatchAndBadSizesThrow) {
+  // A lane's result does not depend on its neighbours or its position (threaded assembly relies
+  // on it to stay bitwise equal to serial): tet k alone equals tet k in a batch of four.
+  std::mt19937 rng(29);
+  const std::array<Vec3, 4> points = reference_tet();
+  const TetRestData rest = compute_tet_rest_data(points, kLame);
+  TetBatchInput full;
+  full.size = kTetBatchWidth;
+  for (int l = 0; l < kTetBatchWidth; ++l) {
+    full.rest[l] = &rest;
+    full.positions[l] = random_deformed(points, rng);
+  }
+  CorotationalTetBatch full_result;
+  corotational_tet_tangent_batch(full, StiffnessMode::exact_tangent, ElementModel::corotational, full_result);
+  for (int l = 0; l < kTetBatchWidth; ++l) {
+    TetBatchInput single;
+    single.size = 1;
+    single.rest[0] = &rest;
+    single.positions[0] = full.positions[l];
+    CorotationalTetBatch single_result;
+    corotational_tet_tangent_batch(single, StiffnessMode::exact_tangent, ElementModel::corotational, single_result);
+    EXPECT_EQ(single_result.lane(0).stiffness, full_result.lane(l).stiffness) << "lane " << l;
+    EXPECT_EQ(single_result.lane(0).forces, full_result.lane(l).forces) << "lane " << l;
+  }
+  TetBatchInput empty;
+  CorotationalTetBatch out;
+  EXPECT_THROW(corotational_tet_forces_batch(empty, ElementModel::corotational, out), std::invalid_argument);
+  full.size = kTetBatchWidth + 1;
+  EXPECT_THROW(corotational_tet_tangent_batch(full, StiffnessMode::warped, ElementModel::corotational, out),
+               std::invalid_argument);
+  full.size = 2;
+  full.rest[1] = nullptr;
+  EXPECT_THROW(corotational_tet_forces_batch(full, ElementModel::corotational, out), std::invalid_argument);
+}
+
+// ElementModel::linear goes through the scalar kernel lane by lane.
+TEST(CorotationalTetBatch, LinearModelLanesAreTheScalarKernels) {
+  std::mt19937 rng(31);
+  const std::array<Vec3, 4> points = reference_tet();
+  const TetRestData rest = compute_tet_rest_data(points, kLame);
+  TetBatchInput input;
+  input.size = 3;
+  for (int l = 0; l < input.size; ++l) {
+    input.rest[l] = &rest;
+    input.positions[l] = random_deformed(points, rng);
+  }
+  CorotationalTetBatch out;
+  corotational_tet_tangent_batch(input, StiffnessMode::exact_tangent, ElementModel::linear, out);
+  for (int l = 0; l < input.size; ++l) {
+    const CorotationalTetTangent expected =
+        corotational_tet_tangent(rest, input.positions[l], StiffnessMode::exact_tangent, ElementModel::linear);
+    EXPECT_TRUE(out.used_scalar_kernel[l]);
+    EXPECT_EQ(out.lane(l).stiffness, expected.stiffness);
+    EXPECT_EQ(out.lane(l).forces, expected.forces);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(BothModes, CorotationalTetModes,

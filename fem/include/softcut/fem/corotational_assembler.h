@@ -1,15 +1,18 @@
 #pragma once
 // Global elastic forces, energy and stiffness of an ElasticBody: gather 4 positions per tet, call
-// the corotational kernel, scatter into the global vector and the CSR matrix through the
-// pattern's precomputed entry indices.
+// the batched corotational kernel (corotational_tet_batch.h) on kTetBatchWidth tets at a time,
+// scatter into the global vector and the CSR matrix through the pattern's per-tet block
+// positions (StiffnessPattern::tet_block_columns).
 //
-// Threading by row ownership: the nodes are split into num_threads contiguous id ranges holding
-// about equal numbers of tet incidences; thread t evaluates every tet with a node in its range and
-// writes only the rows (forces and matrix rows) of its own nodes. Tets across a range boundary
-// are evaluated by both threads (a few percent more kernel calls), but there is no race and no
-// barrier, so a busy second core does not stall the first. Every entry receives its
-// contributions in increasing tet id order on any thread count: threaded results are bitwise
-// equal to the serial ones.
+// Threading by row ownership: the nodes are split into num_threads slabs along the longest axis
+// of the rest shape, holding about equal numbers of tet incidences; thread t evaluates every tet
+// with a node in its slab and clears and writes only the rows (forces and matrix rows) of its own
+// nodes. Tets across a slab boundary are evaluated by both threads (a cross-section's worth: on
+// two threads, 3.3 / 1.4 / 0.9 % of the tets of the 10 x 1 x 1 beam at 3.8k / 31k / 104k tets,
+// where contiguous node id ranges cost 31 / 14 / 9 %), but there is no race and no barrier, so a busy
+// second core does not stall the first. Every entry receives its contributions in increasing tet
+// id order on any thread count, and a batch lane's result does not depend on its batch: threaded
+// results are bitwise equal to the serial ones.
 
 #include <Eigen/Core>
 

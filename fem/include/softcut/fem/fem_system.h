@@ -51,7 +51,7 @@ struct SystemEnergies {
 // What FemSystem::apply_topology_change() did (the counters the coupling reports per cut).
 struct TopologyUpdateReport {
   std::size_t tets_recomputed = 0;  // tets whose rest data was computed (added, or with a moved node)
-  std::size_t tets_reindexed = 0;   // tets whose 144 matrix entry indices were searched anew
+  std::size_t tets_reindexed = 0;   // tets whose 16 block positions (tet_block_columns) were searched anew
   std::size_t nodes_touched = 0;    // nodes whose mass and external force were recomputed
   int rows_patched = 0;             // matrix rows rebuilt in the pattern (3 per rewritten node)
   bool pattern_changed = false;     // the linear solver must redo its symbolic analysis

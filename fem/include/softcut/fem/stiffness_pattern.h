@@ -1,7 +1,7 @@
 #pragma once
 // The sparsity pattern of every global FEM matrix (stiffness, consistent mass, system matrix) and,
-// per tet, where its 144 element entries live in the value array: assembly is a scatter with no
-// search.
+// per tet, where its 144 element entries live in the value array (16 block positions, see
+// tet_block_columns): assembly is a scatter with no search.
 //
 // Layout: node-block CSR. Row 3 i + k holds, for each node j adjacent to node i (sharing a live
 // tet, or j = i) in increasing id order, the columns 3 j, 3 j + 1, 3 j + 2. Every node has its
@@ -26,8 +26,8 @@ struct PatternPatch {
   std::vector<char> node_rewritten;    // per node after the patch: 1 if rewritten
   std::vector<int> old_node_offsets;   // per node before the patch: first value index of its rows
   std::vector<int> new_node_offsets;   // per node after it (both empty when the pattern is unchanged)
-  std::size_t tets_reindexed = 0;      // tets whose 144 entry indices were searched anew (added
-                                       // ones and those with a rewritten node)
+  std::size_t tets_reindexed = 0;      // tets whose entry indices (tet_block_columns) were searched
+                                       // anew (added ones and those with a rewritten node)
   int rows_patched() const { return 3 * static_cast<int>(rewritten_nodes.size()); }
 };
 
@@ -57,7 +57,7 @@ class StiffnessPattern {
 
   int num_dofs() const { return num_dofs_; }
   // Tet slots of the mesh when the pattern was built or last patched.
-  std::size_t num_tet_slots() const { return tet_local_entries_.size(); }
+  std::size_t num_tet_slots() const { return tet_block_columns_.size(); }
   int num_entries() const { return static_cast<int>(column_indices_.size()); }
 
   // A matrix of this pattern with all values zero. Matrices made here share the pattern exactly
@@ -66,16 +66,24 @@ class StiffnessPattern {
 
   // For tet slot `tet`: entry (c * 12 + r) is the value-array index of element entry (r, c),
   // i.e. of global entry (dof of local row r, dof of local column c). Only for tets live when the
-  // pattern was built or last patched. (Returned by value: the pattern stores indices relative
-  // to node blocks, see tet_local_entries, so that a patch leaves untouched tets alone.)
+  // pattern was built or last patched. (Computed on call from tet_block_columns.)
   std::array<int, 144> tet_entries(TetId tet) const;
-  // The same index minus node_offset(node of local row r): unchanged by a patch unless a node
-  // of the tet had its rows rewritten. Assembly adds the four node offsets.
-  const std::array<int, 144>& tet_local_entries(TetId tet) const {
-    return tet_local_entries_[static_cast<std::size_t>(tet)];
+  // What the pattern stores per tet instead of 144 indices: for local nodes a, b, entry 4 a + b
+  // is the position of node b's 3 columns within the rows of node a,
+  //   3 rank(nodes[b] in N(nodes[a])),
+  // so element entry (3 a + k, 3 b + l) sits at
+  //   node_offset(nodes[a]) + k * node_row_width(nodes[a]) + tet_block_columns(tet)[4 a + b] + l.
+  // 64 bytes per tet (a cache line) instead of 576. Unchanged by a patch unless a node of the tet
+  // had its rows rewritten.
+  const std::array<int, 16>& tet_block_columns(TetId tet) const {
+    return tet_block_columns_[static_cast<std::size_t>(tet)];
   }
   // Value-array index of the first entry of node `node`'s rows (= row_offsets()[3 node]).
   int node_offset(NodeId node) const { return row_offsets_[3 * static_cast<std::size_t>(node)]; }
+  // Entries in each of the 3 rows of node `node`: 3 |N(node)|.
+  int node_row_width(NodeId node) const {
+    return row_offsets_[3 * static_cast<std::size_t>(node) + 1] - row_offsets_[3 * static_cast<std::size_t>(node)];
+  }
   // Value-array index of the diagonal entry of `dof`.
   int diagonal_entry(int dof) const {
     return row_offsets_[static_cast<std::size_t>(dof)] + 3 * self_ranks_[static_cast<std::size_t>(dof / 3)] + dof % 3;
@@ -104,10 +112,10 @@ class StiffnessPattern {
   std::vector<int> column_indices_;  // sorted within each row
   std::vector<int> local_transposed_;  // per entry: index of its transpose within its column node's block
   std::vector<int> self_ranks_;        // per node: rank of i in N(i)
-  std::vector<std::array<int, 144>> tet_local_entries_;  // per tet slot
+  std::vector<std::array<int, 16>> tet_block_columns_;  // per tet slot
   std::vector<std::vector<NodeId>> neighbours_;  // per node: sorted N(i), i included
   std::vector<TetNodes> tet_nodes_;              // per tet slot (invalid nodes for never-live slots)
-  std::vector<char> slot_indexed_;               // per tet slot: tet_local_entries_ holds its indices
+  std::vector<char> slot_indexed_;               // per tet slot: tet_block_columns_ holds its indices
   std::uint64_t pattern_id_ = 0;
   std::vector<int> spare_columns_, spare_transposed_;  // the previous layout, during a patch
 };
