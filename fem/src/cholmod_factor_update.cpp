@@ -1,8 +1,11 @@
 #include "cholmod_factor_update.h"
 
+#include <dlfcn.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 
@@ -12,7 +15,11 @@ namespace softcut::fem::detail {
 namespace {
 
 // A view of the CSR arrays as CHOLMOD CSC: the matrix is symmetric and stored in full, so the
-// CSR of A is the CSC of A^T = A; stype = -1 makes CHOLMOD read only the lower triangle.
+// CSR of A is the CSC of A^T = A; stype = +1 makes CHOLMOD read only the upper triangle. Upper,
+// not lower: with a fill-reducing permutation, cholmod_factorize builds the lower triangle of
+// P A P^T that its supernodal factorisation reads with one permuted transpose from an upper
+// matrix and with two from a lower one (cholmod_factorize.c). On the 20k-dof beam the
+// transposes fell from 6-7% to 4% of the samples of a step.
 cholmod_sparse as_cholmod(const SparseMatrix& matrix) {
   cholmod_sparse view{};
   view.nrow = static_cast<std::size_t>(matrix.rows());
@@ -21,7 +28,7 @@ cholmod_sparse as_cholmod(const SparseMatrix& matrix) {
   view.p = const_cast<int*>(matrix.outerIndexPtr());
   view.i = const_cast<int*>(matrix.innerIndexPtr());
   view.x = const_cast<double*>(matrix.valuePtr());
-  view.stype = -1;
+  view.stype = 1;
   view.itype = CHOLMOD_INT;
   view.xtype = CHOLMOD_REAL;
   view.dtype = CHOLMOD_DOUBLE;
@@ -29,6 +36,69 @@ cholmod_sparse as_cholmod(const SparseMatrix& matrix) {
   view.packed = 1;
   return view;
 }
+
+// CHOLMOD 3 (SuiteSparse 5) runs loops of its supernodal factorisation (the scatter of each
+// supernode's updates) in OpenMP regions with a compile-time num_threads(CHOLMOD_OMP_NUM_THREADS)
+// = 4, whatever the machine has. On 2 cores the 4 threads' fork and join at every supernode made
+// a 20k-dof factorisation 4-5x slower than serial (500 ms instead of ~100 ms of wall time on
+// the n = 8 beam of benchmarks/step_breakdown_benchmark.cpp; its CPU time was half the wall
+// time: threads waiting for descheduled threads). The bulk of the work, dense BLAS-3 on the
+// supernodes, is threaded by the BLAS itself, so CHOLMOD's own loops are run serially: while a
+// SerialOpenMpScope lives, OpenMP parallel regions are inactive (max-active-levels 0, OpenMP
+// 5.1 sec. 2.6.1: a region beyond that level gets one thread). The library is not compiled
+// with OpenMP, so the runtime's two entry points are looked up in the process, where CHOLMOD
+// has brought its runtime (libgomp); without one there is nothing to limit. Scopes nest and may
+// be entered from several threads: the first in saves the setting, the last out restores it.
+class SerialOpenMpScope {
+ public:
+  SerialOpenMpScope() {
+    const Runtime& runtime = openmp_runtime();
+    if (runtime.set_max_active_levels == nullptr) return;
+    const std::lock_guard lock(mutex());
+    if (depth()++ == 0) {
+      saved_levels() = runtime.get_max_active_levels();
+      runtime.set_max_active_levels(0);
+    }
+  }
+  ~SerialOpenMpScope() {
+    const Runtime& runtime = openmp_runtime();
+    if (runtime.set_max_active_levels == nullptr) return;
+    const std::lock_guard lock(mutex());
+    if (--depth() == 0) runtime.set_max_active_levels(saved_levels());
+  }
+  SerialOpenMpScope(const SerialOpenMpScope&) = delete;
+  SerialOpenMpScope& operator=(const SerialOpenMpScope&) = delete;
+
+ private:
+  struct Runtime {
+    void (*set_max_active_levels)(int) = nullptr;
+    int (*get_max_active_levels)() = nullptr;
+  };
+  static const Runtime& openmp_runtime() {
+    static const Runtime runtime = [] {
+      Runtime found;
+      // dlsym returns void*; POSIX guarantees it converts to a function pointer.
+      found.set_max_active_levels =
+          reinterpret_cast<void (*)(int)>(dlsym(RTLD_DEFAULT, "omp_set_max_active_levels"));
+      found.get_max_active_levels = reinterpret_cast<int (*)()>(dlsym(RTLD_DEFAULT, "omp_get_max_active_levels"));
+      if (found.get_max_active_levels == nullptr) found.set_max_active_levels = nullptr;
+      return found;
+    }();
+    return runtime;
+  }
+  static std::mutex& mutex() {
+    static std::mutex instance;
+    return instance;
+  }
+  static int& depth() {
+    static int instance = 0;
+    return instance;
+  }
+  static int& saved_levels() {
+    static int instance = 0;
+    return instance;
+  }
+};
 
 // Diagonal of column `column` of a simplicial LDL' factor: D(column).
 double ldl_pivot(const cholmod_factor& factor, int column) {
@@ -82,12 +152,13 @@ void ModifiableCholmodFactor::fill_padded_matrix(const SparseMatrix& matrix) {
 }
 
 void ModifiableCholmodFactor::analyze(const SparseMatrix& matrix) {
+  const SerialOpenMpScope serial_cholmod;
   if (factor_ != nullptr) cholmod_free_factor(&factor_, &common_);
   if (padded_ != nullptr) cholmod_free_sparse(&padded_, &common_);
   const int n = static_cast<int>(matrix.rows());
   const std::size_t spare = static_cast<std::size_t>(capacity_ - n);
   padded_ = cholmod_allocate_sparse(static_cast<std::size_t>(capacity_), static_cast<std::size_t>(capacity_),
-                                    static_cast<std::size_t>(matrix.nonZeros()) + spare, 1, 1, -1, CHOLMOD_REAL,
+                                    static_cast<std::size_t>(matrix.nonZeros()) + spare, 1, 1, 1, CHOLMOD_REAL,
                                     &common_);
   if (padded_ == nullptr) throw LinearSolverError(owner_ + ": out of memory for the padded matrix");
   fill_padded_matrix(matrix);
@@ -121,12 +192,16 @@ void ModifiableCholmodFactor::analyze(const SparseMatrix& matrix) {
   for (int position = 0; position < capacity_; ++position) position_of_row_[static_cast<std::size_t>(perm[position])] = position;
   modified_since_analysis_ = false;
 
-  // For the cost model: the elimination tree of P A P^T (from its upper triangle, the
-  // transpose of the permuted lower one) and, per position, the entries of L on its path to
+  // For the cost model: the elimination tree of P A P^T (cholmod_etree reads an upper
+  // triangle: the permuted transpose of the upper padded matrix is the lower triangle of
+  // P A P^T, and its transpose the upper one) and, per position, the entries of L on its path to
   // the root (column counts of the analysis), summed from the root down: the tree is in
   // topological order (a parent comes after its children).
   factorization_flops_ = common_.fl;
-  cholmod_sparse* permuted_upper = cholmod_ptranspose(padded_, 0, permutation.data(), nullptr, 0, &common_);
+  cholmod_sparse* permuted_lower = cholmod_ptranspose(padded_, 0, permutation.data(), nullptr, 0, &common_);
+  cholmod_sparse* permuted_upper =
+      permuted_lower != nullptr ? cholmod_ptranspose(permuted_lower, 0, nullptr, nullptr, 0, &common_) : nullptr;
+  if (permuted_lower != nullptr) cholmod_free_sparse(&permuted_lower, &common_);
   tree_parent_.assign(static_cast<std::size_t>(capacity_), -1);
   if (permuted_upper == nullptr || !cholmod_etree(permuted_upper, tree_parent_.data(), &common_)) {
     if (permuted_upper != nullptr) cholmod_free_sparse(&permuted_upper, &common_);
@@ -147,6 +222,7 @@ void ModifiableCholmodFactor::factorize(const SparseMatrix& matrix, int spare_ro
   if (!matrix.isCompressed() || matrix.rows() != matrix.cols())
     throw std::invalid_argument(owner_ + ": need a square compressed matrix");
   if (spare_rows < 0) throw std::invalid_argument(owner_ + ": spare_rows must be >= 0");
+  const SerialOpenMpScope serial_cholmod;
   valid_ = false;
   const int n = static_cast<int>(matrix.rows());
   const bool reuse_analysis = same_pattern && factor_ != nullptr && !modified_since_analysis_ &&
@@ -206,6 +282,7 @@ FactorModification ModifiableCholmodFactor::modify(const SparseMatrix& matrix, s
     return FactorModification::needs_full_factorization;
   if (changed_rows.empty()) return FactorModification::modified;
   if (modification_cost_ratio(changed_rows) > limits_.max_cost_ratio) return FactorModification::needs_full_factorization;
+  const SerialOpenMpScope serial_cholmod;
 
   // Modify needs a simplicial LDL' factor, unpacked so that its columns can grow.
   if (factor_->is_super || factor_->is_ll) {
@@ -282,6 +359,7 @@ FactorModification ModifiableCholmodFactor::modify(const SparseMatrix& matrix, s
 void ModifiableCholmodFactor::solve(const Eigen::VectorXd& rhs, Eigen::VectorXd& solution) {
   if (!valid_) throw LinearSolverError(owner_ + ": solve without a valid factor");
   if (rhs.size() != rows_) throw std::invalid_argument(owner_ + ": rhs has the wrong size");
+  const SerialOpenMpScope serial_cholmod;
   if (padded_rhs_ == nullptr || padded_rhs_->nrow != static_cast<std::size_t>(capacity_)) {
     if (padded_rhs_ != nullptr) cholmod_free_dense(&padded_rhs_, &common_);
     padded_rhs_ = cholmod_zeros(static_cast<std::size_t>(capacity_), 1, CHOLMOD_REAL, &common_);

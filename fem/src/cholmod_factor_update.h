@@ -96,7 +96,7 @@ class ModifiableCholmodFactor {
   FactorModificationLimits limits_;
   cholmod_common common_{};
   cholmod_factor* factor_ = nullptr;
-  cholmod_sparse* padded_ = nullptr;   // [A 0; 0 I], CSC, lower triangle read (stype -1)
+  cholmod_sparse* padded_ = nullptr;   // [A 0; 0 I], CSC, upper triangle read (stype +1)
   cholmod_dense* padded_rhs_ = nullptr;
   cholmod_dense* padded_solution_ = nullptr;
   cholmod_dense* solve_workspace_y_ = nullptr;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <string>
 
 #include "linear_solver_backends.h"
 #include "named_factory_registry.h"
@@ -39,6 +40,9 @@ std::unique_ptr<LinearSolver> make_linear_solver(std::string_view name,
   if (!(options.relative_tolerance > 0.0) || options.max_iterations < 0)
     throw std::invalid_argument("make_linear_solver: relative_tolerance must be > 0 and "
                                 "max_iterations >= 0");
+  if (!(options.preconditioner_refresh_growth >= 0.0) || !std::isfinite(options.preconditioner_refresh_growth))
+    throw std::invalid_argument("make_linear_solver: preconditioner_refresh_growth must be finite and >= 0 (got " +
+                                std::to_string(options.preconditioner_refresh_growth) + ")");
   return factory(options);
 }
 

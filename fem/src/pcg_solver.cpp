@@ -1,11 +1,16 @@
-// The "pcg-jacobi" and "pcg-ic" linear solvers: preconditioned conjugate gradients
+// The "pcg-jacobi", "pcg-ic" and "pcg-factor" linear solvers: preconditioned conjugate gradients
 // (Saad, Iterative Methods for Sparse Linear Systems, 2nd ed., Algorithm 9.1) with warm start.
+//
+// Where the time goes (one backward Euler step of a 20k-dof beam, benchmarks/
+// step_breakdown_benchmark.cpp): the products A p, about 80% of a Jacobi PCG solve. They read
+// the lower triangle of the (symmetric, stored in full) matrix only (SymmetricProduct).
 
 #include <Eigen/IterativeLinearSolvers>
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <vector>
 
 #include "cholmod_factor_update.h"
 #include "linear_solver_backends.h"
@@ -13,31 +18,116 @@
 namespace softcut::fem::detail {
 namespace {
 
+// y = A x for a symmetric A stored in full (CSR, sorted columns), from its lower triangle only:
+// row i adds a_ij x_j to y_i and a_ij x_i to y_j for every j < i, and a_ii x_i to y_i. Half the
+// matrix is read, each entry read serving two multiply-adds. On the 20k-dof beam of the step
+// benchmark (778k entries) a product alone takes 0.40 ms against 0.52 ms for Eigen's product of
+// the full matrix (best of 300), but inside PCG, where the matrix stays in cache between
+// products, the solve gains only 5-10% (pcg-jacobi 7.1 against 7.4 ms of thread CPU time for 12
+// iterations; 3 x 3 node blocks were no faster). The sums are those of A x in another order,
+// and a_ji is taken as a_ij: the result equals A x to rounding for a matrix symmetric to
+// rounding (assembled ones are; the solvers' interface requires symmetry, and CHOLMOD reads one
+// triangle alone as well). A matrix that is not compressed or lacks a diagonal entry in some
+// row is multiplied by Eigen's product of the full matrix.
+class SymmetricProduct {
+ public:
+  // Finds the diagonal of every row (again only when the pattern changed).
+  void set_matrix(const SparseMatrix& matrix, bool pattern_changed) {
+    matrix_ = &matrix;
+    if (!pattern_changed && analysed_rows_ == matrix.rows()) return;
+    analysed_rows_ = matrix.rows();
+    has_every_diagonal_ = find_diagonals(matrix);
+  }
+
+  void apply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const {
+    const SparseMatrix& a = *matrix_;
+    if (!has_every_diagonal_) {
+      y.noalias() = a * x;
+      return;
+    }
+    const int rows = static_cast<int>(a.rows());
+    const int* row_start = a.outerIndexPtr();
+    const int* columns = a.innerIndexPtr();
+    const double* values = a.valuePtr();
+    const double* in = x.data();
+    y.setZero(rows);
+    double* out = y.data();
+    for (int row = 0; row < rows; ++row) {
+      const int diagonal = diagonal_position_[static_cast<std::size_t>(row)];
+      const double x_row = in[row];
+      double sum = values[diagonal] * x_row;
+      for (int e = row_start[row]; e < diagonal; ++e) {
+        const int column = columns[e];
+        sum += values[e] * in[column];
+        out[column] += values[e] * x_row;
+      }
+      out[row] += sum;
+    }
+  }
+
+ private:
+  bool find_diagonals(const SparseMatrix& matrix) {
+    const int rows = static_cast<int>(matrix.rows());
+    if (!matrix.isCompressed() || matrix.cols() != rows) return false;
+    diagonal_position_.assign(static_cast<std::size_t>(rows), 0);
+    const int* row_start = matrix.outerIndexPtr();
+    const int* columns = matrix.innerIndexPtr();
+    for (int row = 0; row < rows; ++row) {
+      const int* end = columns + row_start[row + 1];
+      const int* found = std::lower_bound(columns + row_start[row], end, row);
+      if (found == end || *found != row) return false;
+      diagonal_position_[static_cast<std::size_t>(row)] = static_cast<int>(found - columns);
+    }
+    return true;
+  }
+
+  const SparseMatrix* matrix_ = nullptr;
+  Eigen::Index analysed_rows_ = -1;
+  std::vector<int> diagonal_position_;  // per row: the index of its diagonal entry
+  bool has_every_diagonal_ = false;
+};
+
 // z = P^-1 r for a symmetric positive definite approximation P of A.
 class Preconditioner {
  public:
   virtual ~Preconditioner() = default;
-  // Prepares P for `matrix` and records the work in `counters` (numeric_factorizations counts
-  // the builds; a preconditioner kept across setups adds its modifications).
-  virtual void compute(const SparseMatrix& matrix, LinearSolverCounters& counters) = 0;
+  // Prepares P for `matrix` (whose pattern differs from the last one's if `pattern_changed`) and
+  // records the work in `counters` (numeric_factorizations counts the builds; a preconditioner
+  // kept across setups adds its modifications or its reuses).
+  virtual void compute(const SparseMatrix& matrix, bool pattern_changed, LinearSolverCounters& counters) = 0;
   virtual void apply(const Eigen::VectorXd& residual, Eigen::VectorXd& result) = 0;
   // The system changed (a cut): anything kept across compute() calls is out of date in the
   // rows the change names.
   virtual void invalidate(const LinearSystemChange& change) { (void)change; }
+  // The PCG iterations a solve with this preconditioner took (a kept one may decide to rebuild).
+  virtual void record_solve(int iterations) { (void)iterations; }
 };
 
 class JacobiPreconditioner final : public Preconditioner {
  public:
-  void compute(const SparseMatrix& matrix, LinearSolverCounters& counters) override {
-    inverse_diagonal_ = matrix.diagonal();
-    for (Eigen::Index i = 0; i < inverse_diagonal_.size(); ++i) {
-      if (!(inverse_diagonal_(i) > 0.0)) {
+  void compute(const SparseMatrix& matrix, bool pattern_changed, LinearSolverCounters& counters) override {
+    // Where each row's diagonal entry is (-1: not stored) is found once per pattern.
+    const int rows = static_cast<int>(matrix.rows());
+    if (pattern_changed || diagonal_position_.size() != static_cast<std::size_t>(rows)) {
+      diagonal_position_.assign(static_cast<std::size_t>(rows), -1);
+      const int* row_start = matrix.outerIndexPtr();
+      const int* stored = matrix.innerNonZeroPtr();  // null when compressed
+      for (int row = 0; row < rows; ++row) {
+        const int end = stored != nullptr ? row_start[row] + stored[row] : row_start[row + 1];
+        for (int e = row_start[row]; e < end; ++e)
+          if (matrix.innerIndexPtr()[e] == row) diagonal_position_[static_cast<std::size_t>(row)] = e;
+      }
+    }
+    inverse_diagonal_.resize(rows);
+    for (int i = 0; i < rows; ++i) {
+      const int position = diagonal_position_[static_cast<std::size_t>(i)];
+      const double diagonal = position >= 0 ? matrix.valuePtr()[position] : 0.0;
+      if (!(diagonal > 0.0)) {
         std::ostringstream message;
-        message << "pcg-jacobi: matrix is not positive definite (diagonal " << i << " = "
-                << inverse_diagonal_(i) << ")";
+        message << "pcg-jacobi: matrix is not positive definite (diagonal " << i << " = " << diagonal << ")";
         throw LinearSolverError(message.str());
       }
-      inverse_diagonal_(i) = 1.0 / inverse_diagonal_(i);
+      inverse_diagonal_(i) = 1.0 / diagonal;
     }
     ++counters.numeric_factorizations;
   }
@@ -46,25 +136,67 @@ class JacobiPreconditioner final : public Preconditioner {
   }
 
  private:
+  std::vector<int> diagonal_position_;
   Eigen::VectorXd inverse_diagonal_;
 };
 
 // Eigen's IncompleteCholesky: the pattern of the lower triangle (plus Eigen's fill rule), AMD
-// ordering, and a diagonal shift that Eigen raises until the factorisation succeeds.
+// ordering (computed once per pattern), and a diagonal shift that Eigen raises until the
+// factorisation succeeds. Building it costs far more than the PCG iterations it saves in one
+// solve (about 80 ms of CPU time against 2 ms per iteration on the 20k-dof beam of the step
+// benchmark, whose solves take 3 iterations with a fresh factor, 4-5 with a kept one), so the
+// factor is kept across setups of the same pattern, as the preconditioner of the later
+// matrices (a backward Euler step changes A little): it is still SPD, so PCG converges to the
+// same tolerance, in more iterations as A drifts. It is rebuilt at the next setup once a solve
+// needed more than LinearSolverOptions::preconditioner_refresh_growth times the iterations of
+// the first solve after its build, plus one (and after a topology change, or a new pattern).
 class IncompleteCholeskyPreconditioner final : public Preconditioner {
  public:
-  void compute(const SparseMatrix& matrix, LinearSolverCounters& counters) override {
-    factor_.compute(as_column_major(matrix));
+  explicit IncompleteCholeskyPreconditioner(double refresh_growth) : refresh_growth_(refresh_growth) {}
+
+  void compute(const SparseMatrix& matrix, bool pattern_changed, LinearSolverCounters& counters) override {
+    const bool reuse = built_ && !pattern_changed && !stale_ && refresh_growth_ > 0.0;
+    if (reuse) {
+      ++counters.preconditioner_reuses;
+      return;
+    }
+    built_ = false;
+    const auto view = as_column_major(matrix);
+    if (pattern_changed || !analysed_) {
+      factor_.analyzePattern(view);
+      analysed_ = true;
+    }
+    factor_.factorize(view);
     if (factor_.info() != Eigen::Success)
       throw LinearSolverError("pcg-ic: incomplete Cholesky factorisation failed");
     ++counters.numeric_factorizations;
+    built_ = true;
+    stale_ = false;
+    reference_iterations_ = 0;
   }
   void apply(const Eigen::VectorXd& residual, Eigen::VectorXd& result) override {
     result = factor_.solve(residual);
   }
+  void invalidate(const LinearSystemChange& change) override {
+    stale_ = true;
+    if (change.pattern_changed) analysed_ = false;
+  }
+  void record_solve(int iterations) override {
+    if (iterations == 0) return;  // a zero right-hand side says nothing of the preconditioner
+    if (reference_iterations_ == 0) {
+      reference_iterations_ = iterations;
+    } else if (iterations > refresh_growth_ * reference_iterations_ + 1.0) {
+      stale_ = true;
+    }
+  }
 
  private:
+  double refresh_growth_;
   Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::AMDOrdering<int>> factor_;
+  bool analysed_ = false;   // the ordering is that of the current pattern
+  bool built_ = false;      // factor_ holds a successful factorisation
+  bool stale_ = false;      // rebuild at the next compute()
+  int reference_iterations_ = 0;  // of the first solve after the build (0: none yet)
 };
 
 // The factor of a constant matrix C: the first matrix seen (e.g. M + h^2 K0 at rest) is
@@ -78,9 +210,7 @@ class ConstantFactorPreconditioner final : public Preconditioner {
  public:
   explicit ConstantFactorPreconditioner(const LinearSolverOptions& options) : options_(options) {}
 
-  void compute(const SparseMatrix& matrix, LinearSolverCounters& counters) override {
-    // changed() also records the pattern, so it is evaluated first.
-    const bool pattern_changed = pattern_.changed(matrix);
+  void compute(const SparseMatrix& matrix, bool pattern_changed, LinearSolverCounters& counters) override {
     if (pending_change_) {
       pending_change_ = false;
       update_after_change(matrix, counters);
@@ -170,7 +300,6 @@ class ConstantFactorPreconditioner final : public Preconditioner {
   LinearSolverOptions options_;
   ModifiableCholmodFactor factor_{"pcg-factor", FactorModificationLimits{.max_cost_ratio = options_.max_modification_cost_ratio}};
   SparseMatrix constant_;  // C, the matrix the factor is of
-  PatternMemory pattern_;
   bool pending_change_ = false;
   LinearSystemChange change_;  // the changes since the last compute(), if pending_change_
 };
@@ -186,8 +315,10 @@ class PcgSolver final : public LinearSolver {
   void setup(const SparseMatrix& matrix) override {
     if (matrix.rows() != matrix.cols()) throw std::invalid_argument(name_ + ": matrix is not square");
     matrix_ = &matrix;
-    if (pattern_.changed(matrix)) ++counters_.symbolic_analyses;
-    preconditioner_->compute(matrix, counters_);
+    const bool pattern_changed = pattern_.changed(matrix);
+    if (pattern_changed) ++counters_.symbolic_analyses;
+    product_.set_matrix(matrix, pattern_changed);
+    preconditioner_->compute(matrix, pattern_changed, counters_);
   }
 
   void notify_topology_change(bool pattern_changed) override {
@@ -201,6 +332,7 @@ class PcgSolver final : public LinearSolver {
 
   LinearSolveReport solve(const Eigen::VectorXd& rhs, Eigen::VectorXd& solution) override {
     if (matrix_ == nullptr) throw LinearSolverError(name_ + ": solve() before setup()");
+    if (rhs.size() != matrix_->rows()) throw std::invalid_argument(name_ + ": rhs has the wrong size");
     if (!rhs.allFinite()) throw LinearSolverError(name_ + ": the right-hand side is not finite");
     const SparseMatrix& a = *matrix_;
     if (solution.size() != rhs.size() || !solution.allFinite()) solution.setZero(rhs.size());
@@ -215,7 +347,13 @@ class PcgSolver final : public LinearSolver {
     const int max_iterations =
         options_.max_iterations > 0 ? options_.max_iterations : static_cast<int>(rhs.size());
 
-    Eigen::VectorXd residual = rhs - a * solution;
+    // The work vectors are members: a solve allocates nothing once they have the size.
+    Eigen::VectorXd& residual = residual_;
+    Eigen::VectorXd& preconditioned = preconditioned_;
+    Eigen::VectorXd& direction = direction_;
+    Eigen::VectorXd& a_direction = a_direction_;
+    product_.apply(solution, a_direction);
+    residual = rhs - a_direction;
     // A warm start farther from the solution than zero is dropped: it only costs iterations, and
     // when b is tiny against A x0 (a body at rest, where b is roundoff) the target tol |b| lies
     // below the rounding of A x0 and could never be reached from it.
@@ -223,14 +361,13 @@ class PcgSolver final : public LinearSolver {
       solution.setZero();
       residual = rhs;
     }
-    Eigen::VectorXd preconditioned, direction, a_direction;
     preconditioner_->apply(residual, preconditioned);
     direction = preconditioned;
     double rz = residual.dot(preconditioned);
     double residual_norm = residual.norm();
     int iteration = 0;
     while (residual_norm > target && iteration < max_iterations) {
-      a_direction.noalias() = a * direction;
+      product_.apply(direction, a_direction);
       const double curvature = direction.dot(a_direction);
       if (!(curvature > 0.0)) {
         std::ostringstream message;
@@ -247,12 +384,13 @@ class PcgSolver final : public LinearSolver {
       if (!std::isfinite(rz_next) || !std::isfinite(residual_norm))
         throw LinearSolverError(name_ + ": breakdown (non-finite residual at iteration " +
                                 std::to_string(iteration) + ")");
-      direction = preconditioned + (rz_next / rz) * direction;
+      direction = preconditioned + (rz_next / rz) * direction;  // elementwise: no aliasing
       rz = rz_next;
       ++iteration;
     }
     // The recurrence residual drifts from the true one; report the true one.
     const double true_residual = checked_relative_residual(name_.c_str(), a, rhs, solution);
+    preconditioner_->record_solve(iteration);
     return {.converged = residual_norm <= target,
             .iterations = iteration,
             .relative_residual = true_residual};
@@ -264,6 +402,8 @@ class PcgSolver final : public LinearSolver {
   LinearSolverOptions options_;
   const SparseMatrix* matrix_ = nullptr;
   PatternMemory pattern_;
+  SymmetricProduct product_;
+  Eigen::VectorXd residual_, preconditioned_, direction_, a_direction_;
 };
 
 }  // namespace
@@ -278,7 +418,7 @@ std::unique_ptr<LinearSolver> make_pcg_constant_factor_solver(const LinearSolver
 }
 
 std::unique_ptr<LinearSolver> make_pcg_incomplete_cholesky_solver(const LinearSolverOptions& options) {
-  return std::make_unique<PcgSolver>("pcg-ic", std::make_unique<IncompleteCholeskyPreconditioner>(),
+  return std::make_unique<PcgSolver>("pcg-ic", std::make_unique<IncompleteCholeskyPreconditioner>(options.preconditioner_refresh_growth),
                                      options);
 }
 

@@ -83,6 +83,38 @@ TEST_P(EveryIntegrator, KeepsConstrainedNodesOnTheirTargetsAndAdvancesTime) {
   EXPECT_TRUE(some_free_node_moved_down);
 }
 
+// Backward Euler with every linear solver follows the same trajectory: 20 steps of the falling
+// clamped beam with each solver end within 1e-6 (relative to the displacement) of the direct
+// solver's, PCG solving to 1e-9 (the solvers' tolerance times a system condition ~1e2, summed
+// over the steps, stays well below). pcg-ic keeps its incomplete factor across the steps
+// (preconditioner_refresh_growth) and must land where the others do; it must have reused it.
+TEST(BackwardEuler, EveryLinearSolverFollowsTheSameTrajectory) {
+  const TetMesh mesh = tiny_beam();
+  const auto system = testing::make_clamped_system(mesh, beam_options());
+  const auto run = [&](const std::string& solver, double refresh_growth, int* reuses) {
+    IntegratorOptions options;
+    options.linear_solver = solver;
+    options.linear_solver_options.relative_tolerance = 1e-9;
+    options.linear_solver_options.preconditioner_refresh_growth = refresh_growth;
+    auto integrator = make_integrator("backward-euler", options);
+    FemState state = make_rest_state(mesh);
+    for (int step = 0; step < 20; ++step) EXPECT_TRUE(integrator->step(*system, state, 1e-2).converged) << solver;
+    if (reuses != nullptr) *reuses = integrator->linear_solver()->counters().preconditioner_reuses;
+    return state.positions;
+  };
+  const Eigen::VectorXd rest = make_rest_state(mesh).positions;
+  const Eigen::VectorXd reference = run("cholmod", 1.5, nullptr);
+  const double displacement = (reference - rest).norm();
+  ASSERT_GT(displacement, 0.0);
+  int ic_reuses = 0;
+  for (const char* solver : {"eigen-ldlt", "pcg-jacobi", "pcg-factor"})
+    EXPECT_LT((run(solver, 1.5, nullptr) - reference).norm(), 1e-6 * displacement) << solver;
+  EXPECT_LT((run("pcg-ic", 1.5, &ic_reuses) - reference).norm(), 1e-6 * displacement);
+  EXPECT_GT(ic_reuses, 0);
+  EXPECT_LT((run("pcg-ic", 0.0, &ic_reuses) - reference).norm(), 1e-6 * displacement);
+  EXPECT_EQ(ic_reuses, 0);
+}
+
 // A non-finite state is never produced: the step throws SimulationDiverged naming the place and
 // leaves the state at its last good value.
 TEST_P(EveryIntegrator, StopsWithAMessageInsteadOfCarryingNaN) {

@@ -3,6 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <dlfcn.h>
+
+#include <cmath>
+#include <limits>
 #include <string>
 
 #include "softcut/fem/corotational_assembler.h"
@@ -69,8 +73,11 @@ TEST_P(EveryLinearSolver, ReusesTheSymbolicAnalysisWhileThePatternIsUnchanged) {
     solver->solve(b, x);
   }
   EXPECT_EQ(solver->counters().symbolic_analyses, 1);
-  // pcg-factor keeps the factor of the first matrix as its (constant) preconditioner.
-  EXPECT_EQ(solver->counters().numeric_factorizations, GetParam() == "pcg-factor" ? 1 : 3);
+  // pcg-factor keeps the factor of the first matrix as its (constant) preconditioner; pcg-ic
+  // keeps its incomplete factor while the iterations do not grow (a scaled matrix takes as many).
+  const bool keeps_preconditioner = GetParam() == "pcg-factor" || GetParam() == "pcg-ic";
+  EXPECT_EQ(solver->counters().numeric_factorizations, keeps_preconditioner ? 1 : 3);
+  EXPECT_EQ(solver->counters().preconditioner_reuses, GetParam() == "pcg-ic" ? 2 : 0);
   EXPECT_EQ(solver->counters().solves, 3);
   // A different pattern (another mesh) is analysed again.
   const TetMesh other_mesh = make_box_mesh(BoxMeshSpec{.cells = {2, 2, 2}});
@@ -143,6 +150,35 @@ TEST(CholmodSolver, ReportsAReciprocalConditionEstimateThatFallsWithTheStiffness
   EXPECT_LT(stiff_rcond, soft_rcond);
 }
 
+// The cholmod solver runs CHOLMOD's own OpenMP loops serially (its compile-time 4 threads
+// oversubscribe small machines; cholmod_factor_update.cpp) by making OpenMP regions inactive
+// during its calls, and must give the process its setting back afterwards, here a setting of 3
+// active levels chosen by the "application". Skipped if the process has no OpenMP runtime.
+TEST(CholmodSolver, GivesTheOpenMpSettingOfTheProcessBack) {
+  using SetLevels = void (*)(int);
+  using GetLevels = int (*)();
+  const auto set_levels = reinterpret_cast<SetLevels>(dlsym(RTLD_DEFAULT, "omp_set_max_active_levels"));
+  const auto get_levels = reinterpret_cast<GetLevels>(dlsym(RTLD_DEFAULT, "omp_get_max_active_levels"));
+  if (set_levels == nullptr || get_levels == nullptr) GTEST_SKIP() << "no OpenMP runtime in the process";
+  const int original = get_levels();
+  set_levels(3);
+  ASSERT_EQ(get_levels(), 3);
+  {
+    SystemMatrix system;
+    auto solver = make_linear_solver("cholmod");
+    solver->setup(system.matrix);
+    Eigen::VectorXd x;
+    const Eigen::VectorXd b = test_rhs(system.matrix.rows());
+    EXPECT_LT(solver->solve(b, x).relative_residual, 1e-10);
+    EXPECT_EQ(get_levels(), 3);
+    // An error inside CHOLMOD (not positive definite) restores it too.
+    for (int e = 0; e < system.matrix.nonZeros(); ++e) system.matrix.valuePtr()[e] *= -1.0;
+    EXPECT_THROW(solver->setup(system.matrix), LinearSolverError);
+    EXPECT_EQ(get_levels(), 3);
+  }
+  set_levels(original);
+}
+
 // Warm start: starting from the previous solution of a slightly changed system takes far fewer
 // PCG iterations than starting from zero; a cap below the need gives converged = false.
 TEST(PcgSolver, WarmStartSavesIterationsAndTheCapIsReported) {
@@ -190,6 +226,114 @@ TEST(PcgSolver, AWarmStartWorseThanZeroIsDropped) {
     EXPECT_LE(tiny.iterations, cold.iterations + 1) << name;
     EXPECT_LT(tiny.relative_residual, 1e-8) << name;
     EXPECT_LT((x - expected).norm(), 1e-6 * expected.norm()) << name;
+  }
+}
+
+// PCG's products read the lower triangle of the matrix only (pcg_solver.cpp); an uncompressed
+// copy of the same matrix goes through Eigen's product of the full matrix instead. Five capped
+// iterations from zero must give the same iterate from both: the products agree to rounding
+// (1e-16 relative), which five iterations amplify to well below the 1e-12 asked here.
+TEST(PcgSolver, TheLowerTriangleProductMatchesTheFullOne) {
+  SystemMatrix system(0.1);
+  SparseMatrix uncompressed = system.matrix;
+  uncompressed.uncompress();
+  const Eigen::VectorXd b = test_rhs(system.matrix.rows());
+  Eigen::VectorXd iterates[2];
+  int k = 0;
+  for (const SparseMatrix* matrix : {&system.matrix, &uncompressed}) {
+    auto solver = make_linear_solver("pcg-jacobi", LinearSolverOptions{.relative_tolerance = 1e-14, .max_iterations = 5});
+    solver->setup(*matrix);
+    const LinearSolveReport report = solver->solve(b, iterates[k++]);
+    EXPECT_EQ(report.iterations, 5);
+  }
+  EXPECT_GT(iterates[0].norm(), 0.0);
+  EXPECT_LT((iterates[0] - iterates[1]).norm(), 1e-12 * iterates[1].norm());
+}
+
+// A right-hand side of the wrong size is bad input, never an out-of-bounds product.
+TEST(PcgSolver, RejectsARightHandSideOfTheWrongSize) {
+  SystemMatrix system;
+  for (const char* name : {"pcg-jacobi", "pcg-ic", "pcg-factor"}) {
+    auto solver = make_linear_solver(name);
+    solver->setup(system.matrix);
+    Eigen::VectorXd x;
+    EXPECT_THROW(solver->solve(test_rhs(system.matrix.rows() - 3), x), std::invalid_argument) << name;
+  }
+}
+
+// A drifting sequence of systems A_k = A + 0.02 k diag(A) (a step's matrix changes a little):
+// pcg-ic keeps the factor of A_0 and still solves every A_k to its tolerance, so its solutions
+// match those of a direct solver as closely as a factor rebuilt at every setup does (tolerance
+// 1e-10 times a condition number ~1e2: 1e-7 relative error allowed).
+TEST(PcgSolver, AKeptIncompleteCholeskyFactorSolvesTheLaterSystemsToTheTolerance) {
+  SystemMatrix system(0.1);
+  const Eigen::VectorXd b = test_rhs(system.matrix.rows());
+  const Eigen::VectorXd diagonal = system.matrix.diagonal();
+  auto kept = make_linear_solver("pcg-ic", LinearSolverOptions{.relative_tolerance = 1e-10});
+  auto rebuilt = make_linear_solver(
+      "pcg-ic", LinearSolverOptions{.relative_tolerance = 1e-10, .preconditioner_refresh_growth = 0.0});
+  auto direct = make_linear_solver("eigen-ldlt");
+  Eigen::VectorXd x_kept, x_rebuilt, x_direct;
+  for (int k = 0; k < 4; ++k) {
+    SparseMatrix a = system.matrix;
+    for (int row = 0; row < a.rows(); ++row) a.coeffRef(row, row) += 0.02 * k * diagonal(row);
+    for (LinearSolver* solver : {kept.get(), rebuilt.get(), direct.get()}) solver->setup(a);
+    const LinearSolveReport kept_report = kept->solve(b, x_kept);
+    const LinearSolveReport rebuilt_report = rebuilt->solve(b, x_rebuilt);
+    direct->solve(b, x_direct);
+    EXPECT_TRUE(kept_report.converged) << k;
+    EXPECT_LT(kept_report.relative_residual, 1e-10) << k;
+    EXPECT_LT((x_kept - x_direct).norm(), 1e-7 * x_direct.norm()) << k;
+    EXPECT_LT((x_rebuilt - x_direct).norm(), 1e-7 * x_direct.norm()) << k;
+    // Within the refresh rule (at most 1.5 x the first count + 1) of the rebuilt factor's count.
+    EXPECT_LE(kept_report.iterations, 1.5 * rebuilt_report.iterations + 2) << k;
+  }
+  EXPECT_EQ(kept->counters().numeric_factorizations, 1);
+  EXPECT_EQ(kept->counters().preconditioner_reuses, 3);
+  EXPECT_EQ(rebuilt->counters().numeric_factorizations, 4);
+  EXPECT_EQ(rebuilt->counters().preconditioner_reuses, 0);
+}
+
+// The kept factor is rebuilt once it stops working: the factor of diag(A) (off-diagonal entries
+// stored as zeros, same pattern) solves its own system in one iteration; the real A then takes
+// as many iterations as Jacobi (more than 1.5 x 1 + 1), so the next setup rebuilds the factor,
+// which solves A in fewer iterations. A topology change also rebuilds it.
+TEST(PcgSolver, TheIncompleteCholeskyFactorIsRebuiltWhenTheIterationsGrow) {
+  SystemMatrix system(0.1);
+  const Eigen::VectorXd b = test_rhs(system.matrix.rows());
+  SparseMatrix diagonal_only = system.matrix;
+  for (int row = 0; row < diagonal_only.outerSize(); ++row)
+    for (SparseMatrix::InnerIterator it(diagonal_only, row); it; ++it)
+      if (it.col() != row) it.valueRef() = 0.0;
+  auto solver = make_linear_solver("pcg-ic", LinearSolverOptions{.relative_tolerance = 1e-8});
+  Eigen::VectorXd x;
+  solver->setup(diagonal_only);
+  EXPECT_EQ(solver->solve(b, x).iterations, 1);
+  solver->setup(system.matrix);  // kept: the factor of diag(A)
+  EXPECT_EQ(solver->counters().preconditioner_reuses, 1);
+  x.setZero();
+  const LinearSolveReport with_old_factor = solver->solve(b, x);
+  solver->setup(system.matrix);  // rebuilt
+  EXPECT_EQ(solver->counters().numeric_factorizations, 2);
+  x.setZero();
+  const LinearSolveReport with_new_factor = solver->solve(b, x);
+  EXPECT_TRUE(with_old_factor.converged);
+  EXPECT_TRUE(with_new_factor.converged);
+  EXPECT_LT(with_new_factor.iterations, with_old_factor.iterations);
+
+  solver->notify_topology_change(false);
+  solver->setup(system.matrix);
+  EXPECT_EQ(solver->counters().numeric_factorizations, 3);
+}
+
+TEST(LinearSolverRegistry, RejectsABadPreconditionerRefreshGrowth) {
+  for (double growth : {-1.0, std::nan(""), std::numeric_limits<double>::infinity()}) {
+    try {
+      make_linear_solver("pcg-ic", LinearSolverOptions{.preconditioner_refresh_growth = growth});
+      FAIL() << growth;
+    } catch (const std::invalid_argument& error) {
+      EXPECT_NE(std::string(error.what()).find("preconditioner_refresh_growth"), std::string::npos) << error.what();
+    }
   }
 }
 

@@ -9,7 +9,9 @@
 //               a matrix equal to the factorised one (bit for bit) is not refactorised at all.
 //   eigen-ldlt  Eigen's SimplicialLDLT (AMD ordering), symbolic analysis reused the same way.
 //   pcg-jacobi  preconditioned conjugate gradients, Jacobi (diagonal) preconditioner.
-//   pcg-ic      PCG with Eigen's IncompleteCholesky (zero fill-in beyond the pattern, AMD order).
+//   pcg-ic      PCG with Eigen's IncompleteCholesky (zero fill-in beyond the pattern, AMD order),
+//               kept across setups of the same pattern while it stays effective
+//               (LinearSolverOptions::preconditioner_refresh_growth).
 //   pcg-factor  PCG preconditioned by the CHOLMOD factor of a constant matrix: the first matrix
 //               set up (e.g. M + h^2 K0 at rest) is factorised and kept across setups.
 // Iterative solvers start from the `solution` passed in (warm start).
@@ -62,6 +64,12 @@ struct LinearSolverOptions {
   // elimination tree, which in 3D crosses the large top separators). Tests raise it to force the
   // in-place path on small meshes, where refactorising is cheap.
   double max_modification_cost_ratio = 1.0;
+  // pcg-ic: the incomplete factor of an earlier matrix preconditions the later ones (same
+  // pattern, no topology change) until a solve needs more than this times the iterations of the
+  // first solve after the factor was built, plus one; the next setup then rebuilds it. The
+  // result is unaffected (PCG still stops at relative_tolerance), only the iterations change.
+  // 0: rebuild at every setup.
+  double preconditioner_refresh_growth = 1.5;
 };
 
 struct LinearSolveReport {
@@ -81,6 +89,7 @@ struct LinearSolverCounters {
   int rows_modified = 0;           // rows deleted and re-added (or added) by those modifications
   int full_refactorizations = 0;   // changes answered by a full factorisation instead
   int unchanged_matrix_reuses = 0; // cholmod: setups whose matrix equalled the factorised one
+  int preconditioner_reuses = 0;   // pcg-ic: setups that kept the factor of an earlier matrix
 };
 
 // What a topology change did to the linear systems (LinearSolver::notify_topology_change).

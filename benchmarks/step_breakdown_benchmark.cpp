@@ -1,0 +1,194 @@
+// Where one linearised backward Euler step spends its time, per linear solver (issue 3), on the
+// same cantilever beams as fem_benchmark.cpp's backward_euler_step (make_beam_mesh(n), E = 1e4,
+// nu = 0.45, rho = 1000, dt = 0.01, the x = 0 end fixed, gravity, PCG tolerance 1e-6, assembly on
+// two threads).
+//
+// The step is the timed region (wall clock). Its parts, as counters in ms per step:
+//   setup_ms     LinearSolver::setup (factorisation or preconditioner build)
+//   solve_ms     LinearSolver::solve (triangular solves or PCG iterations, true residual)
+//   assembly_ms  forces + exact tangent at the step's positions, as the step assembles them
+//                (timed in a separate call outside the timed region)
+//   other_ms     the rest: forming A = (1 + h alpha) M + (h beta + h^2) K and the right-hand
+//                side, Dirichlet rows, state update (step - setup - solve - assembly)
+// setup and solve are timed inside the real step by a wrapper solver registered under
+// "timed-<name>", which forwards to the named solver and adds up its wall times.
+//
+// linear_solve/<solver>/n:N: setup() + solve() alone, from zero, alternating the matrices of two
+// consecutive steps (so that cholmod refactorises every time and pcg-ic keeps its factor as in
+// a run). Single-threaded work: its CPU time (thread CPU) is its cost even when other processes
+// share the cores and inflate the wall time.
+//
+// Run: OPENBLAS_NUM_THREADS=1 ./benchmarks/step_breakdown_benchmarks --benchmark_repetitions=3
+//        --benchmark_report_aggregates_only=true
+
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "softcut/fem/corotational_assembler.h"
+#include "softcut/fem/dirichlet_constraints.h"
+#include "softcut/fem/fem_state.h"
+#include "softcut/fem/fem_system.h"
+#include "softcut/fem/integrator.h"
+#include "softcut/fem/linear_solver.h"
+#include "softcut/fem/mesh_generators.h"
+
+namespace softcut::fem {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Wall time spent in setup() and solve() of the wrapped solver since the last reset.
+struct SolverTimes {
+  double setup_seconds = 0.0;
+  double solve_seconds = 0.0;
+};
+
+class TimedLinearSolver final : public LinearSolver {
+ public:
+  TimedLinearSolver(std::unique_ptr<LinearSolver> inner, SolverTimes& times)
+      : inner_(std::move(inner)), times_(times) {}
+
+  std::string_view name() const override { return inner_->name(); }
+  void setup(const SparseMatrix& matrix) override {
+    const Clock::time_point start = Clock::now();
+    inner_->setup(matrix);
+    times_.setup_seconds += seconds_since(start);
+  }
+  LinearSolveReport solve(const Eigen::VectorXd& rhs, Eigen::VectorXd& solution) override {
+    const Clock::time_point start = Clock::now();
+    const LinearSolveReport report = inner_->solve(rhs, solution);
+    times_.solve_seconds += seconds_since(start);
+    return report;
+  }
+  void notify_topology_change(bool pattern_changed) override { inner_->notify_topology_change(pattern_changed); }
+  void notify_topology_change(const LinearSystemChange& change) override { inner_->notify_topology_change(change); }
+
+ private:
+  std::unique_ptr<LinearSolver> inner_;
+  SolverTimes& times_;
+};
+
+SolverTimes& solver_times() {
+  static SolverTimes times;
+  return times;
+}
+
+const Material kMaterial{.youngs_modulus = 1e4, .poisson_ratio = 0.45, .density = 1000};
+
+void step_breakdown(benchmark::State& state, const std::string& solver) {
+  register_linear_solver("timed-" + solver, [solver](const LinearSolverOptions& options) {
+    return std::make_unique<TimedLinearSolver>(make_linear_solver(solver, options), solver_times());
+  });
+  const TetMesh mesh = make_beam_mesh(static_cast<int>(state.range(0)));
+  FemSystemOptions options;
+  options.material = kMaterial;
+  options.loads.gravity = Vec3(0, 0, -9.81);
+  options.num_threads = 2;
+  FemSystem system(mesh, options);
+  system.constraints().fix(mesh, nodes_in_box(mesh, Vec3(-1, -1, -1), Vec3(1e-9, 2, 2)));
+  IntegratorOptions integrator_options;
+  integrator_options.linear_solver = "timed-" + solver;
+  integrator_options.linear_solver_options.relative_tolerance = 1e-6;
+  auto integrator = make_integrator("backward-euler", integrator_options);
+  FemState fem_state = make_rest_state(mesh);
+  integrator->step(system, fem_state, 0.01);  // symbolic analysis, first preconditioner
+
+  SparseMatrix stiffness = system.assembler().pattern().make_matrix();
+  ElasticForces forces;
+  double step_seconds = 0.0, assembly_seconds = 0.0;
+  int linear_iterations = 0;
+  solver_times() = {};
+  for (auto _ : state) {
+    const Clock::time_point start = Clock::now();
+    linear_iterations += integrator->step(system, fem_state, 0.01).linear_iterations;
+    const double step = seconds_since(start);
+    state.SetIterationTime(step);
+    step_seconds += step;
+    // The assembly the next step will do (same positions), outside the timed region.
+    const Clock::time_point assembly_start = Clock::now();
+    system.assembler().assemble_tangent(fem_state.positions, system.stiffness_mode(), forces, stiffness);
+    assembly_seconds += seconds_since(assembly_start);
+    benchmark::DoNotOptimize(stiffness.valuePtr());
+  }
+  const auto per_step_ms = [](double seconds) {
+    return benchmark::Counter(1e3 * seconds, benchmark::Counter::kAvgIterations);
+  };
+  const SolverTimes times = solver_times();
+  state.counters["setup_ms"] = per_step_ms(times.setup_seconds);
+  state.counters["solve_ms"] = per_step_ms(times.solve_seconds);
+  state.counters["assembly_ms"] = per_step_ms(assembly_seconds);
+  state.counters["other_ms"] =
+      per_step_ms(step_seconds - times.setup_seconds - times.solve_seconds - assembly_seconds);
+  state.counters["linear_iterations"] = benchmark::Counter(linear_iterations, benchmark::Counter::kAvgIterations);
+  state.counters["tets"] = static_cast<double>(mesh.num_tets());
+}
+
+// The right-hand side of the solves: smooth, as the loads of a step are.
+Eigen::VectorXd smooth_rhs(Eigen::Index size) {
+  Eigen::VectorXd b(size);
+  for (Eigen::Index i = 0; i < size; ++i) b(i) = std::sin(0.001 * static_cast<double>(i)) + 0.1;
+  return b;
+}
+
+void linear_solve(benchmark::State& state, const std::string& solver_name) {
+  const TetMesh mesh = make_beam_mesh(static_cast<int>(state.range(0)));
+  FemSystemOptions options;
+  options.material = kMaterial;
+  options.loads.gravity = Vec3(0, 0, -9.81);
+  options.num_threads = 2;
+  FemSystem system(mesh, options);
+  system.constraints().fix(mesh, nodes_in_box(mesh, Vec3(-1, -1, -1), Vec3(1e-9, 2, 2)));
+  IntegratorOptions integrator_options;
+  integrator_options.linear_solver = "pcg-jacobi";
+  auto integrator = make_integrator("backward-euler", integrator_options);
+  FemState fem_state = make_rest_state(mesh);
+  SparseMatrix matrices[2];
+  for (SparseMatrix& matrix : matrices) {
+    integrator->step(system, fem_state, 0.01);
+    matrix = *integrator->last_system_matrix();
+  }
+  const Eigen::VectorXd b = smooth_rhs(matrices[0].rows());
+  auto solver = make_linear_solver(solver_name, LinearSolverOptions{.relative_tolerance = 1e-6});
+  solver->setup(matrices[1]);  // symbolic analysis, first preconditioner
+  Eigen::VectorXd x;
+  int iterations = 0, k = 0;
+  for (auto _ : state) {
+    solver->setup(matrices[k++ % 2]);
+    x.setZero(b.size());
+    iterations += solver->solve(b, x).iterations;
+  }
+  state.counters["linear_iterations"] = benchmark::Counter(iterations, benchmark::Counter::kAvgIterations);
+}
+
+BENCHMARK_CAPTURE(linear_solve, cholmod, std::string("cholmod"))
+    ->Arg(4)->Arg(8)->Arg(12)->ArgName("n")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(linear_solve, pcg_jacobi, std::string("pcg-jacobi"))
+    ->Arg(4)->Arg(8)->Arg(12)->ArgName("n")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(linear_solve, pcg_ic, std::string("pcg-ic"))
+    ->Arg(4)->Arg(8)->Arg(12)->ArgName("n")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(linear_solve, pcg_factor, std::string("pcg-factor"))
+    ->Arg(4)->Arg(8)->Arg(12)->ArgName("n")->Unit(benchmark::kMillisecond);
+
+BENCHMARK_CAPTURE(step_breakdown, cholmod, std::string("cholmod"))
+    ->Arg(4)->Arg(8)->Arg(12)->ArgName("n")->Unit(benchmark::kMillisecond)->UseManualTime();
+BENCHMARK_CAPTURE(step_breakdown, eigen_ldlt, std::string("eigen-ldlt"))
+    ->Arg(4)->Arg(8)->Arg(12)->ArgName("n")->Unit(benchmark::kMillisecond)->UseManualTime();
+BENCHMARK_CAPTURE(step_breakdown, pcg_jacobi, std::string("pcg-jacobi"))
+    ->Arg(4)->Arg(8)->Arg(12)->ArgName("n")->Unit(benchmark::kMillisecond)->UseManualTime();
+BENCHMARK_CAPTURE(step_breakdown, pcg_ic, std::string("pcg-ic"))
+    ->Arg(4)->Arg(8)->Arg(12)->ArgName("n")->Unit(benchmark::kMillisecond)->UseManualTime();
+BENCHMARK_CAPTURE(step_breakdown, pcg_factor, std::string("pcg-factor"))
+    ->Arg(4)->Arg(8)->Arg(12)->ArgName("n")->Unit(benchmark::kMillisecond)->UseManualTime();
+
+}  // namespace
+}  // namespace softcut::fem
+
+BENCHMARK_MAIN();
