@@ -238,6 +238,9 @@ Scene read_scene(const nlohmann::json& document, const std::string& source,
     if (solver->has("tolerance")) scene.solver.tolerance = solver->number("tolerance", NumberRange::positive());
     if (solver->has("max_iterations"))
       scene.solver.max_iterations = static_cast<int>(solver->integer("max_iterations", 0, 100'000'000));
+    if (solver->has("preconditioner_refresh_growth"))
+      scene.solver.preconditioner_refresh_growth =
+          solver->number("preconditioner_refresh_growth", NumberRange::non_negative());
     solver->finish();
   }
   if (auto cutter = root.optional_object("cutter")) scene.cutter = read_cutter(*cutter);

@@ -123,6 +123,9 @@ std::unique_ptr<coupling::Simulation> build_simulation(const Scene& scene) {
     setup.integrator_options.max_newton_iterations = *scene.integrator.max_newton_iterations;
   if (scene.solver.tolerance) setup.integrator_options.linear_solver_options.relative_tolerance = *scene.solver.tolerance;
   if (scene.solver.max_iterations) setup.integrator_options.linear_solver_options.max_iterations = *scene.solver.max_iterations;
+  if (scene.solver.preconditioner_refresh_growth)
+    setup.integrator_options.linear_solver_options.preconditioner_refresh_growth =
+        *scene.solver.preconditioner_refresh_growth;
   setup.dt = scene.time.dt;
   if (scene.probes) {
     setup.probe_energy = scene.probes->energy;

@@ -58,7 +58,7 @@ TEST(Scene, ASceneUsingEveryKeyReadsThemAll) {
     "loads": [{"select": {"nodes": [3]}, "force": [0, 0, -1]}],
     "time": {"dt": 0.002, "duration": 0.5},
     "integrator": {"type": "backward-euler-newton", "newton_tolerance": 1e-9, "max_newton_iterations": 12},
-    "solver": {"type": "pcg-jacobi", "tolerance": 1e-6, "max_iterations": 500},
+    "solver": {"type": "pcg-jacobi", "tolerance": 1e-6, "max_iterations": 500, "preconditioner_refresh_growth": 2},
     "cutter": {"variant": "progressive-ss-shortcut", "snap_threshold": 0.05, "shape": "current",
                "blade": {"points": [[0, 0, -1], [0, 0, 0], [0.1, 0, 1]]},
                "trajectory": [{"time": 0, "position": [0, -1, 0]},
@@ -89,6 +89,7 @@ TEST(Scene, ASceneUsingEveryKeyReadsThemAll) {
   EXPECT_EQ(scene.integrator.max_newton_iterations.value(), 12);
   EXPECT_EQ(scene.solver.type, "pcg-jacobi");
   EXPECT_EQ(scene.solver.max_iterations.value(), 500);
+  EXPECT_EQ(scene.solver.preconditioner_refresh_growth.value(), 2.0);
   ASSERT_TRUE(scene.cutter.has_value());
   EXPECT_EQ(scene.cutter->variant, CutterVariant::progressive_ss_shortcut);
   EXPECT_EQ(scene.cutter->blade_points.size(), 3u);
@@ -141,6 +142,7 @@ TEST(Scene, BadScenesNameThePathAndTheAllowedValues) {
   bad("time.duration=0.001", {"time.duration:", "at least time.dt"});
   bad("integrator.type=rk4", {"integrator.type:", "unknown integrator 'rk4'", "backward-euler"});
   bad("solver.type=cholmd", {"solver.type:", "unknown linear solver 'cholmd'", "did you mean 'cholmod'?"});
+  bad("solver.preconditioner_refresh_growth=-1", {"solver.preconditioner_refresh_growth:", ">= 0"});
   bad("gravity=[0, -9.81]", {"gravity:", "array of 3 numbers"});
   bad("mesh.cells=[2, 0, 2]", {"mesh.cells[1]:", "in [1, 1000]"});
   bad("mesh.max=[1, 0, 1]", {"mesh.max:", "must exceed"});

@@ -31,7 +31,10 @@
 //   integrator                 {"type": name (fem::integrator_names(); default "backward-euler"),
 //                               "newton_tolerance" > 0, "max_newton_iterations" >= 1}
 //   solver                     {"type": name (fem::linear_solver_names(); default "cholmod"),
-//                               "tolerance" > 0, "max_iterations" >= 0}
+//                               "tolerance" > 0, "max_iterations" >= 0,
+//                               "preconditioner_refresh_growth" >= 0: pcg-ic rebuilds its factor
+//                               when the iterations pass this times those after the last build
+//                               (default 1.5; 0 = every step)}
 //   cutter                     {"variant"*: progressive-ss | progressive-ss-shortcut | mes |
 //                               hybrid | element-deletion | nearest-node,
 //                               "snap_threshold": in [0, 0.5) as a fraction of edge length,
@@ -131,6 +134,7 @@ struct SolverSpec {
   std::string type = "cholmod";
   std::optional<double> tolerance;
   std::optional<int> max_iterations;
+  std::optional<double> preconditioner_refresh_growth;
 };
 
 enum class CutterVariant { progressive_ss, progressive_ss_shortcut, mes, hybrid, element_deletion, nearest_node };
