@@ -21,9 +21,10 @@ Usage:
   softcut run SCENE [--out DIR] [--set key.path=value]... [--quiet]
                                simulate a JSON scene; writes DIR/scene.pvd, DIR/frames/*.vtu,
                                DIR/metrics.csv and DIR/summary.json (DIR: out/<scene name>)
-  softcut render MESH OUT.png [--cut-away PX,PY,PZ,NX,NY,NZ] [--view RX,RZ] [--size W,H]
+  softcut render MESH OUT.png [--cut-away PX,PY,PZ,NX,NY,NZ] [--view RX,RZ] [--size W,H] [--no-check]
                                a PNG picture of a mesh (by gnuplot); --cut-away keeps the tets
-                               behind the plane and shows the inside
+                               behind the plane and shows the inside; --no-check draws a frame
+                               whose tets do not fit together (inverted ones), with a warning
   softcut validate SCENE [--set key.path=value]...
                                check a JSON scene and say what it would build
                                (e.g. --set cutter.variant=mes --set time.dt=0.005)

@@ -1,5 +1,7 @@
-// softcut render MESH OUT.png [--cut-away PX,PY,PZ,NX,NY,NZ] [--view RX,RZ] [--size W,H]:
-// a PNG picture of a mesh at rest, drawn by gnuplot (mesh_picture.h).
+// softcut render MESH OUT.png [--cut-away PX,PY,PZ,NX,NY,NZ] [--view RX,RZ] [--size W,H] [--no-check]:
+// a PNG picture of a mesh at rest, drawn by gnuplot (mesh_picture.h). --no-check draws a mesh whose
+// tets do not fit together (a deformed frame of `softcut run` with inverted tets folded over their
+// neighbours), which the reader refuses otherwise; the problem is printed as a warning.
 
 #include <charconv>
 #include <iostream>
@@ -37,13 +39,16 @@ std::vector<double> numbers(const std::string& option, const std::string& text, 
 int run_render(std::span<const std::string> args) {
   std::vector<std::string> positional;
   scenes::PictureOptions options;
+  scenes::MeshReadOptions read_options;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& arg = args[i];
     const auto value = [&]() -> const std::string& {
       if (i + 1 == args.size()) throw UsageError{"render: " + arg + " needs a value"};
       return args[++i];
     };
-    if (arg == "--cut-away") {
+    if (arg == "--no-check") {
+      read_options.require_fit = false;
+    } else if (arg == "--cut-away") {
       const auto v = numbers(arg, value(), 6);
       options.cut_away = scenes::CutAwayPlane{fem::Vec3(v[0], v[1], v[2]), fem::Vec3(v[3], v[4], v[5])};
       if (options.cut_away->normal.norm() == 0.0) throw UsageError{"render: --cut-away normal is the zero vector"};
@@ -64,8 +69,10 @@ int run_render(std::span<const std::string> args) {
     }
   }
   if (positional.size() != 2)
-    throw UsageError{"render: usage: softcut render MESH OUT.png [--cut-away PX,PY,PZ,NX,NY,NZ] [--view RX,RZ] [--size W,H]"};
-  const scenes::MeshFileData data = scenes::read_mesh(positional[0]);
+    throw UsageError{"render: usage: softcut render MESH OUT.png [--cut-away PX,PY,PZ,NX,NY,NZ] [--view RX,RZ] "
+                     "[--size W,H] [--no-check]"};
+  const scenes::MeshFileData data = scenes::read_mesh(positional[0], read_options);
+  if (data.misfit) std::cerr << "softcut render: warning (--no-check): " << data.misfit->what() << "\n";
   options.title = std::filesystem::path(positional[0]).filename().string();
   scenes::write_mesh_picture(positional[1], data.mesh, {}, options);
   std::cout << "wrote " << positional[1] << "\n";

@@ -76,10 +76,15 @@ void MeshFileBuilder::name_group(int dimension, int tag, std::string name) {
   group_names_[{dimension, tag}] = std::move(name);
 }
 
+InputError MeshFileBuilder::element_error(std::int64_t element_number, const FileLocation& where,
+                                          const std::string& problem) const {
+  return InputError(elements_source_, where.to_string(),
+                    element_word_ + " " + std::to_string(element_number) + " " + problem);
+}
+
 void MeshFileBuilder::fail_element(std::int64_t element_number, const FileLocation& where,
                                    const std::string& problem) const {
-  throw InputError(elements_source_, where.to_string(),
-                   element_word_ + " " + std::to_string(element_number) + " " + problem);
+  throw element_error(element_number, where, problem);
 }
 
 fem::NodeId MeshFileBuilder::resolve(std::int64_t file_node, std::int64_t element_number,
@@ -109,10 +114,10 @@ bool refuses_file(const fem::MeshViolation& violation) {
 // The per-tet checks in finish() cannot see how tets fit together; TetMesh::validate() can. Its
 // first finding that refuses the file becomes the error, named by the file's element number and
 // place where a tet is involved.
-void MeshFileBuilder::check_mesh(const fem::TetMesh& mesh) const {
+std::optional<InputError> MeshFileBuilder::misfit(const fem::TetMesh& mesh) const {
   std::vector<fem::MeshViolation> violations = mesh.validate();
   std::erase_if(violations, [](const fem::MeshViolation& v) { return !refuses_file(v); });
-  if (violations.empty()) return;
+  if (violations.empty()) return std::nullopt;
   const fem::MeshViolation& first = violations.front();
   std::string problem = "the mesh is not valid (" + fem::to_string(first.kind) + "): " +
                         first.message + " [tet and node ids count from 0 in file order]";
@@ -121,9 +126,9 @@ void MeshFileBuilder::check_mesh(const fem::TetMesh& mesh) const {
   if (!first.tets.empty() && first.tets.front() >= 0 &&
       static_cast<std::size_t>(first.tets.front()) < tets_.size()) {
     const RawTet& raw = tets_[static_cast<std::size_t>(first.tets.front())];
-    fail_element(raw.element_number, raw.where, "is part of an invalid mesh: " + problem);
+    return element_error(raw.element_number, raw.where, "is part of an invalid mesh: " + problem);
   }
-  throw InputError(elements_source_, "", problem);
+  return InputError(elements_source_, "", problem);
 }
 
 MeshFileData MeshFileBuilder::finish(std::string format) {
@@ -201,7 +206,7 @@ MeshFileData MeshFileBuilder::finish(std::string format) {
     data.mesh.add_tet(tets[index]);
     data.tet_physical_tag.push_back(tets_[index].physical_tag);
   }
-  check_mesh(data.mesh);
+  data.misfit = misfit(data.mesh);
   for (auto& [key, nodes] : group_nodes) {
     std::sort(nodes.begin(), nodes.end());
     nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());

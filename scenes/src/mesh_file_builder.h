@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <map>
 #include <span>
+#include <optional>
 #include <string>
 #include <unordered_map>
 #include <utility>
@@ -58,9 +59,13 @@ class MeshFileBuilder {
 
   fem::NodeId resolve(std::int64_t file_node, std::int64_t element_number,
                       const FileLocation& where) const;
-  void check_mesh(const fem::TetMesh& mesh) const;
+  // The first problem validate() finds that makes the file unusable as a simulation mesh, as the
+  // error to raise (read_mesh raises it unless told to accept the misfit), or nullopt.
+  std::optional<InputError> misfit(const fem::TetMesh& mesh) const;
   [[noreturn]] void fail_element(std::int64_t element_number, const FileLocation& where,
                                  const std::string& problem) const;
+  InputError element_error(std::int64_t element_number, const FileLocation& where,
+                           const std::string& problem) const;
 
   std::string nodes_source_;
   std::string elements_source_;

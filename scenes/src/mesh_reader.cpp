@@ -26,7 +26,9 @@ std::string read_file_bytes(const std::filesystem::path& file) {
 
 }  // namespace detail
 
-MeshFileData read_mesh(const std::filesystem::path& file) {
+namespace {
+
+MeshFileData read_by_extension(const std::filesystem::path& file) {
   std::string extension = file.extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
@@ -38,6 +40,14 @@ MeshFileData read_mesh(const std::filesystem::path& file) {
   throw InputError(file.string(), "",
                    "unknown mesh file extension " + (extension.empty() ? "(none)" : "'" + extension + "'") +
                        "; supported: .msh, .node/.ele, .vtk, .vtu, .mesh");
+}
+
+}  // namespace
+
+MeshFileData read_mesh(const std::filesystem::path& file, const MeshReadOptions& options) {
+  MeshFileData data = read_by_extension(file);
+  if (data.misfit && options.require_fit) throw *data.misfit;
+  return data;
 }
 
 }  // namespace softcut::scenes

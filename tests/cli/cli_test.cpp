@@ -75,6 +75,29 @@ TEST(Cli, InfoTextReportsValidity) {
   EXPECT_NE(result.output.find("valid             yes"), std::string::npos) << result.output;
 }
 
+// Two tets on the same side of their shared face (a frame with a tet folded over its neighbour):
+// render refuses the file, naming the element, unless --no-check, which draws it with a warning.
+TEST(Cli, RenderRefusesTetsThatDoNotFitUnlessNoCheck) {
+  const auto dir = std::filesystem::temp_directory_path();
+  const auto file = dir / "softcut_cli_folded.msh";
+  const auto picture = dir / "softcut_cli_folded.png";
+  std::filesystem::remove(picture);
+  std::ofstream(file) << "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n5\n1 0 0 0\n2 1 0 0\n3 0 1 0\n"
+                          "4 0.2 0.2 1\n5 0.3 0.3 0.5\n$EndNodes\n$Elements\n2\n1 4 0 1 2 3 4\n2 4 0 1 2 3 5\n"
+                          "$EndElements\n";
+  const auto refused = run_softcut("render " + shell_quoted(file) + " " + shell_quoted(picture));
+  EXPECT_EQ(refused.exit_code, 2) << refused.output;
+  EXPECT_NE(refused.output.find("element"), std::string::npos) << refused.output;
+  EXPECT_FALSE(std::filesystem::exists(picture));
+  const auto drawn = run_softcut("render " + shell_quoted(file) + " " + shell_quoted(picture) + " --no-check");
+  EXPECT_EQ(drawn.exit_code, 0) << drawn.output;
+  EXPECT_NE(drawn.output.find("warning (--no-check)"), std::string::npos) << drawn.output;
+  EXPECT_TRUE(std::filesystem::exists(picture));
+  EXPECT_GT(std::filesystem::exists(picture) ? std::filesystem::file_size(picture) : 0u, 100u);
+  std::filesystem::remove(file);
+  std::filesystem::remove(picture);
+}
+
 TEST(Cli, ConvertRoundTripKeepsCounts) {
   const auto kidney = softcut::testing::source_dir() / "scenes/meshes/kidney.msh";
   const auto out = std::filesystem::temp_directory_path() / "softcut_cli_kidney.vtu";

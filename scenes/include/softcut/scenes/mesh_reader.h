@@ -45,6 +45,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -69,11 +70,20 @@ struct MeshFileData {
   std::size_t reoriented_tets = 0;              // negatively oriented tets flipped to positive
   std::string format;  // "gmsh 1", "gmsh 2.2 ascii", "gmsh 4.1 binary", "tetgen", "vtk legacy",
                        // "vtu", "medit"
+  // Set when the tets do not fit together (a face in three tets, tets overlapping across a face,
+  // a boundary with a hole): the error read_mesh raises unless MeshReadOptions accepts it.
+  std::optional<InputError> misfit;
+};
+
+struct MeshReadOptions {
+  // false: read a mesh whose tets do not fit together, e.g. a deformed frame with inverted tets
+  // folded over their neighbours, to draw it (softcut render --no-check); never to simulate.
+  bool require_fit = true;
 };
 
 // Reads `file`, choosing the format by its extension (see above). Node ids are contiguous and
 // 0-based in file order; tet ids are 0-based in file order of the tets.
 // Throws InputError for every bad file.
-MeshFileData read_mesh(const std::filesystem::path& file);
+MeshFileData read_mesh(const std::filesystem::path& file, const MeshReadOptions& options = {});
 
 }  // namespace softcut::scenes
