@@ -307,6 +307,7 @@ void NonProgressiveCutter::apply(const std::vector<Plan>& plans, CutStepReport& 
     for (fem::TetId t : tet.pieces) waiting_of_piece_[t] = key;
   }
   refine_waiting_tets(report);
+  release_finished_tets();
 
   report.counters.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
@@ -405,6 +406,25 @@ void NonProgressiveCutter::update_hull_fronts(const std::map<fem::FaceKey, detai
   front_nodes_.swap(kept);
 }
 
+// Cut tets kept only because a vertex was a snap candidate are finished once the candidate is
+// gone (snapped, or refused: refused snaps re-pattern nothing, so no other step would look at
+// them again and a later cut through them would be refused as unfinished).
+void NonProgressiveCutter::release_finished_tets() {
+  for (auto it = unopened_.begin(); it != unopened_.end();) {
+    const CutTet& tet = it->second;
+    const bool pending = has_joined_edge(tet.nodes, tet.state) ||
+                         std::any_of(tet.nodes.begin(), tet.nodes.end(),
+                                     [&](fem::NodeId n) { return snap_candidates_.count(n) > 0; });
+    if (pending) {
+      ++it;
+      continue;
+    }
+    for (fem::TetId t : tet.pieces) unopened_of_piece_.erase(t);
+    if (snap_threshold_ > 0.0) finished_.insert(tet.nodes.begin(), tet.nodes.end());
+    it = unopened_.erase(it);
+  }
+}
+
 void NonProgressiveCutter::keep_if_unopened(const CutTet& tet) {
   bool pending = has_joined_edge(tet.nodes, tet.state);
   for (fem::NodeId n : tet.nodes) pending = pending || snap_candidates_.count(n) > 0;
@@ -415,11 +435,6 @@ void NonProgressiveCutter::keep_if_unopened(const CutTet& tet) {
   const int key = next_key_++;
   unopened_.emplace(key, tet);
   for (fem::TetId t : tet.pieces) unopened_of_piece_[t] = key;
-}
-
-fem::NodeId NonProgressiveCutter::snapped_vertex_of(fem::NodeId node) const {
-  const auto z = vertex_of_snapped_copy_.find(node);
-  return z == vertex_of_snapped_copy_.end() ? fem::kInvalidNode : z->second;
 }
 
 bool NonProgressiveCutter::has_joined_edge(const fem::TetNodes& nodes, StateId state) const {
@@ -632,7 +647,6 @@ void NonProgressiveCutter::decide_snaps(const std::vector<CutTet>& cut_now,
       // boundary faces in two fans, e.g. a surface vertex whose side of the cut is two wedges.
       const auto provisional_copy = static_cast<fem::NodeId>(mesh_.num_nodes());
       snapped_copy_[z] = provisional_copy;
-      vertex_of_snapped_copy_[provisional_copy] = z;
       std::vector<OpeningPrediction::TrackedTet> cut_around;
       for (const auto& [key, tet] : unopened_)
         if (std::count(tet.nodes.begin(), tet.nodes.end(), z))
@@ -643,7 +657,6 @@ void NonProgressiveCutter::decide_snaps(const std::vector<CutTet>& cut_now,
       OpeningPrediction prediction(*this, std::move(cut_around), z, provisional_copy);
       accepted = prediction.defects_at_nodes(opening, {z, provisional_copy}) == 0;
       snapped_copy_.erase(z);
-      vertex_of_snapped_copy_.erase(provisional_copy);
     }
     if (!accepted) {
       snapped_.erase(z);
@@ -660,7 +673,6 @@ void NonProgressiveCutter::decide_snaps(const std::vector<CutTet>& cut_now,
     CutNode copy = placement;
     copy.node = fem::kInvalidNode;
     snapped_copy_[z] = add_node(copy, rest_target, current_target, report);
-    vertex_of_snapped_copy_[snapped_copy_[z]] = z;
     for (const auto& [edge, parameter] : edge_parameter_) {
       (void)parameter;
       if (edge.nodes[0] != z && edge.nodes[1] != z) continue;

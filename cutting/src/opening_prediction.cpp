@@ -64,23 +64,18 @@ void NonProgressiveCutter::OpeningPrediction::index(std::vector<TrackedTet> trac
     for (fem::NodeId n : tet.nodes) tets_of_vertex_[n].push_back(i);
     const CutState& cut = catalog.at(tet.state).state;
     for (int e = 0; e < 6; ++e) {
-      const fem::EdgeKey edge = fem::edge_key_of(tet.nodes, e);
+      const fem::EdgeKey edge = fem::edge_key_of(tets_[index].nodes, e);
       tets_of_edge_[edge].push_back(i);
       if (cut.edge_is_cut(e)) cut_edges_of_[index].push_back(edge);
     }
+    for (int f = 0; f < 4; ++f) tets_of_face_[fem::face_key_of(tets_[index].nodes, f)].push_back(i);
   }
+  // A front node made this step is in no tet of the mesh yet: its star is found by its face.
+  for (const auto& [face, node] : cutter_.front_nodes_) face_of_front_.emplace(node, face);
 }
 
 bool NonProgressiveCutter::OpeningPrediction::in_mesh(fem::NodeId node) const {
   return node < static_cast<fem::NodeId>(cutter_.mesh_.num_nodes());
-}
-
-// Where a defect can appear: at the points the crack's two sides still share, i.e. edge points
-// left joined, front nodes (crack tips), and snapped vertices. An opened copy keeps one side of
-// its edge's ring (one fan), and an original vertex off the cut keeps its tets' faces. node_of()
-// records them as it names the sub-tets' nodes.
-bool NonProgressiveCutter::OpeningPrediction::may_pinch(fem::NodeId node, const Trial& trial) const {
-  return trial.shared.count(node) > 0;
 }
 
 fem::NodeId NonProgressiveCutter::OpeningPrediction::new_id(const fem::EdgeKey& edge) {
@@ -93,24 +88,14 @@ fem::NodeId NonProgressiveCutter::OpeningPrediction::new_id(const fem::EdgeKey& 
 fem::NodeId NonProgressiveCutter::OpeningPrediction::node_of(const MeshPatternNode& node, Trial& trial) {
   switch (node.kind) {
     case PatternNodeKind::vertex:
-      // A snapped vertex, or its copy (cut_pattern() names the copy as a vertex).
-      if (cutter_.snapped_.count(node.vertex) || cutter_.snapped_.count(cutter_.snapped_vertex_of(node.vertex)))
-        trial.shared.insert(node.vertex);
       return node.vertex;
-    case PatternNodeKind::face_point: {
-      const fem::NodeId front = cutter_.front_nodes_.at(node.face);
-      trial.shared.insert(front);
-      return front;
-    }
+    case PatternNodeKind::face_point:
+      return cutter_.front_nodes_.at(node.face);
     case PatternNodeKind::edge_point:
       break;
   }
   const fem::EdgeKey& edge = node.edge;
-  if (!cutter_.opened_.count(edge) && !trial.opening.count(edge)) {
-    const fem::NodeId joined = joined_node(edge, trial);
-    trial.shared.insert(joined);
-    return joined;
-  }
+  if (!cutter_.opened_.count(edge) && !trial.opening.count(edge)) return joined_node(edge, trial);
   if (const auto copy = cutter_.edge_copies_.find({edge, node.vertex}); copy != cutter_.edge_copies_.end())
     return copy->second;
   // Opening now: the joined node stays on the side of the edge's first node.
@@ -197,6 +182,7 @@ std::vector<int> NonProgressiveCutter::OpeningPrediction::tracked_around(fem::No
     for (fem::TetId t : cutter_.mesh_.tets_of_node(node))
       if (const auto owner = owner_of_piece_.find(t); owner != owner_of_piece_.end()) around.push_back(owner->second);
     add_all(tets_of_vertex_, node);
+    if (const auto face = face_of_front_.find(node); face != face_of_front_.end()) add_all(tets_of_face_, face->second);
   }
   std::sort(around.begin(), around.end());
   around.erase(std::unique(around.begin(), around.end()), around.end());
@@ -265,7 +251,7 @@ int NonProgressiveCutter::OpeningPrediction::defects_at(fem::NodeId node, Trial&
 
 int NonProgressiveCutter::OpeningPrediction::defects(const std::set<fem::EdgeKey>& opening,
                                                      const std::set<fem::EdgeKey>& region) {
-  Trial trial{opening, {}, {}, {}, {}};
+  Trial trial{opening, {}, {}, {}};
   std::vector<fem::NodeId> nodes;
   for (const fem::EdgeKey& edge : region) {
     const auto around = tets_of_edge_.find(edge);
@@ -274,7 +260,7 @@ int NonProgressiveCutter::OpeningPrediction::defects(const std::set<fem::EdgeKey
       if (tets_[static_cast<std::size_t>(index)].pattern == Pattern::waiting_core) continue;
       for (const fem::TetNodes& piece : pieces_of(index, trial))
         for (fem::NodeId n : piece)
-          if (may_pinch(n, trial)) nodes.push_back(n);
+          nodes.push_back(n);
     }
   }
   std::sort(nodes.begin(), nodes.end());
@@ -286,52 +272,24 @@ int NonProgressiveCutter::OpeningPrediction::defects(const std::set<fem::EdgeKey
 
 int NonProgressiveCutter::OpeningPrediction::defects_at_nodes(const std::set<fem::EdgeKey>& opening,
                                                               const std::vector<fem::NodeId>& nodes) {
-  Trial trial{opening, {}, {}, {}, {}};
+  Trial trial{opening, {}, {}, {}};
   int count = 0;
   for (fem::NodeId node : nodes) count += defects_at(node, trial);
   return count;
 }
 
-// Opening points can only pinch at a node that stays shared by the crack's sides (a joined
-// point, a front node, a snapped vertex) in a tet whose sub-tets the openings change: without
-// such a tet no node that may pinch sees its star change.
-bool NonProgressiveCutter::may_pinch_when_opened(const std::set<fem::EdgeKey>& candidates,
-                                                 const std::vector<CutTet>& cut_now) const {
-  const StateCatalog& catalog = machine_.catalog();
-  const auto mixed = [&](const fem::TetNodes& nodes, StateId id) {
-    const CutState& state = catalog.at(id).state;
-    bool changes = false, keeps_shared = false;
-    for (int e = 0; e < 6; ++e) {
-      if (!state.edge_is_cut(e)) continue;
-      const fem::EdgeKey edge = fem::edge_key_of(nodes, e);
-      if (candidates.count(edge))
-        changes = true;
-      else if (!opened_.count(edge) && !cut_at_vertex_.count(edge))
-        keeps_shared = true;
-    }
-    if (!changes) return false;
-    if (keeps_shared || state.front_point_count() > 0) return true;
-    return std::any_of(nodes.begin(), nodes.end(), [&](fem::NodeId n) { return snapped_.count(n) > 0; });
-  };
-  for (const CutTet& tet : cut_now)
-    if (mixed(tet.nodes, tet.state)) return true;
-  for (const auto& [key, tet] : unopened_)
-    if (mixed(tet.nodes, tet.state)) return true;
-  for (const auto& [key, tet] : waiting_)
-    if (tet.progressive && mixed(tet.nodes, tet.state)) return true;
-  return false;
-}
-
 // All candidates open if that adds no defect (the usual case). Otherwise they are taken one at a
 // time, in edge order, and each opens only if it adds no defect around it; the others stay joined
 // and are tried again in the next step. Keeping a point joined never breaks conformity (a joined
-// point is one node), and a mesh without defects stays without them while points wait (a tet cut
-// now has only joined points, so its crack triangles are closed). At the withdrawal everything
-// opens (nothing is held any more), so nothing waits for ever.
+// point is one node). In `mes` a mesh without defects stays without them while points wait (a
+// tet cut now has only joined points, so its crack triangles are closed), so a choice without
+// defects exists; in the hybrid, whose progressive tets re-pattern every step, it may not, and
+// the greedy keeps the fewest (README "Opening order"). At the withdrawal everything opens
+// (nothing is held any more).
 std::set<fem::EdgeKey> NonProgressiveCutter::manifold_openings(const std::set<fem::EdgeKey>& candidates,
                                                                const std::vector<CutTet>& cut_now,
                                                                CutStepReport& report) const {
-  if (candidates.empty() || !may_pinch_when_opened(candidates, cut_now)) return candidates;
+  if (candidates.empty()) return candidates;
   OpeningPrediction prediction(*this, cut_now, candidates);
   const int all_open = prediction.defects(candidates, candidates);
   if (all_open == 0) return candidates;
@@ -342,7 +300,7 @@ std::set<fem::EdgeKey> NonProgressiveCutter::manifold_openings(const std::set<fe
     trial.insert(edge);
     if (prediction.defects(trial, region) <= prediction.defects(accepted, region)) accepted.swap(trial);
   }
-  // Never worse than opening everything (a guard: the mesh before the step had no defect).
+  // Never worse than opening everything.
   if (prediction.defects(accepted, candidates) > all_open) return candidates;
   report.counters.openings_deferred += static_cast<int>(candidates.size() - accepted.size());
   return accepted;

@@ -14,6 +14,7 @@
 // the edit would create get provisional ids from `first_new_id` on), and takes every other tet
 // from the mesh as it is.
 
+#include <array>
 #include <map>
 #include <set>
 #include <unordered_map>
@@ -43,9 +44,10 @@ class NonProgressiveCutter::OpeningPrediction {
   OpeningPrediction(const NonProgressiveCutter& cutter, std::vector<TrackedTet> tracked,
                     fem::NodeId snapping, fem::NodeId provisional_copy);
 
-  // Defects at the nodes that can pinch (points left joined, front nodes, snapped vertices and
-  // their copies) among the nodes of the sub-tets of the tracked tets that cut an edge of
-  // `region`, if the edges in `opening` (and those opened before) were open.
+  // Defects at the nodes of the sub-tets of the tracked tets that cut an edge of `region`, if the
+  // edges in `opening` (and those opened before) were open. Every node is checked: joined points
+  // and front nodes pinch most, but an opened copy or a vertex can too where the cut bends
+  // inside a tet (a curved or turning blade).
   int defects(const std::set<fem::EdgeKey>& opening, const std::set<fem::EdgeKey>& region);
   // Defects at the given nodes only.
   int defects_at_nodes(const std::set<fem::EdgeKey>& opening, const std::vector<fem::NodeId>& nodes);
@@ -58,12 +60,10 @@ class NonProgressiveCutter::OpeningPrediction {
     std::map<std::pair<fem::EdgeKey, fem::NodeId>, fem::NodeId> new_copies;
     std::map<fem::EdgeKey, fem::NodeId> new_joined;
     std::unordered_map<int, std::vector<fem::TetNodes>> pieces;  // per tracked tet
-    std::set<fem::NodeId> shared;  // nodes named so far that both sides of the crack share
   };
 
   void index(std::vector<TrackedTet> tracked);
   bool in_mesh(fem::NodeId node) const;
-  bool may_pinch(fem::NodeId node, const Trial& trial) const;
   fem::NodeId new_id(const fem::EdgeKey& edge);
   fem::NodeId node_of(const MeshPatternNode& node, Trial& trial);
   fem::NodeId joined_node(const fem::EdgeKey& edge, Trial& trial);
@@ -79,6 +79,8 @@ class NonProgressiveCutter::OpeningPrediction {
   std::unordered_map<fem::TetId, int> owner_of_piece_;
   std::unordered_map<fem::NodeId, std::vector<int>> tets_of_vertex_;
   std::unordered_map<fem::EdgeKey, std::vector<int>, fem::EdgeKeyHash> tets_of_edge_;
+  std::unordered_map<fem::FaceKey, std::vector<int>, fem::FaceKeyHash> tets_of_face_;
+  std::unordered_map<fem::NodeId, fem::FaceKey> face_of_front_;
   std::vector<fem::EdgeKey> new_edge_of_;  // of the provisional ids, from first_new_id_ on
   fem::NodeId snapping_ = fem::kInvalidNode;
   fem::NodeId provisional_copy_ = fem::kInvalidNode;

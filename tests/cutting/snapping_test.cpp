@@ -254,6 +254,30 @@ TEST(Snapping, RandomSweepsKeepTheMeshValid) {
   EXPECT_GT(snapped, 0);
 }
 
+// A cut tet waits in the cutter's books while one of its vertices is a snap candidate; a refused
+// snap must release it too, or a later cut through it is refused as unfinished. At 30 % many
+// snaps are refused (quality floor, folds): after the cut and the withdrawal nothing is left
+// unopened.
+TEST(Snapping, RefusedSnapsLeaveNoTetUnfinished) {
+  int refused = 0;
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    const RandomSweep sweep = random_sweep(seed);
+    fem::TetMesh mesh = sweep_box();
+    NonProgressiveCutter cutter(mesh, {}, 0.3);
+    try {
+      for (int k = 0; k < sweep.steps; ++k) cutter.step(sweep.pose(k), sweep.pose(k + 1));
+      cutter.withdraw();
+    } catch (const std::runtime_error& error) {
+      EXPECT_NE(std::string(error.what()).find("degenerate"), std::string::npos) << "seed " << seed << ": " << error.what();
+      continue;
+    }
+    refused += cutter.totals().snaps_refused;
+    EXPECT_EQ(cutter.unopened_count(), 0u) << "seed " << seed;
+    EXPECT_EQ(cutter.joined_edge_count(), 0u) << "seed " << seed;
+  }
+  EXPECT_GT(refused, 0);  // the case this test is about happened
+}
+
 TEST(Snapping, BaselinesDoNotSnapAndThresholdsAreChecked) {
   fem::TetMesh mesh = box_mesh(6);
   EXPECT_THROW(Cutter(CutterVariant::element_deletion, mesh, {}, 0.05), std::invalid_argument);

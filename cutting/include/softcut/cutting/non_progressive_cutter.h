@@ -164,14 +164,10 @@ class NonProgressiveCutter {
                                                           StateId end_state) const;
   // Of the edge points that may open this step, those that open now: all of them unless that
   // would pinch the crack (opening_prediction.cpp; README "Non-progressive").
-  bool may_pinch_when_opened(const std::set<fem::EdgeKey>& candidates,
-                             const std::vector<CutTet>& cut_now) const;
   std::set<fem::EdgeKey> manifold_openings(const std::set<fem::EdgeKey>& candidates,
                                            const std::vector<CutTet>& cut_now,
                                            CutStepReport& report) const;
   bool has_joined_edge(const fem::TetNodes& nodes, StateId state) const;
-  // The snapped vertex `node` is the copy of, or kInvalidNode.
-  fem::NodeId snapped_vertex_of(fem::NodeId node) const;
   bool is_crossed(fem::NodeId a, fem::NodeId b) const;
   std::vector<std::array<fem::Vec3, 4>> sub_tet_corners(
       const fem::TetNodes& nodes, const std::array<fem::Vec3, 10>& positions) const;
@@ -179,6 +175,7 @@ class NonProgressiveCutter {
   void decide_snaps(const std::vector<CutTet>& cut_now, const std::set<fem::EdgeKey>& opening,
                     std::set<int>& relabel, CutStepReport& report);
   void keep_if_unopened(const CutTet& tet);
+  void release_finished_tets();
   void refine_waiting_tets(CutStepReport& report);
 
   fem::TetMesh& mesh_;
@@ -204,7 +201,6 @@ class NonProgressiveCutter {
   std::map<fem::NodeId, std::vector<std::pair<fem::EdgeKey, double>>> snap_candidates_;
   std::set<fem::NodeId> snapped_;                  // vertices on the cut
   std::map<fem::NodeId, fem::NodeId> snapped_copy_;  // their copy for the side across the cut
-  std::map<fem::NodeId, fem::NodeId> vertex_of_snapped_copy_;  // the reverse
   std::set<fem::EdgeKey> cut_at_vertex_;           // crossed edges whose crossing is a snapped end
   std::set<fem::NodeId> finished_;                 // vertices of cut tets no longer tracked
   int promoted_ = 0;
