@@ -25,6 +25,7 @@ softcut_library(cutting
     src/progressive_cutter.cpp
     src/non_progressive_cutter.cpp
     src/opening_prediction.cpp
+    src/opening_order.cpp
     src/element_deletion.cpp
     src/nearest_node_cutter.cpp
     src/cutter_variant.cpp

@@ -646,6 +646,13 @@ void NonProgressiveCutter::decide_snaps(const std::vector<CutTet>& cut_now,
       // The snap opens the crack at z (z and its copy): refused if that would leave either with
       // boundary faces in two fans, e.g. a surface vertex whose side of the cut is two wedges.
       const auto provisional_copy = static_cast<fem::NodeId>(mesh_.num_nodes());
+      // The patterns name z's copy through snapped_copy_: the provisional one is there only
+      // while the prediction runs, whichever way it ends.
+      struct ProvisionalCopy {
+        std::map<fem::NodeId, fem::NodeId>& copies;
+        fem::NodeId vertex;
+        ~ProvisionalCopy() { copies.erase(vertex); }
+      } const provisional{snapped_copy_, z};
       snapped_copy_[z] = provisional_copy;
       std::vector<OpeningPrediction::TrackedTet> cut_around;
       for (const auto& [key, tet] : unopened_)
@@ -656,7 +663,6 @@ void NonProgressiveCutter::decide_snaps(const std::vector<CutTet>& cut_now,
           cut_around.push_back({tet.nodes, tet.state, OpeningPrediction::Pattern::cut, tet.pieces});
       OpeningPrediction prediction(*this, std::move(cut_around), z, provisional_copy);
       accepted = prediction.defects_at_nodes(opening, {z, provisional_copy}) == 0;
-      snapped_copy_.erase(z);
     }
     if (!accepted) {
       snapped_.erase(z);

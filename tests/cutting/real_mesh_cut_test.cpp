@@ -310,6 +310,7 @@ TEST(RealMeshCutSweeps, RandomNonProgressiveSweepsKeepTheBoundaryManifold) {
   const SweepTotals totals = check_random_non_progressive_sweeps(12);
   RecordProperty("steps_checked", totals.steps_checked);
   RecordProperty("openings_deferred", totals.openings_deferred);
+  EXPECT_GT(totals.openings_deferred, 0);  // these seeds make the opening order defer a point
 }
 
 INSTANTIATE_TEST_SUITE_P(SharedData, RealMeshCut,

@@ -13,6 +13,7 @@ TEST(RealMeshCutSweepsLong, FourHundredRandomNonProgressiveSweepsPerMeshKeepTheB
       400, {CutterVariant::hybrid, CutterVariant::mes, CutterVariant::progressive_ss_shortcut});
   RecordProperty("steps_checked", totals.steps_checked);
   RecordProperty("openings_deferred", totals.openings_deferred);
+  EXPECT_GT(totals.openings_deferred, 0);  // the deferring branch of the opening order ran
 }
 
 }  // namespace

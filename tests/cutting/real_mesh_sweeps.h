@@ -32,6 +32,7 @@ inline SweepTotals check_random_non_progressive_sweeps(
     unsigned seeds_per_mesh, const std::vector<CutterVariant>& variants = {CutterVariant::hybrid, CutterVariant::mes}) {
   SweepTotals totals;
   for (const char* file : {"sofa/liver2.msh", "ipc/bar-2523.msh"}) {
+    bool failed = false;  // the first failure on a mesh ends that mesh's seeds
     // A missing file is a recorded failure when SOFTCUT_EXTERNAL_DATA is set; otherwise skipped.
     const std::filesystem::path path = ::softcut::testing::external_mesh(file);
     if (path.empty()) continue;
@@ -40,7 +41,7 @@ inline SweepTotals check_random_non_progressive_sweeps(
     bounds.setEmpty();
     for (const fem::Vec3& x : original.rest_positions()) bounds.extend(x);
     const double reach = bounds.sizes().norm();
-    for (unsigned seed = 1; seed <= seeds_per_mesh; ++seed) {
+    for (unsigned seed = 1; seed <= seeds_per_mesh && !failed; ++seed) {
       std::mt19937 random(seed);
       std::uniform_real_distribution<double> uniform(0.0, 1.0);
       std::normal_distribution<double> gaussian;
@@ -69,7 +70,8 @@ inline SweepTotals check_random_non_progressive_sweeps(
           const auto violations = mesh.validate();
           if (!violations.empty()) {
             ADD_FAILURE() << context << " step " << k << ": " << violations.front().message;
-            return totals;
+            failed = true;
+            break;
           }
           ++totals.steps_checked;
         }
@@ -78,6 +80,7 @@ inline SweepTotals check_random_non_progressive_sweeps(
         EXPECT_NE(std::string(error.what()).find("degenerate"), std::string::npos) << context << ": " << error.what();
         continue;
       }
+      if (failed) break;
       cutter.withdraw();
       const auto violations = mesh.validate();
       EXPECT_TRUE(violations.empty()) << context << " withdrawn: " << violations.front().message;

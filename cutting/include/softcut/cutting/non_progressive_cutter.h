@@ -163,7 +163,7 @@ class NonProgressiveCutter {
   std::vector<std::array<MeshPatternNode, 4>> cut_pattern(const fem::TetNodes& nodes,
                                                           StateId end_state) const;
   // Of the edge points that may open this step, those that open now: all of them unless that
-  // would pinch the crack (opening_prediction.cpp; README "Non-progressive").
+  // would pinch the crack (opening_order.cpp; README "Non-progressive").
   std::set<fem::EdgeKey> manifold_openings(const std::set<fem::EdgeKey>& candidates,
                                            const std::vector<CutTet>& cut_now,
                                            CutStepReport& report) const;
