@@ -28,11 +28,12 @@
 #include "softcut/fem/integrator.h"
 #include "softcut/fem/linear_solver.h"
 #include "softcut/fem/mesh_generators.h"
+#include "issue_beam_setup.h"
 
 namespace softcut::fem {
 namespace {
 
-const Material kMaterial{.youngs_modulus = 1e4, .poisson_ratio = 0.45, .density = 1000};
+const Material kMaterial = benchmarks::kIssueMaterial;
 
 // A deformed state of the beam: a rotation of 0.3 rad about z and small noise, so that every
 // element has a rotation to extract (a rest state would flatter the SVD).
@@ -126,16 +127,9 @@ BENCHMARK(BM_AssembleForcesAndExactTangent)
 // One linearised backward Euler step (assembly on 2 threads + one solve) per linear solver.
 void backward_euler_step(benchmark::State& state, const std::string& solver) {
   const TetMesh mesh = make_beam_mesh(static_cast<int>(state.range(0)));
-  FemSystemOptions options;
-  options.material = kMaterial;
-  options.loads.gravity = Vec3(0, 0, -9.81);
-  options.num_threads = 2;
-  FemSystem system(mesh, options);
-  system.constraints().fix(mesh, nodes_in_box(mesh, Vec3(-1, -1, -1), Vec3(1e-9, 2, 2)));
-  IntegratorOptions integrator_options;
-  integrator_options.linear_solver = solver;
-  integrator_options.linear_solver_options.relative_tolerance = 1e-6;
-  auto integrator = make_integrator("backward-euler", integrator_options);
+  FemSystem system(mesh, benchmarks::issue_system_options());
+  benchmarks::fix_beam_end(system, mesh);
+  auto integrator = make_integrator("backward-euler", benchmarks::issue_integrator_options(solver));
   FemState fem_state = make_rest_state(mesh);
   integrator->step(system, fem_state, 0.01);  // symbolic analysis, first preconditioner
   int linear_iterations = 0;
@@ -168,13 +162,7 @@ TetMesh cut_benchmark_mesh(int cells) {
   return make_box_mesh(spec);
 }
 
-FemSystemOptions cut_benchmark_options() {
-  FemSystemOptions options;
-  options.material = kMaterial;
-  options.loads.gravity = Vec3(0, 0, -9.81);
-  options.num_threads = 2;
-  return options;
-}
+FemSystemOptions cut_benchmark_options() { return benchmarks::issue_system_options(); }
 
 // Splits, one after another, `count` edges of tets nearest the box centre (each at its middle,
 // in every tet around it) and returns the combined change.

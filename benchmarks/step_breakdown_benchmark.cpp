@@ -35,6 +35,7 @@
 #include "softcut/fem/integrator.h"
 #include "softcut/fem/linear_solver.h"
 #include "softcut/fem/mesh_generators.h"
+#include "issue_beam_setup.h"
 
 namespace softcut::fem {
 namespace {
@@ -81,23 +82,15 @@ SolverTimes& solver_times() {
   return times;
 }
 
-const Material kMaterial{.youngs_modulus = 1e4, .poisson_ratio = 0.45, .density = 1000};
 
 void step_breakdown(benchmark::State& state, const std::string& solver) {
   register_linear_solver("timed-" + solver, [solver](const LinearSolverOptions& options) {
     return std::make_unique<TimedLinearSolver>(make_linear_solver(solver, options), solver_times());
   });
   const TetMesh mesh = make_beam_mesh(static_cast<int>(state.range(0)));
-  FemSystemOptions options;
-  options.material = kMaterial;
-  options.loads.gravity = Vec3(0, 0, -9.81);
-  options.num_threads = 2;
-  FemSystem system(mesh, options);
-  system.constraints().fix(mesh, nodes_in_box(mesh, Vec3(-1, -1, -1), Vec3(1e-9, 2, 2)));
-  IntegratorOptions integrator_options;
-  integrator_options.linear_solver = "timed-" + solver;
-  integrator_options.linear_solver_options.relative_tolerance = 1e-6;
-  auto integrator = make_integrator("backward-euler", integrator_options);
+  FemSystem system(mesh, benchmarks::issue_system_options());
+  benchmarks::fix_beam_end(system, mesh);
+  auto integrator = make_integrator("backward-euler", benchmarks::issue_integrator_options("timed-" + solver));
   FemState fem_state = make_rest_state(mesh);
   integrator->step(system, fem_state, 0.01);  // symbolic analysis, first preconditioner
 
@@ -140,14 +133,10 @@ Eigen::VectorXd smooth_rhs(Eigen::Index size) {
 
 void linear_solve(benchmark::State& state, const std::string& solver_name) {
   const TetMesh mesh = make_beam_mesh(static_cast<int>(state.range(0)));
-  FemSystemOptions options;
-  options.material = kMaterial;
-  options.loads.gravity = Vec3(0, 0, -9.81);
-  options.num_threads = 2;
-  FemSystem system(mesh, options);
-  system.constraints().fix(mesh, nodes_in_box(mesh, Vec3(-1, -1, -1), Vec3(1e-9, 2, 2)));
+  FemSystem system(mesh, benchmarks::issue_system_options());
+  benchmarks::fix_beam_end(system, mesh);
   IntegratorOptions integrator_options;
-  integrator_options.linear_solver = "pcg-jacobi";
+  integrator_options.linear_solver = "pcg-jacobi";  // only its matrices are used
   auto integrator = make_integrator("backward-euler", integrator_options);
   FemState fem_state = make_rest_state(mesh);
   SparseMatrix matrices[2];

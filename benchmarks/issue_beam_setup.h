@@ -1,0 +1,40 @@
+#pragma once
+// The FEM issue's benchmark set-up (issue 3), shared by fem_benchmark.cpp and
+// step_breakdown_benchmark.cpp: E = 1e4 Pa, nu = 0.45, rho = 1000 kg/m^3, gravity, assembly on
+// two threads; on make_beam_mesh(n) cantilevers the x = 0 end is fixed; backward Euler with a
+// PCG tolerance of 1e-6.
+
+#include <string>
+
+#include "softcut/fem/dirichlet_constraints.h"
+#include "softcut/fem/fem_system.h"
+#include "softcut/fem/integrator.h"
+#include "softcut/fem/material.h"
+#include "softcut/fem/mesh_generators.h"
+
+namespace softcut::fem::benchmarks {
+
+inline const Material kIssueMaterial{.youngs_modulus = 1e4, .poisson_ratio = 0.45, .density = 1000};
+
+// Material, gravity along -z, two assembly threads.
+inline FemSystemOptions issue_system_options() {
+  FemSystemOptions options;
+  options.material = kIssueMaterial;
+  options.loads.gravity = Vec3(0, 0, -9.81);
+  options.num_threads = 2;
+  return options;
+}
+
+// The beam's clamped end: every node at x = 0.
+inline void fix_beam_end(FemSystem& system, const TetMesh& beam) {
+  system.constraints().fix(beam, nodes_in_box(beam, Vec3(-1, -1, -1), Vec3(1e-9, 2, 2)));
+}
+
+inline IntegratorOptions issue_integrator_options(const std::string& linear_solver) {
+  IntegratorOptions options;
+  options.linear_solver = linear_solver;
+  options.linear_solver_options.relative_tolerance = 1e-6;
+  return options;
+}
+
+}  // namespace softcut::fem::benchmarks
