@@ -243,9 +243,9 @@ void NonProgressiveCutter::apply(const std::vector<Plan>& plans, CutStepReport& 
   if (fronts) opening = manifold_openings(opening, cut_now, report);
   if (snap_threshold_ > 0.0) {
     decide_snaps(cut_now, opening, relabel, report);
-    // A crossed edge at a vertex that snapped now has lost its point: nothing to open unless a
-    // joined node was made for it earlier (it opens, unused, so no tet stays pending on it).
-    std::erase_if(opening, [&](const fem::EdgeKey& edge) { return cut_at_vertex_.count(edge) && !joined_.count(edge); });
+    // A crossed edge at a vertex that snapped now has lost its point (and any joined node made
+    // for it, left unused): nothing to open.
+    std::erase_if(opening, [&](const fem::EdgeKey& edge) { return cut_at_vertex_.count(edge) > 0; });
   }
   for (const fem::EdgeKey& edge : opening) {
     opened_.insert(edge);
@@ -412,10 +412,7 @@ void NonProgressiveCutter::update_hull_fronts(const std::map<fem::FaceKey, detai
 void NonProgressiveCutter::release_finished_tets() {
   for (auto it = unopened_.begin(); it != unopened_.end();) {
     const CutTet& tet = it->second;
-    const bool pending = has_joined_edge(tet.nodes, tet.state) ||
-                         std::any_of(tet.nodes.begin(), tet.nodes.end(),
-                                     [&](fem::NodeId n) { return snap_candidates_.count(n) > 0; });
-    if (pending) {
+    if (is_pending(tet)) {
       ++it;
       continue;
     }
@@ -425,10 +422,14 @@ void NonProgressiveCutter::release_finished_tets() {
   }
 }
 
+// A cut tet is not finished while a point of it is joined or a vertex of it may still snap.
+bool NonProgressiveCutter::is_pending(const CutTet& tet) const {
+  return has_joined_edge(tet.nodes, tet.state) ||
+         std::any_of(tet.nodes.begin(), tet.nodes.end(), [&](fem::NodeId n) { return snap_candidates_.count(n) > 0; });
+}
+
 void NonProgressiveCutter::keep_if_unopened(const CutTet& tet) {
-  bool pending = has_joined_edge(tet.nodes, tet.state);
-  for (fem::NodeId n : tet.nodes) pending = pending || snap_candidates_.count(n) > 0;
-  if (!pending) {  // finished: its pieces are ordinary
+  if (!is_pending(tet)) {  // finished: its pieces are ordinary
     if (snap_threshold_ > 0.0) finished_.insert(tet.nodes.begin(), tet.nodes.end());
     return;
   }
@@ -585,17 +586,16 @@ void NonProgressiveCutter::decide_snaps(const std::vector<CutTet>& cut_now,
     // The tets around z: cut ones (records of this cut and tets cut now) get the snapped
     // pattern, the others keep their nodes with z moved.
     std::vector<std::pair<fem::TetNodes, bool>> around;  // nodes, cut
+    std::vector<OpeningPrediction::TrackedTet> cut_around;  // the cut ones, for the manifold check
     std::set<fem::TetId> pieces_of_cut;
-    for (const auto& [key, tet] : unopened_)
-      if (std::count(tet.nodes.begin(), tet.nodes.end(), z)) {
-        around.emplace_back(tet.nodes, true);
-        pieces_of_cut.insert(tet.pieces.begin(), tet.pieces.end());
-      }
-    for (const CutTet& tet : cut_now)
-      if (std::count(tet.nodes.begin(), tet.nodes.end(), z)) {
-        around.emplace_back(tet.nodes, true);
-        pieces_of_cut.insert(tet.pieces.begin(), tet.pieces.end());
-      }
+    const auto note_cut = [&](const CutTet& tet) {
+      if (!std::count(tet.nodes.begin(), tet.nodes.end(), z)) return;
+      around.emplace_back(tet.nodes, true);
+      cut_around.push_back({tet.nodes, tet.state, OpeningPrediction::Pattern::cut, tet.pieces});
+      pieces_of_cut.insert(tet.pieces.begin(), tet.pieces.end());
+    };
+    for (const auto& [key, tet] : unopened_) note_cut(tet);
+    for (const CutTet& tet : cut_now) note_cut(tet);
     for (fem::TetId t : mesh_.tets_of_node(z))
       if (!pieces_of_cut.count(t)) around.emplace_back(mesh_.tet(t), false);
     // A cut tet whose other three vertices are on the cut already would be flat with z there.
@@ -654,13 +654,6 @@ void NonProgressiveCutter::decide_snaps(const std::vector<CutTet>& cut_now,
         ~ProvisionalCopy() { copies.erase(vertex); }
       } const provisional{snapped_copy_, z};
       snapped_copy_[z] = provisional_copy;
-      std::vector<OpeningPrediction::TrackedTet> cut_around;
-      for (const auto& [key, tet] : unopened_)
-        if (std::count(tet.nodes.begin(), tet.nodes.end(), z))
-          cut_around.push_back({tet.nodes, tet.state, OpeningPrediction::Pattern::cut, tet.pieces});
-      for (const CutTet& tet : cut_now)
-        if (std::count(tet.nodes.begin(), tet.nodes.end(), z))
-          cut_around.push_back({tet.nodes, tet.state, OpeningPrediction::Pattern::cut, tet.pieces});
       OpeningPrediction prediction(*this, std::move(cut_around), z, provisional_copy);
       accepted = prediction.defects_at_nodes(opening, {z, provisional_copy}) == 0;
     }

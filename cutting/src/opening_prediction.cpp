@@ -56,7 +56,6 @@ NonProgressiveCutter::OpeningPrediction::OpeningPrediction(const NonProgressiveC
 void NonProgressiveCutter::OpeningPrediction::index(std::vector<TrackedTet> tracked) {
   const StateCatalog& catalog = cutter_.machine_.catalog();
   tets_ = std::move(tracked);
-  cut_edges_of_.resize(tets_.size());
   for (std::size_t index = 0; index < tets_.size(); ++index) {
     const TrackedTet& tet = tets_[index];
     const int i = static_cast<int>(index);
@@ -64,11 +63,11 @@ void NonProgressiveCutter::OpeningPrediction::index(std::vector<TrackedTet> trac
     for (fem::NodeId n : tet.nodes) tets_of_vertex_[n].push_back(i);
     const CutState& cut = catalog.at(tet.state).state;
     for (int e = 0; e < 6; ++e) {
-      const fem::EdgeKey edge = fem::edge_key_of(tets_[index].nodes, e);
+      const fem::EdgeKey edge = fem::edge_key_of(tet.nodes, e);
       tets_of_edge_[edge].push_back(i);
-      if (cut.edge_is_cut(e)) cut_edges_of_[index].push_back(edge);
+      if (cut.edge_is_cut(e) && tet.pattern != Pattern::waiting_core) edges_split_by_patterns_.insert(edge);
     }
-    for (int f = 0; f < 4; ++f) tets_of_face_[fem::face_key_of(tets_[index].nodes, f)].push_back(i);
+    for (int f = 0; f < 4; ++f) tets_of_face_[fem::face_key_of(tet.nodes, f)].push_back(i);
   }
   // A front node made this step is in no tet of the mesh yet: its star is found by its face.
   for (const auto& [face, node] : cutter_.front_nodes_) face_of_front_.emplace(node, face);
@@ -116,14 +115,7 @@ fem::NodeId NonProgressiveCutter::OpeningPrediction::joined_node(const fem::Edge
 // A waiting core tet is refined at the joined points of its cut edges that exist after the step
 // (made by a cut or progressive neighbour), as refine_waiting_tets() does.
 bool NonProgressiveCutter::OpeningPrediction::has_joined_point_after(const fem::EdgeKey& edge) const {
-  if (cutter_.joined_.count(edge)) return true;
-  const auto around = tets_of_edge_.find(edge);
-  if (around == tets_of_edge_.end()) return false;
-  return std::any_of(around->second.begin(), around->second.end(), [&](int index) {
-    const auto& cut = cut_edges_of_[static_cast<std::size_t>(index)];
-    return tets_[static_cast<std::size_t>(index)].pattern != Pattern::waiting_core &&
-           std::find(cut.begin(), cut.end(), edge) != cut.end();
-  });
+  return cutter_.joined_.count(edge) > 0 || edges_split_by_patterns_.count(edge) > 0;
 }
 
 const std::vector<fem::TetNodes>& NonProgressiveCutter::OpeningPrediction::pieces_of(int index, Trial& trial) {
@@ -258,9 +250,7 @@ int NonProgressiveCutter::OpeningPrediction::defects(const std::set<fem::EdgeKey
     if (around == tets_of_edge_.end()) continue;
     for (int index : around->second) {
       if (tets_[static_cast<std::size_t>(index)].pattern == Pattern::waiting_core) continue;
-      for (const fem::TetNodes& piece : pieces_of(index, trial))
-        for (fem::NodeId n : piece)
-          nodes.push_back(n);
+      for (const fem::TetNodes& piece : pieces_of(index, trial)) nodes.insert(nodes.end(), piece.begin(), piece.end());
     }
   }
   std::sort(nodes.begin(), nodes.end());

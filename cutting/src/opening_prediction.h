@@ -18,6 +18,7 @@
 #include <map>
 #include <set>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include "softcut/cutting/non_progressive_cutter.h"
@@ -75,7 +76,8 @@ class NonProgressiveCutter::OpeningPrediction {
   const NonProgressiveCutter& cutter_;
   fem::NodeId first_new_id_;
   std::vector<TrackedTet> tets_;
-  std::vector<std::vector<fem::EdgeKey>> cut_edges_of_;  // per tracked tet
+  // Cut edges of the tracked tets whose pattern splits them now (cut and progressive ones).
+  std::unordered_set<fem::EdgeKey, fem::EdgeKeyHash> edges_split_by_patterns_;
   std::unordered_map<fem::TetId, int> owner_of_piece_;
   std::unordered_map<fem::NodeId, std::vector<int>> tets_of_vertex_;
   std::unordered_map<fem::EdgeKey, std::vector<int>, fem::EdgeKeyHash> tets_of_edge_;

@@ -176,6 +176,7 @@ class NonProgressiveCutter {
                     std::set<int>& relabel, CutStepReport& report);
   void keep_if_unopened(const CutTet& tet);
   void release_finished_tets();
+  bool is_pending(const CutTet& tet) const;
   void refine_waiting_tets(CutStepReport& report);
 
   fem::TetMesh& mesh_;
