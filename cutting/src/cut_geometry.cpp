@@ -1,5 +1,6 @@
 #include "cut_geometry.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "softcut/cutting/segment_triangle.h"
@@ -11,10 +12,14 @@ std::string edge_text(const fem::EdgeKey& edge) {
 }
 
 // The parameter of the swept surface's single crossing of `edge`, or nullopt if it misses.
+// Contacts through a vertex, along an edge or in a plane are decided by the symbolic
+// perturbation (symbolic_perturbation.h), with the mesh nodes named by their ids.
 std::optional<double> crossing_of(std::span<const fem::Vec3> positions, const fem::EdgeKey& edge,
                                   const SweptSurface& surface) {
   const fem::Vec3& p = positions[static_cast<std::size_t>(edge.nodes[0])];
   const fem::Vec3& q = positions[static_cast<std::size_t>(edge.nodes[1])];
+  const SymbolicPoint from = SymbolicPoint::mesh_node(p, edge.nodes[0]);
+  const SymbolicPoint to = SymbolicPoint::mesh_node(q, edge.nodes[1]);
   Eigen::AlignedBox3d edge_box(p.cwiseMin(q), p.cwiseMax(q));
   std::optional<double> parameter;
   for (const auto& triangle : surface.triangles) {
@@ -22,14 +27,14 @@ std::optional<double> crossing_of(std::span<const fem::Vec3> positions, const fe
     box.setEmpty();
     for (const Vec3& corner : triangle) box.extend(corner);
     if (!box.intersects(edge_box)) continue;
-    const SegmentTriangleContact contact = segment_triangle_contact(p, q, triangle);
-    if (contact.kind == ContactKind::miss) continue;
-    if (contact.kind == ContactKind::degenerate)
-      throw std::runtime_error("cutting: degenerate contact of the swept surface with " +
-                               edge_text(edge) + " (snapping is not built)");
+    const std::optional<double> t =
+        symbolic_crossing(from, to,
+                          {SymbolicPoint::blade_point(triangle[0]), SymbolicPoint::blade_point(triangle[1]),
+                           SymbolicPoint::blade_point(triangle[2])});
+    if (!t) continue;
     if (parameter)
       throw std::runtime_error("cutting: the swept surface crosses " + edge_text(edge) + " twice");
-    parameter = contact.parameter;
+    parameter = t;
   }
   return parameter;
 }
@@ -39,27 +44,36 @@ std::string face_text(const fem::FaceKey& face) {
          std::to_string(face.nodes[2]) + ")";
 }
 
-// Where the final cutting edge pierces `face` (at most once), or nullopt.
+// Where the final cutting edge pierces `face` (at most once), or nullopt; decided like
+// crossing_of, with the face's nodes and the blade's points perturbed the same way.
 std::optional<FrontPoint> front_point_of(std::span<const fem::Vec3> positions,
                                          const fem::FaceKey& face, const SweptSurface& surface) {
   const std::array<Vec3, 3> triangle{positions[static_cast<std::size_t>(face.nodes[0])],
                                      positions[static_cast<std::size_t>(face.nodes[1])],
                                      positions[static_cast<std::size_t>(face.nodes[2])]};
+  const std::array<SymbolicPoint, 3> symbolic_face{
+      SymbolicPoint::mesh_node(triangle[0], face.nodes[0]),
+      SymbolicPoint::mesh_node(triangle[1], face.nodes[1]),
+      SymbolicPoint::mesh_node(triangle[2], face.nodes[2])};
   Eigen::AlignedBox3d face_box;
   face_box.setEmpty();
   for (const Vec3& corner : triangle) face_box.extend(corner);
   std::optional<FrontPoint> point;
   for (const auto& [p, q] : surface.front) {
     if (!Eigen::AlignedBox3d(p.cwiseMin(q), p.cwiseMax(q)).intersects(face_box)) continue;
-    const SegmentTriangleContact contact = segment_triangle_contact(p, q, triangle);
-    if (contact.kind == ContactKind::miss) continue;
-    if (contact.kind == ContactKind::degenerate)
-      throw std::runtime_error("cutting: degenerate contact of the cutting edge with " +
-                               face_text(face) + " (snapping is not built)");
+    const std::optional<double> t =
+        symbolic_crossing(SymbolicPoint::blade_point(p), SymbolicPoint::blade_point(q), symbolic_face);
+    if (!t) continue;
     if (point)
       throw std::runtime_error("cutting: the cutting edge pierces " + face_text(face) + " twice");
-    const fem::Vec3 x = p + contact.parameter * (q - p);
-    point = FrontPoint{x, barycentric(x, triangle[0], triangle[1], triangle[2])};
+    // The weights of the rounded point, kept kLeastCutParameter inside the face (a piercing the
+    // perturbation resolved on the face's edge or corner has a zero weight there).
+    const fem::Vec3 x = p + *t * (q - p);
+    std::array<double, 3> weights = barycentric(x, triangle[0], triangle[1], triangle[2]);
+    double sum = 0.0;
+    for (double& w : weights) sum += (w = std::max(w, kLeastCutParameter));
+    for (double& w : weights) w /= sum;
+    point = FrontPoint{interpolate(positions, face.nodes, weights), weights};
   }
   return point;
 }

@@ -1,6 +1,7 @@
 #pragma once
 // Per-edge and per-face cut geometry of one blade step, shared by the cutters (private to
-// cutting/src). Decisions are exact (segment_triangle.h); positions are rounded constructions.
+// cutting/src). Decisions are exact and symbolically perturbed (segment_triangle.h,
+// symbolic_perturbation.h); positions are rounded constructions.
 
 #include <array>
 #include <optional>
@@ -21,18 +22,20 @@ std::string face_text(const fem::FaceKey& face);
 // nodes in the rest shape over the parents' rest positions (fem/topology_change.h).
 
 // The parameter (from edge.nodes[0]) of the swept surface's single crossing of `edge`, or
-// nullopt if it misses. Throws std::runtime_error for a degenerate contact or a second crossing.
+// nullopt if it misses. Contacts through vertices, along edges or in planes are decided by the
+// symbolic perturbation (symbolic_perturbation.h). Throws std::runtime_error for a second crossing
+// (a strip folded across the edge).
 std::optional<double> crossing_of(std::span<const fem::Vec3> positions, const fem::EdgeKey& edge,
                                   const SweptSurface& surface);
 
 // Where the final cutting edge pierces a face: the point at `positions` and its barycentric
-// weights over face.nodes.
+// weights over face.nodes (each at least kLeastCutParameter: the point is inside the face).
 struct FrontPoint {
   fem::Vec3 position;
   std::array<double, 3> weights;
 };
-// The final cutting edge's piercing of `face`, or nullopt. Throws std::runtime_error for a
-// degenerate contact or a second piercing.
+// The final cutting edge's piercing of `face`, or nullopt, decided like crossing_of. Throws
+// std::runtime_error for a second piercing.
 std::optional<FrontPoint> front_point_of(std::span<const fem::Vec3> positions,
                                          const fem::FaceKey& face, const SweptSurface& surface);
 

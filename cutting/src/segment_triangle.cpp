@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "softcut/cutting/exact_predicates.h"
 
@@ -75,6 +76,68 @@ SegmentTriangleContact segment_triangle_contact(const Vec3& p, const Vec3& q,
   double t = dp / (dp - dq);
   t = std::clamp(t, std::nextafter(0.0, 1.0), std::nextafter(1.0, 0.0));
   return {ContactKind::crossing, t};
+}
+
+namespace {
+
+// The middle of the part of p + t (q - p), t in [0, 1], inside the triangle abc, for a segment in
+// the triangle's plane (rounded half-plane clipping against each edge, with the triangle's normal
+// giving the inner side); 0.5 if rounding leaves nothing.
+double middle_of_coplanar_overlap(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b,
+                                  const Vec3& c) {
+  const Vec3 normal = (b - a).cross(c - a);
+  double low = 0.0, high = 1.0;
+  for (const auto& [u, v] : {std::pair{&a, &b}, std::pair{&b, &c}, std::pair{&c, &a}}) {
+    // inside(t) = normal . ((v - u) x (p + t (q - p) - u)) >= 0, linear in t.
+    const Vec3 edge_normal = normal.cross(*v - *u);  // points into the triangle
+    const double at_p = edge_normal.dot(p - *u);
+    const double slope = edge_normal.dot(q - p);
+    if (slope > 0) low = std::max(low, -at_p / slope);
+    else if (slope < 0) high = std::min(high, -at_p / slope);
+    else if (at_p < 0) return 0.5;
+  }
+  return low <= high && std::isfinite(low) && std::isfinite(high) ? 0.5 * (low + high) : 0.5;
+}
+
+}  // namespace
+
+std::optional<double> symbolic_crossing(const SymbolicPoint& p, const SymbolicPoint& q,
+                                        const std::array<SymbolicPoint, 3>& triangle) {
+  const SymbolicPoint& a = triangle[0];
+  const SymbolicPoint& b = triangle[1];
+  const SymbolicPoint& c = triangle[2];
+  if (a == b || b == c || c == a || p == q) return std::nullopt;  // no area, or no segment
+  // In general position (which the perturbation guarantees) the open segment crosses the open
+  // triangle exactly when its ends are on opposite sides of the plane and the signs of the three
+  // tets (p, q, edge) agree (the line passes through the interior).
+  const int side_p = orient3d_symbolic(a, b, c, p);
+  const int side_q = orient3d_symbolic(a, b, c, q);
+  if (side_p == 0 || side_p == side_q) return std::nullopt;
+  const int ab = orient3d_symbolic(p, q, a, b);
+  if (ab == 0 || orient3d_symbolic(p, q, b, c) != ab || orient3d_symbolic(p, q, c, a) != ab)
+    return std::nullopt;
+
+  // Where: from the exact (unperturbed) sides of the ends; an end on the plane is the point
+  // itself, an edge in the plane meets the triangle along a stretch whose middle is taken.
+  const Vec3& x0 = p.position();
+  const Vec3& x1 = q.position();
+  const int exact_p = orient3d(a.position(), b.position(), c.position(), x0);
+  const int exact_q = orient3d(a.position(), b.position(), c.position(), x1);
+  double t = 0.5;
+  if (exact_p == 0 && exact_q == 0) {
+    t = middle_of_coplanar_overlap(x0, x1, a.position(), b.position(), c.position());
+  } else if (exact_p == 0) {
+    t = 0.0;
+  } else if (exact_q == 0) {
+    t = 1.0;
+  } else {
+    const Vec3 normal = (b.position() - a.position()).cross(c.position() - a.position());
+    const double dp = normal.dot(x0 - a.position());
+    const double dq = normal.dot(x1 - a.position());
+    if (dp != dq) t = dp / (dp - dq);
+    if (!std::isfinite(t)) t = 0.5;
+  }
+  return std::clamp(t, kLeastCutParameter, 1.0 - kLeastCutParameter);
 }
 
 }  // namespace softcut::cutting

@@ -229,6 +229,21 @@ class ExtremeScene : public RunCommand {
     for (std::size_t i = 1; i < totals.size(); ++i)
       EXPECT_LE(totals[i], totals[0] + 1e-9 * std::abs(totals[0])) << "probe " << i;
   }
+  // A cut of the beam next to its node layer x = 5 (the two grazing scenes): verified FEM
+  // updates, bounded energy, sliver sub-tets that do not invert, two valid pieces.
+  void expect_cut_through_with_slivers() {
+    auto metrics = read_metrics(out_ / "metrics.csv");
+    expect_verified_cuts(metrics);
+    expect_energy_bounded(metrics);
+    // The sub-tets beside the layer are slivers (measured: 1e-4 degrees), yet none inverts.
+    const std::vector<double>& dihedral = metrics["min_dihedral_deg"];
+    EXPECT_LT(dihedral.back(), 0.01);
+    EXPECT_GT(dihedral.back(), 0.0);
+    for (double inverted : metrics["inverted"]) EXPECT_TRUE(std::isnan(inverted) || inverted == 0.0);
+    const auto info = last_frame_info();
+    EXPECT_EQ(info["valid"], true);
+    EXPECT_EQ(info["components"], 2);
+  }
 };
 
 TEST_F(ExtremeScene, NearlyIncompressibleTissueIsCutThroughIntoTwoValidPieces) {
@@ -262,42 +277,16 @@ TEST_F(ExtremeScene, SteelStiffTissueIsCutThroughWithAnIllConditionedButFiniteSt
   EXPECT_EQ(info["components"], 2);
 }
 
-TEST_F(ExtremeScene, AnExactlyGrazingBladeIsRefusedNamingTheStepAndTheEdge) {
-  const auto result = run_with_softcut("\"$SOFTCUT\" run " + scene("extreme-grazing-cut.json") + " --out " + out() + " --quiet");
-  ASSERT_EQ(result.exit_code, 3) << result.output;
-  // The blade's edge reaches the beam's top (z = 1) at t = 0.257 s: step 26 is the first contact.
-  EXPECT_NE(result.output.find("step 26 (t = 0.26"), std::string::npos) << result.output;
-  EXPECT_NE(result.output.find("degenerate contact"), std::string::npos) << result.output;
-  EXPECT_NE(result.output.find("edge ("), std::string::npos) << result.output;
-  const auto summary = nlohmann::json::parse(read_text(out_ / "summary.json"));
-  EXPECT_EQ(summary["status"], "failed");
-  EXPECT_EQ(summary["steps"], 25) << "the last good step";
-  EXPECT_EQ(summary["tets"], 480) << "a refused cut leaves the mesh untouched";
-  // The last good frame is kept: finite, and a valid uncut mesh.
-  const std::string pvd = read_text(out_ / "scene.pvd");
-  const auto last_frame = out_ / "frames" / pvd.substr(pvd.rfind("frames/") + 7, 10);
-  const std::string bytes = read_text(last_frame);
-  EXPECT_EQ(bytes.find("nan"), std::string::npos);
-  const auto info = run_with_softcut("\"$SOFTCUT\" info " + shell_quoted(last_frame) + " --json");
-  ASSERT_EQ(info.exit_code, 0) << info.output;
-  const auto json = nlohmann::json::parse(info.output);
-  EXPECT_EQ(json["valid"], true);
-  EXPECT_EQ(json["components"], 1);
+// The blade exactly on the node layer (before the symbolic perturbation the run stopped at the
+// first contact, step 26): its points sit 1e-6 of their edges from the layer, as a blade beside it.
+TEST_F(ExtremeScene, AnExactlyGrazingBladeCutsThroughLikeOneBesideTheLayer) {
+  run_to_completion("extreme-grazing-cut.json", "1.1");
+  expect_cut_through_with_slivers();
 }
 
 TEST_F(ExtremeScene, ABladeOneMicrometreOffTheNodeLayerCutsThroughWithSlivers) {
   run_to_completion("extreme-near-grazing-cut.json", "1.1");
-  auto metrics = read_metrics(out_ / "metrics.csv");
-  expect_verified_cuts(metrics);
-  expect_energy_bounded(metrics);
-  // The sub-tets beside the layer are slivers (measured: 1e-4 degrees), yet none inverts.
-  const std::vector<double>& dihedral = metrics["min_dihedral_deg"];
-  EXPECT_LT(dihedral.back(), 0.01);
-  EXPECT_GT(dihedral.back(), 0.0);
-  for (double inverted : metrics["inverted"]) EXPECT_TRUE(std::isnan(inverted) || inverted == 0.0);
-  const auto info = last_frame_info();
-  EXPECT_EQ(info["valid"], true);
-  EXPECT_EQ(info["components"], 2);
+  expect_cut_through_with_slivers();
 }
 
 // The scene flag reaches the simulation: fem.update=verify on beam-cut fills the verification

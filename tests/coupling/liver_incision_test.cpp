@@ -39,7 +39,7 @@ SimulationSetup liver_setup(const fem::TetMesh& mesh, const std::string& variant
   CutterSetup cutter;
   cutter.variant = variant;
   // A straight edge along z through the whole thickness, in the plane x = -0.4137 (off every
-  // vertex: the cutter refuses exactly degenerate contacts), moving down from above the organ
+  // vertex, so no cut point sits next to one), moving down from above the organ
   // (y = 5.6) to y = 3.1, about half its height; the cut stops there and is withdrawn.
   cutter.blade_edge = {fem::Vec3(-0.4137, 0, -3.0), fem::Vec3(-0.4137, 0, 4.0)};
   cutter.keyframes = {BladeKeyframe{0.0, fem::Vec3(0, 5.6137, 0), Eigen::Quaterniond::Identity()},

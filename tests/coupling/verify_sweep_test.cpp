@@ -106,8 +106,8 @@ TEST_P(VerifySweep, RandomIncisionsMatchARebuildAfterEveryCut) {
       } catch (const FemUpdateMismatch& mismatch) {
         FAIL() << "step " << step << ": " << mismatch.what();
       } catch (const std::runtime_error& error) {
-        // The cutter refuses degenerate contacts ("cutting: ..."): not a verification failure, so
-        // on to the next incision. Anything else (a solver failure) fails the case.
+        // A step the cutter refuses ("cutting: ...", e.g. a second cut into a crack that has not
+        // opened yet) is not a verification failure, so on to the next incision. Anything else (a solver failure) fails the case.
         const std::string message = error.what();
         if (message.rfind("cutting", 0) != 0) FAIL() << "step " << step << ": " << message;
         std::cout << "incision " << incision << " step " << step << " refused by the cutter: " << message << "\n";

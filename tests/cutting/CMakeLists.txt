@@ -19,6 +19,7 @@ softcut_add_test(cutting_pattern_tests
 softcut_add_test(cutting_geometry_tests
   SOURCES
     exact_predicates_test.cpp
+    symbolic_perturbation_test.cpp
     segment_triangle_test.cpp
     spatial_grid_test.cpp
     mes_through_cut_test.cpp
@@ -30,7 +31,7 @@ softcut_add_test(cutting_geometry_tests
 # ---- cutting: progressive cutting across steps ----
 softcut_add_test(cutting_progressive_tests
   SOURCES progressive_cutter_test.cpp deformed_cut_test.cpp hybrid_cut_test.cpp
-    non_progressive_cutter_test.cpp snapping_test.cpp
+    non_progressive_cutter_test.cpp snapping_test.cpp degenerate_contact_test.cpp
     true_hybrid_test.cpp
   LIBS softcut::cutting)
 

@@ -77,14 +77,14 @@ TEST(HybridCut, RandomSweepsWithFrozenCoreFrontsKeepTheMeshValid) {
       cutter.withdraw();
       expect_valid(mesh, volume, "seed " + std::to_string(seed) + " withdrawn");
     } catch (const std::runtime_error& error) {
-      ++refused;  // only a degenerate contact may stop a step (snapping is not built)
-      EXPECT_NE(std::string(error.what()).find("degenerate"), std::string::npos)
+      ++refused;
+      ADD_FAILURE() << "a step was refused (exact contacts are perturbed, never refused): "
           << "seed " << seed << ": " << error.what();
     }
     frozen += cutter.totals().frozen_fronts;
   }
   EXPECT_GT(frozen, 0);
-  EXPECT_LE(refused, 2);
+  EXPECT_EQ(refused, 0);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <random>
 #include <string>
 
+#include "softcut/cutting/segment_triangle.h"
 #include "softcut/fem/mesh_generators.h"
 
 namespace softcut::cutting {
@@ -96,22 +97,33 @@ TEST(MesThroughCut, ABladeStoppingInsideLeavesAPartialCutInOnePiece) {
   EXPECT_GT(face_points, 0);
 }
 
-TEST(MesThroughCut, ADegenerateContactIsRefused) {
+// The plane x = 0.5 holds a layer of grid vertices and the faces between them: every contact is
+// exact. The symbolic perturbation moves the layer to one side (+x), so the cut runs through the
+// tets on the other side, its points kLeastCutParameter from the layer: two pieces, valid, the
+// volume kept. (Before the perturbation this sweep was refused as degenerate.)
+TEST(MesThroughCut, ASweepThroughALayerOfVerticesCutsNextToIt) {
   fem::BoxMeshSpec spec;
   spec.cells = {2, 2, 2};
   fem::TetMesh mesh = fem::make_box_mesh(spec);
+  const double volume = mesh.total_volume();
   SpatialGrid grid = SpatialGrid::over_mesh(mesh, mesh.rest_positions());
-  // The plane x = 0.5 holds a layer of grid vertices.
   const SweptSurface through_vertices = sweep(BladePose{{Vec3(0.5, -1, -1), Vec3(0.5, -1, 2)}},
                                               BladePose{{Vec3(0.5, 2, -1), Vec3(0.5, 2, 2)}});
-  try {
-    cut_through(mesh, grid, through_vertices);
-    ADD_FAILURE() << "a sweep through mesh vertices was accepted";
-  } catch (const std::runtime_error& error) {
-    EXPECT_NE(std::string(error.what()).find("degenerate contact"), std::string::npos)
-        << error.what();
+  const TopologyChange result = cut_through(mesh, grid, through_vertices);
+  const auto violations = mesh.validate();
+  ASSERT_TRUE(violations.empty()) << violations.front().message;
+  EXPECT_EQ(mesh.connected_components().count, 2);
+  EXPECT_NEAR(mesh.total_volume(), volume, 1e-12 * volume);  // as in the first test
+  ASSERT_FALSE(result.new_nodes.empty());
+  for (const CutNode& n : result.new_nodes) {
+    // Every cut edge runs from the layer (x = 0.5) to x = 0: the point sits next to its layer end.
+    const Vec3 a = mesh.rest_position(n.parents[0]), b = mesh.rest_position(n.parents[1]);
+    const double layer_weight = a.x() == 0.5 ? n.weights[0] : n.weights[1];
+    EXPECT_EQ(std::min(a.x(), b.x()), 0.0);
+    EXPECT_NEAR(layer_weight, 1 - kLeastCutParameter, 1e-15);
   }
-  EXPECT_TRUE(mesh.validate().empty());
+  mesh.for_each_tet(
+      [&](fem::TetId t, const fem::TetNodes&) { EXPECT_GT(mesh.signed_volume(t), 0.0) << t; });
 }
 
 // Random planar sweeps across a few meshes, stopping at random depths: every accepted step
@@ -179,7 +191,7 @@ TEST(MesThroughCut, RandomPlanarSweepsKeepTheMeshValid) {
       }
       if (!result.removed_tets.empty()) (front_inside ? partial : through) += 1;
     } catch (const std::runtime_error& refused) {
-      EXPECT_NE(std::string(refused.what()).find("degenerate"), std::string::npos)
+      ADD_FAILURE() << "a step was refused (exact contacts are perturbed, never refused): "
           << "seed " << seed << ": " << refused.what();
       EXPECT_EQ(mesh.num_tets(), tets) << "seed " << seed;
     }

@@ -236,12 +236,12 @@ TEST(NonProgressiveCut, RandomSweepsKeepTheMeshValidAndEndAsProgressiveCutting) 
           << "seed " << seed;
       ++compared;
     } catch (const std::runtime_error& error) {
-      ++refused;  // only a degenerate contact may stop a step (snapping is not built)
-      EXPECT_NE(std::string(error.what()).find("degenerate"), std::string::npos)
+      ++refused;
+      ADD_FAILURE() << "a step was refused (exact contacts are perturbed, never refused): "
           << "seed " << seed << ": " << error.what();
     }
   }
-  EXPECT_LE(refused, 2);
+  EXPECT_EQ(refused, 0);
   EXPECT_GE(compared, 38);
 }
 

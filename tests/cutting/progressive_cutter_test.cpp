@@ -226,8 +226,7 @@ TEST(ProgressiveCutter, RandomProgressiveSweepsKeepTheMeshValid) {
       partial += was_inside;
     } catch (const std::runtime_error& refused) {
       ++refused_steps;
-      // Only a degenerate contact may stop a step (snapping is not built).
-      EXPECT_NE(std::string(refused.what()).find("degenerate"), std::string::npos)
+      ADD_FAILURE() << "a step was refused (exact contacts are perturbed, never refused): "
           << "seed " << seed << ": " << refused.what();
     }
   }
@@ -236,7 +235,7 @@ TEST(ProgressiveCutter, RandomProgressiveSweepsKeepTheMeshValid) {
   RecordProperty("refused", refused_steps);
   EXPECT_GT(through, 25);
   EXPECT_GT(partial, 12);
-  EXPECT_LE(refused_steps, 2);  // generic random planes essentially never touch a vertex exactly
+  EXPECT_EQ(refused_steps, 0);
 }
 
 }  // namespace

@@ -76,8 +76,8 @@ inline SweepTotals check_random_non_progressive_sweeps(
           ++totals.steps_checked;
         }
       } catch (const std::runtime_error& error) {
-        // Only a degenerate contact may stop a step (a blade exactly through a vertex or edge).
-        EXPECT_NE(std::string(error.what()).find("degenerate"), std::string::npos) << context << ": " << error.what();
+        // No step may be refused: exact contacts are decided by the symbolic perturbation.
+        ADD_FAILURE() << context << ": refused: " << error.what();
         continue;
       }
       if (failed) break;

@@ -211,7 +211,7 @@ TEST(Snapping, EveryTetProgressiveCutsAsTheProgressiveCutter) {
       EXPECT_EQ(mesh.connected_components().count, reference.connected_components().count) << "seed " << seed;
       ++compared;
     } catch (const std::runtime_error& error) {
-      EXPECT_NE(std::string(error.what()).find("degenerate"), std::string::npos)
+      ADD_FAILURE() << "a step was refused (exact contacts are perturbed, never refused): "
           << "seed " << seed << ": " << error.what();
     }
   }
@@ -245,12 +245,12 @@ TEST(Snapping, RandomSweepsKeepTheMeshValid) {
       ASSERT_TRUE(fem::check_topology_change(mesh, to_fem_change(report.change, mesh)).empty());
     } catch (const std::runtime_error& error) {
       ++refused;
-      EXPECT_NE(std::string(error.what()).find("degenerate"), std::string::npos)
+      ADD_FAILURE() << "a step was refused (exact contacts are perturbed, never refused): "
           << "seed " << seed << ": " << error.what();
     }
     snapped += cutter.totals().snapped_vertices;
   }
-  EXPECT_LE(refused, 2);
+  EXPECT_EQ(refused, 0);
   EXPECT_GT(snapped, 0);
 }
 
@@ -268,7 +268,7 @@ TEST(Snapping, RefusedSnapsLeaveNoTetUnfinished) {
       for (int k = 0; k < sweep.steps; ++k) cutter.step(sweep.pose(k), sweep.pose(k + 1));
       cutter.withdraw();
     } catch (const std::runtime_error& error) {
-      EXPECT_NE(std::string(error.what()).find("degenerate"), std::string::npos) << "seed " << seed << ": " << error.what();
+      ADD_FAILURE() << "a step was refused (exact contacts are perturbed, never refused): " << "seed " << seed << ": " << error.what();
       continue;
     }
     refused += cutter.totals().snaps_refused;

@@ -117,12 +117,12 @@ TEST(Hybrid, RandomSweepsKeepTheMeshValid) {
       }
     } catch (const std::runtime_error& error) {
       ++refused;
-      EXPECT_NE(std::string(error.what()).find("degenerate"), std::string::npos)
+      ADD_FAILURE() << "a step was refused (exact contacts are perturbed, never refused): "
           << "seed " << seed << ": " << error.what();
     }
     promoted += hybrid.promoted_core_tets();
   }
-  EXPECT_LE(refused, 2);
+  EXPECT_EQ(refused, 0);
   EXPECT_GE(compared, 24);
   EXPECT_EQ(invalid, 0);
   RecordProperty("promoted_core_tets", promoted);
