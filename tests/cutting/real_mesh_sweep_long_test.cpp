@@ -1,7 +1,13 @@
 // The random sweeps of real_mesh_sweeps.h at length: 400 seeds per mesh, hybrid, mes and
 // progressive-ss-shortcut in turn (with snapping on half of them: NonProgressiveCutter) (label
-// long, skipped by CI; 1.5 to 3.5 minutes on the shared machine).
+// long, skipped by CI; 1.5 to 3.5 minutes on the shared machine), and a census of the sweeps in
+// the plane of a mesh face that near-coplanar rounding still breaks (below).
 #include <gtest/gtest.h>
+#include <gtest/gtest-spi.h>
+
+#include <cstdio>
+#include <utility>
+#include <vector>
 
 #include "real_mesh_sweeps.h"
 
@@ -14,6 +20,51 @@ TEST(RealMeshCutSweepsLong, FourHundredRandomNonProgressiveSweepsPerMeshKeepTheB
   RecordProperty("steps_checked", totals.steps_checked);
   RecordProperty("openings_deferred", totals.openings_deferred);
   EXPECT_GT(totals.openings_deferred, 0);  // the deferring branch of the opening order ran
+}
+
+// A census of a known limit, not a pass/fail property: sweeps in the plane of a mesh face
+// (real_mesh_sweeps.h, FacePlaneSweep: one pose exactly along a mesh edge, one through a mesh
+// vertex, every face of that plane on the strip up to the rounding of the blade's points). The
+// symbolic perturbation decides every contact, but the new nodes are rounded constructions, and
+// next to such near-coplanar contacts the temporary SS sub-tets (whose face points then sit
+// within about 1e-6 of each other) can come out inverted by 1e-20 to 1e-8 in volume; MES
+// sub-tets less often; and an edge in the plane up to rounding can be crossed by two triangles of
+// the (rounding-folded) strip, which is refused ("crosses ... twice"). Measured on 24 seeds per
+// mesh (liver2, bar-2523) at 0 and 15 % snapping (2026-12-13): progressive-ss,
+// progressive-ss-shortcut and hybrid 21 of 48 sweeps with a violation or refusal at either
+// threshold, mes 7 of 48 (5 of them the double crossing; cancelling two crossings of triangles
+// that share an edge, tried, made that 18 and 2: not landed without its own test). The test
+// prints the counts and fails if a variant gets worse than that.
+TEST(RealMeshCutSweepsLong, FacePlaneSweepsCensusOfNearCoplanarFailures) {
+  const std::vector<std::pair<CutterVariant, int>> measured{{CutterVariant::hybrid, 21},
+                                                            {CutterVariant::mes, 7},
+                                                            {CutterVariant::progressive_ss, 21},
+                                                            {CutterVariant::progressive_ss_shortcut, 21}};
+  for (const auto& [variant, worst] : measured)
+    for (const double snap : {0.0, 0.15}) {
+      int failed = 0, runs = 0;
+      for (const char* file : {"sofa/liver2.msh", "ipc/bar-2523.msh"}) {
+        const std::filesystem::path path = ::softcut::testing::external_mesh(file);
+        if (path.empty()) continue;
+        const fem::TetMesh original = scenes::read_mesh(path).mesh;
+        for (unsigned seed = 1; seed <= 24; ++seed) {
+          FacePlaneSweep sweep(original, bounds_of(original), seed);
+          fem::TetMesh mesh = original;
+          SweepTotals totals;
+          ::testing::TestPartResultArray failures;
+          {
+            const ::testing::ScopedFakeTestPartResultReporter count_only(
+                ::testing::ScopedFakeTestPartResultReporter::INTERCEPT_ONLY_CURRENT_THREAD, &failures);
+            run_checked_sweep(mesh, sweep.poses(), variant, snap, std::string(file), totals);
+          }
+          ++runs;
+          failed += failures.size() > 0;
+        }
+      }
+      std::printf("face-plane sweeps, %s, snap %.2f: %d of %d with a violation or refusal\n",
+                  std::string(to_string(variant)).c_str(), snap, failed, runs);
+      EXPECT_LE(failed, worst) << to_string(variant) << " snap " << snap;
+    }
 }
 
 }  // namespace

@@ -8,7 +8,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <limits>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -25,69 +28,171 @@ struct SweepTotals {
   int openings_deferred = 0;
 };
 
-// Seeds 1..seeds_per_mesh on each mesh: a random plane through a random centre in the middle 40 %
-// of the bounding box, swept from outside in 6 to 29 steps, through the mesh or stopping midway,
-// then withdrawn; seed % (number of variants) picks the variant, seed % 4 the snap threshold.
+// Cuts `mesh` through `poses` (step k from pose k to pose k + 1) with the variant, then withdraws:
+// validate() clean after every step and after the withdrawal, no step refused. Returns false
+// (after recording the failure) on the first violation.
+inline bool run_checked_sweep(fem::TetMesh& mesh, const std::vector<BladePose>& poses,
+                              CutterVariant variant, double snap_threshold, const std::string& context,
+                              SweepTotals& totals) {
+  Cutter cutter(variant, mesh, {}, snap_threshold);
+  try {
+    for (std::size_t k = 0; k + 1 < poses.size(); ++k) {
+      cutter.step(poses[k], poses[k + 1]);
+      const auto violations = mesh.validate();
+      if (!violations.empty()) {
+        ADD_FAILURE() << context << " step " << k << ": " << violations.front().message;
+        return false;
+      }
+      ++totals.steps_checked;
+    }
+  } catch (const std::runtime_error& error) {
+    // No step may be refused: exact contacts are decided by the symbolic perturbation.
+    ADD_FAILURE() << context << ": refused: " << error.what();
+    return true;  // the mesh's other seeds still run
+  }
+  cutter.withdraw();
+  const auto violations = mesh.validate();
+  EXPECT_TRUE(violations.empty()) << context << " withdrawn: " << violations.front().message;
+  totals.openings_deferred += cutter.totals().openings_deferred;
+  return violations.empty();
+}
+
+// A random planar sweep of a mesh with bounds `bounds`, replayable from its seed: a random plane
+// through a random centre in the middle 40 % of the box, the blade (longer than the box's
+// diagonal, its middle point listed too) swept along the plane from outside in 6 to 29 steps,
+// through the mesh or stopping midway.
+struct RandomPlanarSweep {
+  fem::Vec3 centre, normal, along, across;
+  double reach = 0, stop = 0;
+  int steps = 0;
+
+  RandomPlanarSweep(const Eigen::AlignedBox3d& bounds, unsigned seed) {
+    std::mt19937 random(seed);
+    std::uniform_real_distribution<double> uniform(0.0, 1.0);
+    std::normal_distribution<double> gaussian;
+    reach = bounds.sizes().norm();
+    centre = bounds.min() +
+             (0.3 * fem::Vec3::Ones() + 0.4 * fem::Vec3(uniform(random), uniform(random), uniform(random)))
+                 .cwiseProduct(bounds.sizes());
+    normal = fem::Vec3(gaussian(random), gaussian(random), gaussian(random)).normalized();
+    along = normal.unitOrthogonal();
+    across = normal.cross(along);
+    stop = uniform(random) < 0.5 ? reach : (uniform(random) - 0.5) * 0.5 * reach;
+    steps = 6 + static_cast<int>(uniform(random) * 24);
+  }
+  // The sweep parameter of pose k (the blade's offset along `across` from the centre).
+  double offset(int k) const { return -reach + (stop + reach) * k / steps; }
+  // The blade through `middle`, parallel to `along`: three points, the middle one exact.
+  BladePose through(const fem::Vec3& middle) const {
+    return BladePose{{middle - reach * along, middle, middle + reach * along}};
+  }
+  std::vector<BladePose> poses() const {
+    std::vector<BladePose> out;
+    for (int k = 0; k <= steps; ++k) out.push_back(through(centre + offset(k) * across));
+    return out;
+  }
+};
+
+inline Eigen::AlignedBox3d bounds_of(const fem::TetMesh& mesh) {
+  Eigen::AlignedBox3d bounds;
+  bounds.setEmpty();
+  for (const fem::Vec3& x : mesh.rest_positions()) bounds.extend(x);
+  return bounds;
+}
+
+// Seeds 1..seeds_per_mesh on each mesh: a RandomPlanarSweep, then withdrawn; seed % (number of
+// variants) picks the variant, seed % 4 the snap threshold.
 inline SweepTotals check_random_non_progressive_sweeps(
     unsigned seeds_per_mesh, const std::vector<CutterVariant>& variants = {CutterVariant::hybrid, CutterVariant::mes}) {
   SweepTotals totals;
   for (const char* file : {"sofa/liver2.msh", "ipc/bar-2523.msh"}) {
-    bool failed = false;  // the first failure on a mesh ends that mesh's seeds
     // A missing file is a recorded failure when SOFTCUT_EXTERNAL_DATA is set; otherwise skipped.
     const std::filesystem::path path = ::softcut::testing::external_mesh(file);
     if (path.empty()) continue;
     const fem::TetMesh original = scenes::read_mesh(path).mesh;
-    Eigen::AlignedBox3d bounds;
-    bounds.setEmpty();
-    for (const fem::Vec3& x : original.rest_positions()) bounds.extend(x);
-    const double reach = bounds.sizes().norm();
-    for (unsigned seed = 1; seed <= seeds_per_mesh && !failed; ++seed) {
-      std::mt19937 random(seed);
-      std::uniform_real_distribution<double> uniform(0.0, 1.0);
-      std::normal_distribution<double> gaussian;
-      const fem::Vec3 centre =
-          bounds.min() +
-          (0.3 * fem::Vec3::Ones() + 0.4 * fem::Vec3(uniform(random), uniform(random), uniform(random)))
-              .cwiseProduct(bounds.sizes());
-      const fem::Vec3 normal = fem::Vec3(gaussian(random), gaussian(random), gaussian(random)).normalized();
-      const fem::Vec3 along = normal.unitOrthogonal(), across = normal.cross(along);
-      const double stop = uniform(random) < 0.5 ? reach : (uniform(random) - 0.5) * 0.5 * reach;
-      const int steps = 6 + static_cast<int>(uniform(random) * 24);
-      const auto pose = [&](int k) {
-        const fem::Vec3 at = centre + (-reach + (stop + reach) * k / steps) * across;
-        return BladePose{{at - reach * along, at + reach * along}};
-      };
+    const Eigen::AlignedBox3d bounds = bounds_of(original);
+    for (unsigned seed = 1; seed <= seeds_per_mesh; ++seed) {
+      const RandomPlanarSweep sweep(bounds, seed);
       const CutterVariant variant = variants[seed % variants.size()];
       const double snap_threshold = seed % 4 < 2 ? 0.0 : 0.15;
       fem::TetMesh mesh = original;
-      Cutter cutter(variant, mesh, {}, snap_threshold);
       const std::string context = std::string(file) + " seed " + std::to_string(seed) + " (" +
                                   std::string(to_string(variant)) + ", snap " +
                                   std::to_string(snap_threshold) + ")";
-      try {
-        for (int k = 0; k < steps; ++k) {
-          cutter.step(pose(k), pose(k + 1));
-          const auto violations = mesh.validate();
-          if (!violations.empty()) {
-            ADD_FAILURE() << context << " step " << k << ": " << violations.front().message;
-            failed = true;
-            break;
-          }
-          ++totals.steps_checked;
-        }
-      } catch (const std::runtime_error& error) {
-        // No step may be refused: exact contacts are decided by the symbolic perturbation.
-        ADD_FAILURE() << context << ": refused: " << error.what();
-        continue;
-      }
-      if (failed) break;
-      cutter.withdraw();
-      const auto violations = mesh.validate();
-      EXPECT_TRUE(violations.empty()) << context << " withdrawn: " << violations.front().message;
-      totals.openings_deferred += cutter.totals().openings_deferred;
+      // The first failure on a mesh ends that mesh's seeds.
+      if (!run_checked_sweep(mesh, sweep.poses(), variant, snap_threshold, context, totals)) break;
     }
   }
   return totals;
 }
+
+// Sweeps with exact contacts (the "grazing vertices, edges and faces"): the plane of a
+// random face (v1, v2, v3) of the mesh near a random centre, the blade parallel to the face's edge
+// v1 v2, swept across the plane. The blade has four points so that one pose runs exactly along
+// that edge (its middle points are v1 and v2 themselves: the cutting edge lies on a mesh edge,
+// the strips on both sides of that pose have mesh vertices as corners) and one pose runs exactly
+// through v3; the strip between them lies in the face's plane (up to the rounding of the other
+// blade points, as every pose does). No pose leaves the plane by more than rounding, so the cut
+// does not bend (bent cuts inside a tet are a separate, known limit: cutting/README.md). Used by
+// the census in real_mesh_sweep_long_test.cpp.
+struct FacePlaneSweep {
+  fem::Vec3 v1, v2, v3, along, across;
+  double reach = 0, stop = 0;
+  int steps = 0;
+  int exact_poses = 0;
+
+  FacePlaneSweep(const fem::TetMesh& mesh, const Eigen::AlignedBox3d& bounds, unsigned seed) {
+    std::mt19937 random(seed);
+    std::uniform_real_distribution<double> uniform(0.0, 1.0);
+    reach = bounds.sizes().norm();
+    const fem::Vec3 centre =
+        bounds.min() +
+        (0.3 * fem::Vec3::Ones() + 0.4 * fem::Vec3(uniform(random), uniform(random), uniform(random)))
+            .cwiseProduct(bounds.sizes());
+    // The tet whose first node is nearest the centre; one of its faces at random.
+    fem::TetId nearest = fem::kInvalidTet;
+    double best = std::numeric_limits<double>::infinity();
+    mesh.for_each_tet([&](fem::TetId t, const fem::TetNodes& nodes) {
+      const double d = (mesh.rest_position(nodes[0]) - centre).squaredNorm();
+      if (d < best) best = d, nearest = t;
+    });
+    const fem::TetNodes& tet = mesh.tet(nearest);
+    const int skip = static_cast<int>(uniform(random) * 4) % 4;
+    std::vector<fem::Vec3> face;
+    for (int k = 0; k < 4; ++k)
+      if (k != skip) face.push_back(mesh.rest_position(tet[static_cast<std::size_t>(k)]));
+    v1 = face[0], v2 = face[1], v3 = face[2];
+    along = (v2 - v1).normalized();
+    across = (v3 - v1 - along.dot(v3 - v1) * along).normalized();
+    stop = uniform(random) < 0.5 ? reach : (uniform(random) * 0.5) * reach;
+    steps = 6 + static_cast<int>(uniform(random) * 24);
+  }
+
+  // The blade along `along` whose middle points are `a` and `b` (b - a parallel to `along`).
+  BladePose through(const fem::Vec3& a, const fem::Vec3& b) const {
+    return BladePose{{a - reach * along, a, b, b + reach * along}};
+  }
+  std::vector<BladePose> poses() {
+    std::vector<std::pair<double, BladePose>> ordered;  // (offset along `across`, pose)
+    const fem::Vec3 edge = v2 - v1;
+    for (int k = 0; k <= steps; ++k) {
+      const double s = -reach + (stop + reach) * k / steps;
+      ordered.emplace_back(s, through(v1 + s * across, v1 + s * across + edge));
+    }
+    const double step_length = (stop + reach) / steps;
+    exact_poses = 0;
+    for (const auto& [s, pose] : {std::pair{0.0, through(v1, v2)},
+                                  std::pair{across.dot(v3 - v1), through(v3, v3 + edge)}}) {
+      const double phase = (s + reach) / step_length;
+      if (s >= stop || std::abs(phase - std::round(phase)) < 0.1) continue;  // too near a pose
+      ordered.emplace_back(s, pose);
+      ++exact_poses;
+    }
+    std::sort(ordered.begin(), ordered.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::vector<BladePose> out;
+    for (auto& [s, pose] : ordered) out.push_back(std::move(pose));
+    return out;
+  }
+};
 
 }  // namespace softcut::cutting
