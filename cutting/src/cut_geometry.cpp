@@ -11,32 +11,18 @@ std::string edge_text(const fem::EdgeKey& edge) {
   return "edge (" + std::to_string(edge.nodes[0]) + ", " + std::to_string(edge.nodes[1]) + ")";
 }
 
-// The parameter of the swept surface's single crossing of `edge`, or nullopt if it misses.
-// Contacts through a vertex, along an edge or in a plane are decided by the symbolic
-// perturbation (symbolic_perturbation.h), with the mesh nodes named by their ids.
+// The parameter of the swept surface's single crossing of `edge`, or nullopt if it misses
+// (strip_crossing: contacts decided by the symbolic perturbation, with the mesh nodes named by
+// their ids; two crossings of triangles sharing an edge cancel).
 std::optional<double> crossing_of(std::span<const fem::Vec3> positions, const fem::EdgeKey& edge,
                                   const SweptSurface& surface) {
-  const fem::Vec3& p = positions[static_cast<std::size_t>(edge.nodes[0])];
-  const fem::Vec3& q = positions[static_cast<std::size_t>(edge.nodes[1])];
-  const SymbolicPoint from = SymbolicPoint::mesh_node(p, edge.nodes[0]);
-  const SymbolicPoint to = SymbolicPoint::mesh_node(q, edge.nodes[1]);
-  Eigen::AlignedBox3d edge_box(p.cwiseMin(q), p.cwiseMax(q));
-  std::optional<double> parameter;
-  for (const auto& triangle : surface.triangles) {
-    Eigen::AlignedBox3d box;
-    box.setEmpty();
-    for (const Vec3& corner : triangle) box.extend(corner);
-    if (!box.intersects(edge_box)) continue;
-    const std::optional<double> t =
-        symbolic_crossing(from, to,
-                          {SymbolicPoint::blade_point(triangle[0]), SymbolicPoint::blade_point(triangle[1]),
-                           SymbolicPoint::blade_point(triangle[2])});
-    if (!t) continue;
-    if (parameter)
-      throw std::runtime_error("cutting: the swept surface crosses " + edge_text(edge) + " twice");
-    parameter = t;
-  }
-  return parameter;
+  const StripCrossing crossing = strip_crossing(
+      SymbolicPoint::mesh_node(positions[static_cast<std::size_t>(edge.nodes[0])], edge.nodes[0]),
+      SymbolicPoint::mesh_node(positions[static_cast<std::size_t>(edge.nodes[1])], edge.nodes[1]), surface);
+  if (crossing.crossings == 0) return std::nullopt;
+  if (crossing.crossings == 1) return crossing.parameter;
+  throw std::runtime_error("cutting: the swept surface crosses " + edge_text(edge) + " " +
+                           std::to_string(crossing.crossings) + " times");
 }
 
 std::string face_text(const fem::FaceKey& face) {

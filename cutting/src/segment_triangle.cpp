@@ -140,4 +140,34 @@ std::optional<double> symbolic_crossing(const SymbolicPoint& p, const SymbolicPo
   return std::clamp(t, kLeastCutParameter, 1.0 - kLeastCutParameter);
 }
 
+StripCrossing strip_crossing(const SymbolicPoint& p, const SymbolicPoint& q, const SweptSurface& strip) {
+  const Vec3& x0 = p.position();
+  const Vec3& x1 = q.position();
+  const Eigen::AlignedBox3d segment_box(x0.cwiseMin(x1), x0.cwiseMax(x1));
+  std::array<std::size_t, 2> crossed{};
+  StripCrossing result;
+  for (std::size_t i = 0; i < strip.triangles.size(); ++i) {
+    const auto& triangle = strip.triangles[i];
+    Eigen::AlignedBox3d box;
+    box.setEmpty();
+    for (const Vec3& corner : triangle) box.extend(corner);
+    if (!box.intersects(segment_box)) continue;
+    const std::optional<double> t = symbolic_crossing(
+        p, q,
+        {SymbolicPoint::blade_point(triangle[0]), SymbolicPoint::blade_point(triangle[1]),
+         SymbolicPoint::blade_point(triangle[2])});
+    if (!t) continue;
+    if (result.crossings < 2) crossed[static_cast<std::size_t>(result.crossings)] = i;
+    if (result.crossings == 0) result.parameter = *t;
+    ++result.crossings;
+  }
+  if (result.crossings == 2) {
+    int shared = 0;
+    for (const Vec3& a : strip.triangles[crossed[0]])
+      for (const Vec3& b : strip.triangles[crossed[1]]) shared += a == b;
+    if (shared >= 2) return {};
+  }
+  return result;
+}
+
 }  // namespace softcut::cutting

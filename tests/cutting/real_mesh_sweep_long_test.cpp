@@ -28,18 +28,17 @@ TEST(RealMeshCutSweepsLong, FourHundredRandomNonProgressiveSweepsPerMeshKeepTheB
 // symbolic perturbation decides every contact, but the new nodes are rounded constructions, and
 // next to such near-coplanar contacts the temporary SS sub-tets (whose face points then sit
 // within about 1e-6 of each other) can come out inverted by 1e-20 to 1e-8 in volume; MES
-// sub-tets less often; and an edge in the plane up to rounding can be crossed by two triangles of
-// the (rounding-folded) strip, which is refused ("crosses ... twice"). Measured on 24 seeds per
-// mesh (liver2, bar-2523) at 0 and 15 % snapping (2026-12-13): progressive-ss,
-// progressive-ss-shortcut and hybrid 21 of 48 sweeps with a violation or refusal at either
-// threshold, mes 7 of 48 (5 of them the double crossing; cancelling two crossings of triangles
-// that share an edge, tried, made that 18 and 2: not landed without its own test). The test
-// prints the counts and fails if a variant gets worse than that.
+// sub-tets less often. Measured on 24 seeds per mesh (liver2, bar-2523) at 0 and 15 % snapping
+// (2026-12-13): progressive-ss, progressive-ss-shortcut and hybrid 18 of 48 sweeps with a
+// violation or refusal at either threshold, mes 2 of 48 (before strip_crossing cancelled two
+// crossings of strip triangles sharing an edge, an edge in the plane up to rounding was often
+// refused as crossed twice: 21 and 7 of 48). The test prints the counts and fails if a variant
+// gets worse than that.
 TEST(RealMeshCutSweepsLong, FacePlaneSweepsCensusOfNearCoplanarFailures) {
-  const std::vector<std::pair<CutterVariant, int>> measured{{CutterVariant::hybrid, 21},
-                                                            {CutterVariant::mes, 7},
-                                                            {CutterVariant::progressive_ss, 21},
-                                                            {CutterVariant::progressive_ss_shortcut, 21}};
+  const std::vector<std::pair<CutterVariant, int>> measured{{CutterVariant::hybrid, 18},
+                                                            {CutterVariant::mes, 2},
+                                                            {CutterVariant::progressive_ss, 18},
+                                                            {CutterVariant::progressive_ss_shortcut, 18}};
   for (const auto& [variant, worst] : measured)
     for (const double snap : {0.0, 0.15}) {
       int failed = 0, runs = 0;

@@ -220,5 +220,28 @@ TEST(SymbolicPerturbation, APausedBladeSweepsNothing) {
   }
 }
 
+// Two crossings of strip triangles that share an edge cancel; any other second crossing stays
+// (for the cutter to refuse); a single crossing gives its parameter.
+TEST(StripCrossing, TwoCrossingsOfTrianglesSharingAnEdgeCancelOthersDoNot) {
+  const Eigen::Vector3d a(0, 0, 0), b(1, 0, 0), c(1, 1, 0);
+  SweptSurface folded;
+  // The second triangle lies back over the first across their shared edge a-c: a fold.
+  folded.triangles = {{a, b, c}, {a, c, Eigen::Vector3d(1, 0, 0.01)}};
+  const auto p = SymbolicPoint::mesh_node({0.7, 0.2, -1}, 0), q = SymbolicPoint::mesh_node({0.7, 0.2, 1}, 1);
+  EXPECT_EQ(strip_crossing(p, q, folded).crossings, 0);
+  // The same two sheets, not sharing an edge (the second moved off by 1e-3): two crossings.
+  SweptSurface apart;
+  apart.triangles = {{a, b, c},
+                     {a + Eigen::Vector3d(0, 0, 1e-3), c + Eigen::Vector3d(0, 0, 1e-3),
+                      Eigen::Vector3d(1, 0, 0.011)}};
+  EXPECT_EQ(strip_crossing(p, q, apart).crossings, 2);
+  // One sheet: one crossing at the plane z = 0, half way along the segment.
+  SweptSurface single;
+  single.triangles = {{a, b, c}};
+  const StripCrossing once = strip_crossing(p, q, single);
+  EXPECT_EQ(once.crossings, 1);
+  EXPECT_DOUBLE_EQ(once.parameter, 0.5);
+}
+
 }  // namespace
 }  // namespace softcut::cutting

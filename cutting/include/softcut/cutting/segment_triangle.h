@@ -51,4 +51,17 @@ inline constexpr double kLeastCutParameter = 1e-6;
 std::optional<double> symbolic_crossing(const SymbolicPoint& p, const SymbolicPoint& q,
                                         const std::array<SymbolicPoint, 3>& triangle);
 
+// How the segment p q (mesh nodes) crosses a whole swept strip, by symbolic_crossing with each
+// triangle whose box meets the segment's (the strip's corners are blade points).
+struct StripCrossing {
+  int crossings = 0;       // 0 (a miss, or two that cancel), 1, or more (not representable)
+  double parameter = 0.0;  // of the single crossing
+};
+// Two crossings of triangles that share an edge (two corners with equal coordinates) cancel:
+// across that edge the strip is folded, by the rounding of its corners or truly, and passes the
+// segment twice, which leaves its ends on one side. A segment lying in a strip's plane up to
+// rounding meets this wherever it crosses a shared edge; without the cancellation the step
+// would be refused.
+StripCrossing strip_crossing(const SymbolicPoint& p, const SymbolicPoint& q, const SweptSurface& strip);
+
 }  // namespace softcut::cutting
