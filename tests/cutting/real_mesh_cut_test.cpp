@@ -314,6 +314,31 @@ TEST(RealMeshCutSweeps, RandomNonProgressiveSweepsKeepTheBoundaryManifold) {
   EXPECT_GT(totals.openings_deferred, 0);  // these seeds make the opening order defer a point
 }
 
+// Sweeps in the plane of a mesh face (real_mesh_sweeps.h, FacePlaneSweep: one pose exactly along
+// a mesh edge, one through a vertex) that left a temporary sub-tet inverted by rounding until
+// front nodes were moved inside their faces (front_node_placement.h): valid after every step
+// with the progressive cutter and the hybrid. (The long census counts the sweeps still failing.)
+TEST(RealMeshCutSweeps, FacePlaneSweepsKeepTheirTemporarySubTetsPositive) {
+  SweepTotals totals;
+  for (const auto& [file, seeds] : {std::pair{"ipc/bar-2523.msh", std::vector<unsigned>{4, 5, 8}},
+                                    std::pair{"sofa/liver2.msh", std::vector<unsigned>{13, 17}}}) {
+    const std::filesystem::path path = ::softcut::testing::external_mesh(file);
+    if (path.empty()) continue;
+    const fem::TetMesh original = scenes::read_mesh(path).mesh;
+    for (unsigned seed : seeds)
+      for (CutterVariant variant : {CutterVariant::progressive_ss, CutterVariant::hybrid}) {
+        FacePlaneSweep sweep(original, bounds_of(original), seed);
+        fem::TetMesh mesh = original;
+        run_checked_sweep(mesh, sweep.poses(), variant, 0.0,
+                          std::string(file) + " face-plane seed " + std::to_string(seed) + " " +
+                              std::string(to_string(variant)),
+                          totals);
+      }
+  }
+  RecordProperty("fronts_moved_inside", totals.fronts_moved_inside);
+  EXPECT_GT(totals.fronts_moved_inside, 0);
+}
+
 INSTANTIATE_TEST_SUITE_P(SharedData, RealMeshCut,
                          ::testing::Values("sofa/liver.msh", "sofa/liver2.msh", "ipc/bunny.msh",
                                            "ipc/bar-2523.msh"),

@@ -59,6 +59,8 @@ struct CutterCounters {
                                 // this step, as opening them would pinch the crack
   int snapped_vertices = 0;     // non-progressive with snapping: vertices moved onto the cut
   int snaps_refused = 0;        // snap candidates refused (quality floor, inversion, partial cut)
+  int fronts_moved_inside = 0;  // front nodes moved toward their face's centroid to keep the tets
+                                // around them positive (near-degenerate piercings)
   double seconds = 0.0;         // wall time spent in step() / withdraw()
 
   CutterCounters& operator+=(const CutterCounters& other);

@@ -1,0 +1,31 @@
+#pragma once
+// Where a temporary front node (a face point of the crack front, cutting/README.md "Progressive
+// cutting") may sit so that the sub-tets around it are positive (private to cutting/src).
+//
+// A front node is placed at the blade's rounded piercing of its face. Where the symbolic
+// perturbation decided the piercing (the cutting edge exactly through a corner or along an edge
+// of the face, or the blade in the face's plane up to rounding: README "Contacts"), the faces
+// around that corner get their points within about 1e-6 of each other, and a temporary sub-tet
+// between two of them can come out flat or inverted by rounding. The node is then moved inside
+// its face toward the face's centroid, by the least of a few growing fractions of the way that
+// makes every tet around it positive in the rest and the current shape. A front node is
+// temporary (the next step places it again), so it only needs to be near the blade.
+
+#include <map>
+
+#include "softcut/cutting/progressive_cutter.h"
+#include "softcut/cutting/tracking_grid.h"
+#include "softcut/fem/tet_mesh.h"
+
+namespace softcut::cutting::detail {
+
+// For every front node in `front_nodes` with a non-positive tet around it: moves it (rest shape
+// in `mesh`, current shape in `grid`) and records it in report.change (its entry in new_nodes
+// or moved_nodes gets the new weights; a node neither made nor moved this step is added to
+// moved_nodes). Returns the number of nodes moved; a node no fraction repairs is left in place
+// (validate() then reports the tet).
+int keep_front_tets_positive(fem::TetMesh& mesh, TrackingGrid& grid,
+                             const std::map<fem::FaceKey, fem::NodeId>& front_nodes,
+                             CutStepReport& report);
+
+}  // namespace softcut::cutting::detail
