@@ -23,7 +23,7 @@ softcut_library(cutting
     src/incision.cpp
     src/snapped_cut_pattern.cpp
     src/step_observation.cpp
-    src/front_node_placement.cpp
+    src/cut_point_placement.cpp
     src/progressive_cutter.cpp
     src/non_progressive_cutter.cpp
     src/opening_prediction.cpp

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "cut_geometry.h"
-#include "front_node_placement.h"
+#include "cut_point_placement.h"
 #include "opening_prediction.h"
 #include "softcut/cutting/edge_refinement.h"
 #include "softcut/cutting/snapped_cut_pattern.h"
@@ -309,7 +309,9 @@ void NonProgressiveCutter::apply(const std::vector<Plan>& plans, CutStepReport& 
   }
   refine_waiting_tets(report);
   release_finished_tets();
-  report.counters.fronts_moved_inside = detail::keep_front_tets_positive(mesh_, grid_, front_nodes_, report);
+  report.counters.points_moved_inside = detail::keep_front_tets_positive(mesh_, grid_, front_nodes_, report);
+  report.counters.points_moved_inside +=
+      detail::keep_edge_point_tets_positive(mesh_, grid_, edge_parameter_, edge_copies_, &joined_, report);
 
   report.counters.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "cut_geometry.h"
-#include "front_node_placement.h"
+#include "cut_point_placement.h"
 #include "step_observation.h"
 #include "softcut/cutting/subdivision_pattern.h"
 
@@ -32,7 +32,7 @@ CutterCounters& CutterCounters::operator+=(const CutterCounters& other) {
   openings_deferred += other.openings_deferred;
   snapped_vertices += other.snapped_vertices;
   snaps_refused += other.snaps_refused;
-  fronts_moved_inside += other.fronts_moved_inside;
+  points_moved_inside += other.points_moved_inside;
   seconds += other.seconds;
   return *this;
 }
@@ -269,7 +269,9 @@ void ProgressiveCutter::apply(const std::vector<Change>& changes, CutStepReport&
       records_.erase(change.record);
     }
   }
-  counters.fronts_moved_inside = detail::keep_front_tets_positive(mesh_, grid_, front_nodes_, report);
+  counters.points_moved_inside = detail::keep_front_tets_positive(mesh_, grid_, front_nodes_, report);
+  counters.points_moved_inside +=
+      detail::keep_edge_point_tets_positive(mesh_, grid_, edge_parameter_, edge_copies_, nullptr, report);
   counters.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
   totals_ += counters;

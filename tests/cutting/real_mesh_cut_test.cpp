@@ -315,13 +315,13 @@ TEST(RealMeshCutSweeps, RandomNonProgressiveSweepsKeepTheBoundaryManifold) {
 }
 
 // Sweeps in the plane of a mesh face (real_mesh_sweeps.h, FacePlaneSweep: one pose exactly along
-// a mesh edge, one through a vertex) that left a temporary sub-tet inverted by rounding until
-// front nodes were moved inside their faces (front_node_placement.h): valid after every step
-// with the progressive cutter and the hybrid. (The long census counts the sweeps still failing.)
+// a mesh edge, one through a vertex) that left a sub-tet inverted by rounding until front nodes
+// and edge points were moved inside (cut_point_placement.h): valid after every step with the
+// progressive cutter and the hybrid. (The long census counts the sweeps still failing.)
 TEST(RealMeshCutSweeps, FacePlaneSweepsKeepTheirTemporarySubTetsPositive) {
   SweepTotals totals;
   for (const auto& [file, seeds] : {std::pair{"ipc/bar-2523.msh", std::vector<unsigned>{4, 5, 8}},
-                                    std::pair{"sofa/liver2.msh", std::vector<unsigned>{13, 17}}}) {
+                                    std::pair{"sofa/liver2.msh", std::vector<unsigned>{11, 13, 17, 22}}}) {
     const std::filesystem::path path = ::softcut::testing::external_mesh(file);
     if (path.empty()) continue;
     const fem::TetMesh original = scenes::read_mesh(path).mesh;
@@ -335,8 +335,8 @@ TEST(RealMeshCutSweeps, FacePlaneSweepsKeepTheirTemporarySubTetsPositive) {
                           totals);
       }
   }
-  RecordProperty("fronts_moved_inside", totals.fronts_moved_inside);
-  EXPECT_GT(totals.fronts_moved_inside, 0);
+  RecordProperty("points_moved_inside", totals.points_moved_inside);
+  EXPECT_GT(totals.points_moved_inside, 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(SharedData, RealMeshCut,

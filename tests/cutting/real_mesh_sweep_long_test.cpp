@@ -29,18 +29,18 @@ TEST(RealMeshCutSweepsLong, FourHundredRandomNonProgressiveSweepsPerMeshKeepTheB
 // next to such near-coplanar contacts the temporary SS sub-tets (whose face points then sit
 // within about 1e-6 of each other) can come out inverted by 1e-20 to 1e-8 in volume; MES
 // sub-tets less often. Measured on 24 seeds per mesh (liver2, bar-2523) at 0 and 15 % snapping
-// (2026-12-13): progressive-ss, progressive-ss-shortcut and hybrid 6 of 48 sweeps with a
-// violation or refusal at either threshold, mes 1 of 48: sub-tets whose four points all lie in
-// the blade's plane up to rounding (a mesh face in that plane), and one cut with no pattern.
+// (2026-12-13): progressive-ss, progressive-ss-shortcut and hybrid 3 of 48 sweeps with a
+// violation or refusal at either threshold, mes 1 of 48: two sub-tets whose four points all lie
+// in the blade's plane up to rounding (a mesh face in that plane), and one cut with no pattern.
 // Before strip_crossing cancelled two crossings of strip triangles sharing an edge (an edge in
-// the plane up to rounding was often refused as crossed twice) 21 and 7 of 48; before front
-// nodes were moved inside their faces (front_node_placement.h) 18 and 2. The test prints the
-// counts and fails if a variant gets worse.
+// the plane up to rounding was often refused as crossed twice) 21 and 7 of 48; then 18 and 2
+// before front nodes, and 6 and 1 before edge points, were moved inside (cut_point_placement.h).
+// The test prints the counts and fails if a variant gets worse.
 TEST(RealMeshCutSweepsLong, FacePlaneSweepsCensusOfNearCoplanarFailures) {
-  const std::vector<std::pair<CutterVariant, int>> measured{{CutterVariant::hybrid, 6},
+  const std::vector<std::pair<CutterVariant, int>> measured{{CutterVariant::hybrid, 3},
                                                             {CutterVariant::mes, 1},
-                                                            {CutterVariant::progressive_ss, 6},
-                                                            {CutterVariant::progressive_ss_shortcut, 6}};
+                                                            {CutterVariant::progressive_ss, 3},
+                                                            {CutterVariant::progressive_ss_shortcut, 3}};
   for (const auto& [variant, worst] : measured)
     for (const double snap : {0.0, 0.15}) {
       int failed = 0, runs = 0;

@@ -26,7 +26,7 @@ namespace softcut::cutting {
 struct SweepTotals {
   int steps_checked = 0;
   int openings_deferred = 0;
-  int fronts_moved_inside = 0;
+  int points_moved_inside = 0;
 };
 
 // Cuts `mesh` through `poses` (step k from pose k to pose k + 1) with the variant, then withdraws:
@@ -55,7 +55,7 @@ inline bool run_checked_sweep(fem::TetMesh& mesh, const std::vector<BladePose>& 
   const auto violations = mesh.validate();
   EXPECT_TRUE(violations.empty()) << context << " withdrawn: " << violations.front().message;
   totals.openings_deferred += cutter.totals().openings_deferred;
-  totals.fronts_moved_inside += cutter.totals().fronts_moved_inside;
+  totals.points_moved_inside += cutter.totals().points_moved_inside;
   return violations.empty();
 }
 

@@ -59,8 +59,9 @@ struct CutterCounters {
                                 // this step, as opening them would pinch the crack
   int snapped_vertices = 0;     // non-progressive with snapping: vertices moved onto the cut
   int snaps_refused = 0;        // snap candidates refused (quality floor, inversion, partial cut)
-  int fronts_moved_inside = 0;  // front nodes moved toward their face's centroid to keep the tets
-                                // around them positive (near-degenerate piercings)
+  int points_moved_inside = 0;  // front nodes and cut edges whose points moved toward their
+                                // face's centroid / edge's middle to keep the tets around them
+                                // positive (near-degenerate contacts: cut_point_placement.h)
   double seconds = 0.0;         // wall time spent in step() / withdraw()
 
   CutterCounters& operator+=(const CutterCounters& other);

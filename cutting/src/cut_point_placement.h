@@ -1,6 +1,6 @@
 #pragma once
-// Where a temporary front node (a face point of the crack front, cutting/README.md "Progressive
-// cutting") may sit so that the sub-tets around it are positive (private to cutting/src).
+// Where a cut point (a temporary front node, cutting/README.md "Progressive cutting", or an edge
+// point) may sit so that the sub-tets around it are positive (private to cutting/src).
 //
 // A front node is placed at the blade's rounded piercing of its face. Where the symbolic
 // perturbation decided the piercing (the cutting edge exactly through a corner or along an edge
@@ -9,9 +9,12 @@
 // between two of them can come out flat or inverted by rounding. The node is then moved inside
 // its face toward the face's centroid, by the least of a few growing fractions of the way that
 // makes every tet around it positive in the rest and the current shape. A front node is
-// temporary (the next step places it again), so it only needs to be near the blade.
+// temporary (the next step places it again), so it only needs to be near the blade; an edge
+// point is permanent, and is moved only where a tet made this step is not positive.
 
 #include <map>
+#include <utility>
+#include <vector>
 
 #include "softcut/cutting/progressive_cutter.h"
 #include "softcut/cutting/tracking_grid.h"
@@ -27,5 +30,19 @@ namespace softcut::cutting::detail {
 int keep_front_tets_positive(fem::TetMesh& mesh, TrackingGrid& grid,
                              const std::map<fem::FaceKey, fem::NodeId>& front_nodes,
                              CutStepReport& report);
+
+// The same for edge points, after the front nodes: for every tet added this step that is not
+// positive in the rest or current shape, each cut edge whose point is one of its nodes is tried
+// in turn, its parameter moved toward the middle of the edge (by the same growing fractions, all
+// copies of the point together: they must stay at one place) until every tet around those
+// copies is positive. `edge_copies` maps (cut edge, side vertex) to the node made for it,
+// `joined` (if given) an edge not opened yet to its one node; `edge_parameter` is updated.
+// Returns the number of edges moved.
+using EdgeCopies = std::map<std::pair<fem::EdgeKey, fem::NodeId>, fem::NodeId>;
+int keep_edge_point_tets_positive(fem::TetMesh& mesh, TrackingGrid& grid,
+                                  std::map<fem::EdgeKey, double>& edge_parameter,
+                                  const EdgeCopies& edge_copies,
+                                  const std::map<fem::EdgeKey, fem::NodeId>* joined,
+                                  CutStepReport& report);
 
 }  // namespace softcut::cutting::detail
