@@ -13,10 +13,12 @@
 // setup and solve are timed inside the real step by a wrapper solver registered under
 // "timed-<name>", which forwards to the named solver and adds up its wall times.
 //
-// linear_solve/<solver>/n:N: setup() + solve() alone, from zero, alternating the matrices of two
-// consecutive steps (so that cholmod refactorises every time and pcg-ic keeps its factor as in
-// a run). Single-threaded work: its CPU time (thread CPU) is its cost even when other processes
-// share the cores and inflate the wall time.
+// linear_solve/<solver>/n:N/threads:T: setup() + solve() alone, from zero, alternating the
+// matrices of two consecutive steps (so that cholmod refactorises every time and pcg-ic keeps its
+// factor as in a run), with LinearSolverOptions::num_threads = T and no row threshold (threads at
+// every size, to show where they start to pay). With T = 1 the work is single-threaded and its
+// CPU time (thread CPU) is its cost even when other processes share the cores and inflate the
+// wall time; with T = 2 the CPU column is the calling thread's share only.
 //
 // Run: OPENBLAS_NUM_THREADS=1 ./benchmarks/step_breakdown_benchmarks --benchmark_repetitions=3
 //        --benchmark_report_aggregates_only=true
@@ -69,6 +71,7 @@ class TimedLinearSolver final : public LinearSolver {
     times_.solve_seconds += seconds_since(start);
     return report;
   }
+  void set_default_num_threads(int num_threads) override { inner_->set_default_num_threads(num_threads); }
   void notify_topology_change(bool pattern_changed) override { inner_->notify_topology_change(pattern_changed); }
   void notify_topology_change(const LinearSystemChange& change) override { inner_->notify_topology_change(change); }
 
@@ -145,7 +148,10 @@ void linear_solve(benchmark::State& state, const std::string& solver_name) {
     matrix = *integrator->last_system_matrix();
   }
   const Eigen::VectorXd b = smooth_rhs(matrices[0].rows());
-  auto solver = make_linear_solver(solver_name, LinearSolverOptions{.relative_tolerance = 1e-6});
+  LinearSolverOptions options{.relative_tolerance = 1e-6};
+  options.num_threads = static_cast<int>(state.range(1));
+  options.parallel_min_rows = 0;  // threads at every size: where do they start to pay?
+  auto solver = make_linear_solver(solver_name, options);
   solver->setup(matrices[1]);  // symbolic analysis, first preconditioner
   Eigen::VectorXd x;
   int iterations = 0, k = 0;
@@ -158,13 +164,13 @@ void linear_solve(benchmark::State& state, const std::string& solver_name) {
 }
 
 BENCHMARK_CAPTURE(linear_solve, cholmod, std::string("cholmod"))
-    ->Arg(4)->Arg(8)->Arg(12)->ArgName("n")->Unit(benchmark::kMillisecond);
+    ->ArgsProduct({{4, 8, 12}, {1, 2}})->ArgNames({"n", "threads"})->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(linear_solve, pcg_jacobi, std::string("pcg-jacobi"))
-    ->Arg(4)->Arg(8)->Arg(12)->ArgName("n")->Unit(benchmark::kMillisecond);
+    ->ArgsProduct({{4, 8, 12}, {1, 2}})->ArgNames({"n", "threads"})->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(linear_solve, pcg_ic, std::string("pcg-ic"))
-    ->Arg(4)->Arg(8)->Arg(12)->ArgName("n")->Unit(benchmark::kMillisecond);
+    ->ArgsProduct({{4, 8, 12}, {1, 2}})->ArgNames({"n", "threads"})->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(linear_solve, pcg_factor, std::string("pcg-factor"))
-    ->Arg(4)->Arg(8)->Arg(12)->ArgName("n")->Unit(benchmark::kMillisecond);
+    ->ArgsProduct({{4, 8, 12}, {1, 2}})->ArgNames({"n", "threads"})->Unit(benchmark::kMillisecond);
 
 BENCHMARK_CAPTURE(step_breakdown, cholmod, std::string("cholmod"))
     ->Arg(4)->Arg(8)->Arg(12)->ArgName("n")->Unit(benchmark::kMillisecond)->UseManualTime();

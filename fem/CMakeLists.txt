@@ -27,6 +27,7 @@ set(fem_sources
   src/cholmod_factor_update.cpp
   src/eigen_ldlt_solver.cpp
   src/pcg_solver.cpp
+  src/worker_team.cpp
   src/system_matrix.cpp
   src/integrator.cpp
   src/implicit_integrators.cpp

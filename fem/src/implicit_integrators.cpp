@@ -10,6 +10,7 @@
 #include "topology_change_forwarder.h"
 #include "softcut/fem/stability_probes.h"
 #include "system_matrix.h"
+#include "worker_team.h"
 
 namespace softcut::fem::detail {
 namespace {
@@ -59,13 +60,17 @@ class LinearizedBackwardEuler final : public Integrator {
     const double alpha = system.damping().mass_coefficient;
     const double beta = system.damping().stiffness_coefficient;
     const Eigen::VectorXd& v = state.velocities;
-    const Eigen::VectorXd stiffness_times_v = stiffness_ * v;
+    // A and K v in one pass over K, on the system's threads for a large system.
+    const int threads = stiffness_.rows() >= kParallelCombineMinRows ? system.assembler().num_threads() : 1;
+    if (!team_ || team_->size() != threads) team_ = std::make_unique<WorkerTeam>(threads);
+    combine_mass_and_stiffness(system, 1.0 + h * alpha, stiffness_, h * beta + h * h, matrix_, v,
+                               stiffness_times_v_, team_.get());
     Eigen::VectorXd rhs = h * (forces.forces + system.external_forces() - alpha * system.mass().apply(v) -
-                               (beta + h) * stiffness_times_v);
-    combine_mass_and_stiffness(system, 1.0 + h * alpha, stiffness_, h * beta + h * h, matrix_);
+                               (beta + h) * stiffness_times_v_);
 
     const std::vector<int> constrained = system.constraints().constrained_dofs();
     topology_changes_.forward(system, constrained, *solver_);
+    solver_->set_default_num_threads(system.assembler().num_threads());
     Eigen::VectorXd prescribed = Eigen::VectorXd::Zero(rhs.size());
     if (!constrained.empty()) {
       Eigen::VectorXd target = state.positions;
@@ -94,6 +99,8 @@ class LinearizedBackwardEuler final : public Integrator {
   SparseMatrix stiffness_, matrix_;
   std::uint64_t pattern_id_ = 0;     // pattern the matrices were made for
   Eigen::VectorXd velocity_change_;  // warm start of iterative solvers
+  Eigen::VectorXd stiffness_times_v_;
+  std::unique_ptr<WorkerTeam> team_;  // of combine_mass_and_stiffness
 };
 
 // Newton's method with backtracking (Armijo) line search on
@@ -140,6 +147,7 @@ class NewtonIntegrator final : public Integrator {
     const Eigen::VectorXd inertial_target = dynamic_ ? Eigen::VectorXd(x_n + h * state.velocities) : x_n;
     const std::vector<int> constrained = system.constraints().constrained_dofs();
     topology_changes_.forward(system, constrained, *solver_);
+    solver_->set_default_num_threads(system.assembler().num_threads());
     const Eigen::VectorXd free_mask = Eigen::VectorXd::Ones(x_n.size()) - system.constrained_dof_mask();
     ElasticForces forces;
     if (beta > 0.0) system.assembler().assemble_tangent(x_n, StiffnessMode::warped, forces, damping_stiffness_);

@@ -43,6 +43,10 @@ std::unique_ptr<LinearSolver> make_linear_solver(std::string_view name,
   if (!(options.preconditioner_refresh_growth >= 0.0) || !std::isfinite(options.preconditioner_refresh_growth))
     throw std::invalid_argument("make_linear_solver: preconditioner_refresh_growth must be finite and >= 0 (got " +
                                 std::to_string(options.preconditioner_refresh_growth) + ")");
+  if (options.num_threads < 0 || options.parallel_min_rows < 0)
+    throw std::invalid_argument("make_linear_solver: num_threads and parallel_min_rows must be >= 0 (got " +
+                                std::to_string(options.num_threads) + ", " +
+                                std::to_string(options.parallel_min_rows) + ")");
   return factory(options);
 }
 

@@ -3,17 +3,20 @@
 //
 // Where the time goes (one backward Euler step of a 20k-dof beam, benchmarks/
 // step_breakdown_benchmark.cpp): the products A p, about 80% of a Jacobi PCG solve. They read
-// the lower triangle of the (symmetric, stored in full) matrix only (SymmetricProduct).
+// the lower triangle of the (symmetric, stored in full) matrix only (SymmetricProduct), on one
+// thread or, for large systems, on row chunks run by a team of threads (PcgSolver).
 
 #include <Eigen/IterativeLinearSolvers>
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <utility>
 #include <vector>
 
 #include "cholmod_factor_update.h"
 #include "linear_solver_backends.h"
+#include "worker_team.h"
 
 namespace softcut::fem::detail {
 namespace {
@@ -37,6 +40,96 @@ class SymmetricProduct {
     if (!pattern_changed && analysed_rows_ == matrix.rows()) return;
     analysed_rows_ = matrix.rows();
     has_every_diagonal_ = find_diagonals(matrix);
+  }
+
+  // True if apply_rows() and the chunked product can be used (a compressed matrix with every
+  // diagonal entry).
+  bool splits_rows() const { return matrix_ != nullptr && matrix_->isCompressed() && has_every_diagonal_; }
+
+  // The chunked product, y = A x from the lower triangle on row chunks run concurrently. Chunk c
+  // (rows [b_c, e_c)) adds a_ij x_j to y_i for its rows i and a_ij x_i to y_j for j < i: into y
+  // itself when b_c <= j, the rows it owns, else into its own spill buffer, which covers
+  // [lowest column of its rows, b_c). finish_chunk() later adds, for the rows of one chunk, the
+  // spills of the chunks after it, in chunk order: the sums do not depend on who ran what.
+  // Each product reads half the matrix, as the serial one does, at the price of a spill of
+  // about the matrix bandwidth per chunk.
+  void set_chunks(const std::vector<std::pair<int, int>>& chunk_rows) {
+    const int* row_start = matrix_->outerIndexPtr();
+    const int* columns = matrix_->innerIndexPtr();
+    chunk_rows_ = chunk_rows;
+    spill_begin_.resize(chunk_rows.size());
+    spill_offset_.resize(chunk_rows.size() + 1);
+    spill_offset_[0] = 0;
+    for (std::size_t c = 0; c < chunk_rows.size(); ++c) {
+      const auto [begin, end] = chunk_rows[c];
+      int lowest = begin;
+      for (int row = begin; row < end; ++row)
+        if (row_start[row + 1] > row_start[row]) lowest = std::min(lowest, columns[row_start[row]]);
+      spill_begin_[c] = lowest;
+      spill_offset_[c + 1] = spill_offset_[c] + (begin - lowest);
+    }
+    spill_.resize(static_cast<std::size_t>(spill_offset_.back()));
+  }
+
+  // The chunk's part of y = A x (y's rows of the chunk are overwritten, not accumulated);
+  // returns its part of x^T A x, sum over its rows i of x_i (a_ii x_i + 2 sum_{j<i} a_ij x_j).
+  double apply_chunk(const Eigen::VectorXd& x, Eigen::VectorXd& y, int chunk) {
+    const auto [begin, end] = chunk_rows_[static_cast<std::size_t>(chunk)];
+    const int* row_start = matrix_->outerIndexPtr();
+    const int* columns = matrix_->innerIndexPtr();
+    const double* values = matrix_->valuePtr();
+    const double* in = x.data();
+    double* out = y.data();
+    const int spill_begin = spill_begin_[static_cast<std::size_t>(chunk)];
+    double* spill = spill_.data() + spill_offset_[static_cast<std::size_t>(chunk)] - spill_begin;
+    std::fill(out + begin, out + end, 0.0);
+    std::fill(spill + spill_begin, spill + begin, 0.0);
+    double curvature = 0.0;
+    for (int row = begin; row < end; ++row) {
+      const int diagonal = diagonal_position_[static_cast<std::size_t>(row)];
+      const double x_row = in[row];
+      double off_diagonal = 0.0;
+      int e = row_start[row];
+      for (; e < diagonal && columns[e] < begin; ++e) {  // columns sorted: the spilled ones first
+        off_diagonal += values[e] * in[columns[e]];
+        spill[columns[e]] += values[e] * x_row;
+      }
+      for (; e < diagonal; ++e) {
+        off_diagonal += values[e] * in[columns[e]];
+        out[columns[e]] += values[e] * x_row;
+      }
+      const double diagonal_term = values[diagonal] * x_row;
+      out[row] += diagonal_term + off_diagonal;
+      curvature += x_row * (diagonal_term + 2.0 * off_diagonal);
+    }
+    return curvature;
+  }
+
+  // Adds to the chunk's rows of y the spills of the later chunks (after every apply_chunk).
+  void finish_chunk(Eigen::VectorXd& y, int chunk) const {
+    const auto [begin, end] = chunk_rows_[static_cast<std::size_t>(chunk)];
+    double* out = y.data();
+    for (std::size_t c = static_cast<std::size_t>(chunk) + 1; c < chunk_rows_.size(); ++c) {
+      const int spill_begin = spill_begin_[c];
+      const int spill_end = chunk_rows_[c].first;
+      const double* spill = spill_.data() + spill_offset_[c] - spill_begin;
+      for (int row = std::max(begin, spill_begin); row < std::min(end, spill_end); ++row) out[row] += spill[row];
+    }
+  }
+
+  // y_i = (A x)_i for the rows begin <= i < end, from the full rows (each row's sum in storage
+  // order, whatever the split: rows computed apart are the rows computed together).
+  void apply_rows(const Eigen::VectorXd& x, Eigen::VectorXd& y, int begin, int end) const {
+    const int* row_start = matrix_->outerIndexPtr();
+    const int* columns = matrix_->innerIndexPtr();
+    const double* values = matrix_->valuePtr();
+    const double* in = x.data();
+    double* out = y.data();
+    for (int row = begin; row < end; ++row) {
+      double sum = 0.0;
+      for (int e = row_start[row]; e < row_start[row + 1]; ++e) sum += values[e] * in[columns[e]];
+      out[row] = sum;
+    }
   }
 
   void apply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const {
@@ -82,6 +175,10 @@ class SymmetricProduct {
   }
 
   const SparseMatrix* matrix_ = nullptr;
+  std::vector<std::pair<int, int>> chunk_rows_;  // of the chunked product: rows [begin, end)
+  std::vector<int> spill_begin_;                 // per chunk: the first row its spill covers
+  std::vector<int> spill_offset_;                // per chunk: where its spill starts in spill_
+  std::vector<double> spill_;
   Eigen::Index analysed_rows_ = -1;
   std::vector<int> diagonal_position_;  // per row: the index of its diagonal entry
   bool has_every_diagonal_ = false;
@@ -96,6 +193,8 @@ class Preconditioner {
   // kept across setups adds its modifications or its reuses).
   virtual void compute(const SparseMatrix& matrix, bool pattern_changed, LinearSolverCounters& counters) = 0;
   virtual void apply(const Eigen::VectorXd& residual, Eigen::VectorXd& result) = 0;
+  // D^-1 if P is the diagonal D (PCG then applies it inside its own passes), else null.
+  virtual const Eigen::VectorXd* inverse_diagonal() const { return nullptr; }
   // The system changed (a cut): anything kept across compute() calls is out of date in the
   // rows the change names.
   virtual void invalidate(const LinearSystemChange& change) { (void)change; }
@@ -134,6 +233,7 @@ class JacobiPreconditioner final : public Preconditioner {
   void apply(const Eigen::VectorXd& residual, Eigen::VectorXd& result) override {
     result = inverse_diagonal_.cwiseProduct(residual);
   }
+  const Eigen::VectorXd* inverse_diagonal() const override { return &inverse_diagonal_; }
 
  private:
   std::vector<int> diagonal_position_;
@@ -304,6 +404,16 @@ class ConstantFactorPreconditioner final : public Preconditioner {
   LinearSystemChange change_;  // the changes since the last compute(), if pending_change_
 };
 
+// Algorithm 9.1 of Saad, with every vector operation done in the pass that produces its operand.
+// An iteration is three passes over the rows: (1) q = A p with p.q; (2) x += a p, r -= a q and,
+// with a diagonal preconditioner, z = D^-1 r, with r.r and r.z (another preconditioner is applied
+// after the pass, on the calling thread); (3) p = z + b p. For a system of at least
+// LinearSolverOptions::parallel_min_rows rows and more than one thread, the rows are split into
+// kParallelChunks chunks of equal entries that a WorkerTeam runs: the iteration's products read
+// the lower triangle with per-chunk spills (SymmetricProduct::apply_chunk), the two products of
+// the initial and the true residual read full rows. The sums are accumulated per chunk and added
+// in chunk order, so the result is the same for every thread count > 1 (bit for bit), and
+// differs from the one-thread result (one chunk) by rounding only.
 class PcgSolver final : public LinearSolver {
  public:
   PcgSolver(std::string name, std::unique_ptr<Preconditioner> preconditioner,
@@ -330,11 +440,16 @@ class PcgSolver final : public LinearSolver {
     matrix_ = nullptr;
   }
 
+  void set_default_num_threads(int num_threads) override {
+    if (num_threads < 1)
+      throw std::invalid_argument(name_ + ": set_default_num_threads needs >= 1 (got " + std::to_string(num_threads) + ")");
+    default_num_threads_ = num_threads;
+  }
+
   LinearSolveReport solve(const Eigen::VectorXd& rhs, Eigen::VectorXd& solution) override {
     if (matrix_ == nullptr) throw LinearSolverError(name_ + ": solve() before setup()");
     if (rhs.size() != matrix_->rows()) throw std::invalid_argument(name_ + ": rhs has the wrong size");
     if (!rhs.allFinite()) throw LinearSolverError(name_ + ": the right-hand side is not finite");
-    const SparseMatrix& a = *matrix_;
     if (solution.size() != rhs.size() || !solution.allFinite()) solution.setZero(rhs.size());
     ++counters_.solves;
 
@@ -346,29 +461,58 @@ class PcgSolver final : public LinearSolver {
     const double target = options_.relative_tolerance * rhs_norm;
     const int max_iterations =
         options_.max_iterations > 0 ? options_.max_iterations : static_cast<int>(rhs.size());
+    prepare_team(static_cast<int>(rhs.size()));
+    if (team_->size() > 1) ++counters_.parallel_solves;
 
     // The work vectors are members: a solve allocates nothing once they have the size.
-    Eigen::VectorXd& residual = residual_;
-    Eigen::VectorXd& preconditioned = preconditioned_;
-    Eigen::VectorXd& direction = direction_;
-    Eigen::VectorXd& a_direction = a_direction_;
-    product_.apply(solution, a_direction);
-    residual = rhs - a_direction;
+    const int rows = static_cast<int>(rhs.size());
+    residual_.resize(rows);
+    preconditioned_.resize(rows);
+    direction_.resize(rows);
+    a_direction_.resize(rows);
+    const double* b = rhs.data();
+    double* x = solution.data();
+    double* r = residual_.data();
+    double* z = preconditioned_.data();
+    double* p = direction_.data();
+    double* q = a_direction_.data();
+    const Eigen::VectorXd* inverse_diagonal = preconditioner_->inverse_diagonal();
+    const double* d = inverse_diagonal != nullptr ? inverse_diagonal->data() : nullptr;
+
+    // r = b - A x0.
+    run_passes([&](int chunk, int begin, int end) {
+      multiply(solution, a_direction_, chunk);
+      double rr = 0.0;
+      for (int i = begin; i < end; ++i) {
+        r[i] = b[i] - q[i];
+        rr += r[i] * r[i];
+      }
+      partials_[static_cast<std::size_t>(chunk)] = {rr, 0.0};
+    });
     // A warm start farther from the solution than zero is dropped: it only costs iterations, and
     // when b is tiny against A x0 (a body at rest, where b is roundoff) the target tol |b| lies
     // below the rounding of A x0 and could never be reached from it.
-    if (residual.norm() > rhs_norm) {
+    if (std::sqrt(partial_sum().first) > rhs_norm) {
       solution.setZero();
-      residual = rhs;
+      residual_ = rhs;
     }
-    preconditioner_->apply(residual, preconditioned);
-    direction = preconditioned;
-    double rz = residual.dot(preconditioned);
-    double residual_norm = residual.norm();
+    // z = P^-1 r, p = z.
+    double residual_norm = 0.0, rz = 0.0;
+    precondition_and_sum(d, [](int) {}, residual_norm, rz, /*update_direction=*/true);
+
     int iteration = 0;
     while (residual_norm > target && iteration < max_iterations) {
-      product_.apply(direction, a_direction);
-      const double curvature = direction.dot(a_direction);
+      run_passes([&](int chunk, int begin, int end) {
+        double pq = 0.0;
+        if (chunk_rows_.size() == 1) {
+          product_.apply(direction_, a_direction_);
+          for (int i = begin; i < end; ++i) pq += p[i] * q[i];
+        } else {
+          pq = product_.apply_chunk(direction_, a_direction_, chunk);
+        }
+        partials_[static_cast<std::size_t>(chunk)] = {pq, 0.0};
+      });
+      const double curvature = partial_sum().first;
       if (!(curvature > 0.0)) {
         std::ostringstream message;
         message << name_ << ": matrix is not positive definite (p^T A p = " << curvature
@@ -376,20 +520,27 @@ class PcgSolver final : public LinearSolver {
         throw LinearSolverError(message.str());
       }
       const double step = rz / curvature;
-      solution.noalias() += step * direction;
-      residual.noalias() -= step * a_direction;
-      residual_norm = residual.norm();
-      preconditioner_->apply(residual, preconditioned);
-      const double rz_next = residual.dot(preconditioned);
+      double rz_next = 0.0;
+      precondition_and_sum(
+          d,
+          [&](int i) {
+            x[i] += step * p[i];
+            r[i] -= step * q[i];
+          },
+          residual_norm, rz_next, /*update_direction=*/false, /*finish_product=*/true);
       if (!std::isfinite(rz_next) || !std::isfinite(residual_norm))
         throw LinearSolverError(name_ + ": breakdown (non-finite residual at iteration " +
                                 std::to_string(iteration) + ")");
-      direction = preconditioned + (rz_next / rz) * direction;  // elementwise: no aliasing
+      const double beta = rz_next / rz;
       rz = rz_next;
       ++iteration;
+      if (residual_norm <= target || iteration >= max_iterations) break;
+      run_passes([&](int, int begin, int end) {
+        for (int i = begin; i < end; ++i) p[i] = z[i] + beta * p[i];
+      });
     }
     // The recurrence residual drifts from the true one; report the true one.
-    const double true_residual = checked_relative_residual(name_.c_str(), a, rhs, solution);
+    const double true_residual = checked_true_residual(rhs, solution);
     preconditioner_->record_solve(iteration);
     return {.converged = residual_norm <= target,
             .iterations = iteration,
@@ -397,14 +548,132 @@ class PcgSolver final : public LinearSolver {
   }
 
  private:
+  struct alignas(64) PartialSums {  // one cache line per chunk: no false sharing
+    double first = 0.0;
+    double second = 0.0;
+  };
+
+  // Chunks per pass on more than one thread: 8 per member of a two-thread team, so that a member
+  // that starts late (descheduled) leaves little to wait for.
+  static constexpr int kParallelChunks = 16;
+
+  void prepare_team(int rows) {
+    const int wanted = options_.num_threads > 0 ? options_.num_threads : default_num_threads_;
+    const int threads = rows >= options_.parallel_min_rows && product_.splits_rows() ? wanted : 1;
+    if (!team_ || team_->size() != threads) team_ = std::make_unique<WorkerTeam>(threads);
+    const int chunks = threads == 1 ? 1 : std::min(kParallelChunks, rows);
+    partials_.assign(static_cast<std::size_t>(chunks), PartialSums{});
+    chunk_rows_.resize(static_cast<std::size_t>(chunks));
+    for (int chunk = 0; chunk < chunks; ++chunk)
+      chunk_rows_[static_cast<std::size_t>(chunk)] =
+          chunks == 1 ? std::pair{0, rows} : WorkerTeam::balanced_range(matrix_->outerIndexPtr(), rows, chunk, chunks);
+    if (chunks > 1) product_.set_chunks(chunk_rows_);
+  }
+
+  // pass(chunk, begin, end) for every chunk, with its rows.
+  template <class Pass>
+  void run_passes(Pass&& pass) {
+    team_->for_each_chunk(static_cast<int>(chunk_rows_.size()), [&](int chunk) {
+      const auto [begin, end] = chunk_rows_[static_cast<std::size_t>(chunk)];
+      pass(chunk, begin, end);
+    });
+  }
+
+  std::pair<double, double> partial_sum() const {
+    double first = 0.0, second = 0.0;
+    for (const PartialSums& sums : partials_) {
+      first += sums.first;
+      second += sums.second;
+    }
+    return {first, second};
+  }
+
+  // out = A in, over the chunk's rows (all rows, from the lower triangle, for a lone chunk).
+  void multiply(const Eigen::VectorXd& in, Eigen::VectorXd& out, int chunk) const {
+    if (chunk_rows_.size() == 1) {
+      product_.apply(in, out);
+    } else {
+      const auto [begin, end] = chunk_rows_[static_cast<std::size_t>(chunk)];
+      product_.apply_rows(in, out, begin, end);
+    }
+  }
+
+  // update(i) on every row (it changes r), then z = P^-1 r, and (update_direction) p = z;
+  // returns |r| and r.z.
+  template <class Update>
+  void precondition_and_sum(const double* inverse_diagonal, Update&& update, double& residual_norm, double& rz,
+                            bool update_direction, bool finish_product = false) {
+    const bool finish = finish_product && chunk_rows_.size() > 1;
+    double* r = residual_.data();
+    double* z = preconditioned_.data();
+    double* p = direction_.data();
+    if (inverse_diagonal != nullptr) {
+      run_passes([&](int chunk, int begin, int end) {
+        if (finish) product_.finish_chunk(a_direction_, chunk);
+        double rr = 0.0, rz_part = 0.0;
+        for (int i = begin; i < end; ++i) {
+          update(i);
+          z[i] = inverse_diagonal[i] * r[i];
+          rr += r[i] * r[i];
+          rz_part += r[i] * z[i];
+        }
+        if (update_direction)
+          for (int i = begin; i < end; ++i) p[i] = z[i];
+        partials_[static_cast<std::size_t>(chunk)] = {rr, rz_part};
+      });
+      const auto [rr, rz_sum] = partial_sum();
+      residual_norm = std::sqrt(rr);
+      rz = rz_sum;
+      return;
+    }
+    run_passes([&](int chunk, int begin, int end) {
+      if (finish) product_.finish_chunk(a_direction_, chunk);
+      double rr = 0.0;
+      for (int i = begin; i < end; ++i) {
+        update(i);
+        rr += r[i] * r[i];
+      }
+      partials_[static_cast<std::size_t>(chunk)] = {rr, 0.0};
+    });
+    residual_norm = std::sqrt(partial_sum().first);
+    preconditioner_->apply(residual_, preconditioned_);
+    run_passes([&](int chunk, int begin, int end) {
+      double rz_part = 0.0;
+      for (int i = begin; i < end; ++i) rz_part += r[i] * z[i];
+      if (update_direction)
+        for (int i = begin; i < end; ++i) p[i] = z[i];
+      partials_[static_cast<std::size_t>(chunk)] = {rz_part, 0.0};
+    });
+    rz = partial_sum().first;
+  }
+
+  // |b - A x| / |b| (b != 0) with the solver's products; throws on a non-finite x.
+  double checked_true_residual(const Eigen::VectorXd& rhs, const Eigen::VectorXd& solution) {
+    if (!solution.allFinite()) throw LinearSolverError(name_ + ": the solution is not finite");
+    const double* b = rhs.data();
+    const double* ax = a_direction_.data();
+    run_passes([&](int chunk, int begin, int end) {
+      multiply(solution, a_direction_, chunk);
+      double squared = 0.0;
+      for (int i = begin; i < end; ++i) squared += (b[i] - ax[i]) * (b[i] - ax[i]);
+      partials_[static_cast<std::size_t>(chunk)] = {squared, 0.0};
+    });
+    return std::sqrt(partial_sum().first) / rhs.norm();
+  }
+
   std::string name_;
   std::unique_ptr<Preconditioner> preconditioner_;
   LinearSolverOptions options_;
+  int default_num_threads_ = 1;
   const SparseMatrix* matrix_ = nullptr;
   PatternMemory pattern_;
   SymmetricProduct product_;
   Eigen::VectorXd residual_, preconditioned_, direction_, a_direction_;
+  std::unique_ptr<WorkerTeam> team_;
+  std::vector<std::pair<int, int>> chunk_rows_;  // per chunk: its rows [begin, end)
+  std::vector<PartialSums> partials_;            // per chunk: its share of the current sums
 };
+
 
 }  // namespace
 

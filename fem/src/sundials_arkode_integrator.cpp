@@ -71,6 +71,8 @@ class ArkodeIntegrator final : public Integrator {
                             last_time_ == state.time && last_positions_ == state.positions &&
                             last_velocities_ == state.velocities;
     system_ = &system;
+    // Iterative solvers thread their products like the system's assembly (LinearSolverOptions).
+    solver_->set_default_num_threads(system.assembler().num_threads());
     if (!continuing) start(state);
 
     StepReport report;

@@ -354,3 +354,114 @@ TEST(PcgSolver, IncompleteCholeskyNeedsFewerIterationsThanJacobi) {
 
 }  // namespace
 }  // namespace softcut::fem
+
+namespace softcut::fem {
+namespace {
+
+LinearSolverOptions threaded_options(int num_threads, int parallel_min_rows, int max_iterations) {
+  LinearSolverOptions options{.relative_tolerance = 1e-14, .max_iterations = max_iterations};
+  options.num_threads = num_threads;
+  options.parallel_min_rows = parallel_min_rows;
+  return options;
+}
+
+// PCG on more than one thread (rows split in chunks, the threshold lowered to 0 so that this
+// small system is split) against one thread. Eight capped iterations from zero: the threaded
+// products read full rows where the serial ones read the lower triangle, and the sums are added
+// in another order, so the iterates agree to rounding (1e-16 relative per operation, amplified
+// by eight iterations of a system of condition ~1e2 to well below the 1e-12 asked). Two and
+// three threads split the rows into the same chunks and add the same partial sums in the same
+// order: their iterates are equal bit for bit, whichever thread ran which chunk.
+TEST(PcgSolver, ThreadsGiveTheSerialResultToRounding) {
+  SystemMatrix system(0.1);
+  const Eigen::VectorXd b = test_rhs(system.matrix.rows());
+  for (const char* name : {"pcg-jacobi", "pcg-ic", "pcg-factor"}) {
+    Eigen::VectorXd iterates[3];
+    for (int threads = 1; threads <= 3; ++threads) {
+      auto solver = make_linear_solver(name, threaded_options(threads, 0, 8));
+      solver->setup(system.matrix);
+      const LinearSolveReport report = solver->solve(b, iterates[threads - 1]);
+      EXPECT_EQ(solver->counters().parallel_solves, threads > 1 ? 1 : 0) << name << ", " << threads << " threads";
+      EXPECT_GE(report.iterations, 1) << name;
+      EXPECT_LT(report.relative_residual, 1.0) << name;
+    }
+    ASSERT_GT(iterates[0].norm(), 0.0) << name;
+    EXPECT_LT((iterates[1] - iterates[0]).norm(), 1e-12 * iterates[0].norm()) << name;
+    EXPECT_TRUE(iterates[2] == iterates[1]) << name << ": 3 threads differ from 2 by "
+                                            << (iterates[2] - iterates[1]).norm();
+  }
+}
+
+// A threaded solve to the tolerance reports the true residual, as a serial one does (1e-12 of
+// slack on the report: the residual is computed with the threaded product, |b| apart).
+TEST(PcgSolver, AThreadedSolveReachesTheToleranceAndReportsTheTrueResidual) {
+  SystemMatrix system(0.1);
+  const Eigen::VectorXd b = test_rhs(system.matrix.rows());
+  auto solver = make_linear_solver("pcg-jacobi", threaded_options(2, 0, 0));
+  solver->setup(system.matrix);
+  Eigen::VectorXd x;
+  const LinearSolveReport report = solver->solve(b, x);
+  EXPECT_TRUE(report.converged);
+  const double true_residual = (b - system.matrix * x).norm() / b.norm();
+  EXPECT_LT(true_residual, 1e-13);
+  EXPECT_NEAR(report.relative_residual, true_residual, 1e-12);
+  EXPECT_EQ(solver->counters().parallel_solves, 1);
+}
+
+// Threads are used for systems of at least parallel_min_rows rows only, and with num_threads = 0
+// only once a default count above one is given (the integrators pass their system's).
+TEST(PcgSolver, ThreadsAreUsedFromTheRowThresholdAndWhenAsked) {
+  SystemMatrix system(0.1);
+  const int rows = static_cast<int>(system.matrix.rows());
+  const Eigen::VectorXd b = test_rhs(rows);
+  const auto parallel_solves = [&](LinearSolverOptions options, int default_threads) {
+    auto solver = make_linear_solver("pcg-jacobi", options);
+    if (default_threads > 0) solver->set_default_num_threads(default_threads);
+    solver->setup(system.matrix);
+    Eigen::VectorXd x;
+    solver->solve(b, x);
+    return solver->counters().parallel_solves;
+  };
+  EXPECT_EQ(parallel_solves(threaded_options(2, rows + 1, 0), 0), 0);
+  EXPECT_EQ(parallel_solves(threaded_options(2, rows, 0), 0), 1);
+  EXPECT_EQ(parallel_solves(threaded_options(0, 0, 0), 0), 0);  // no default: one thread
+  EXPECT_EQ(parallel_solves(threaded_options(0, 0, 0), 2), 1);
+  EXPECT_EQ(parallel_solves(threaded_options(1, 0, 0), 2), 0);  // the option wins over the default
+  // An uncompressed matrix is not split (its products are Eigen's).
+  SparseMatrix uncompressed = system.matrix;
+  uncompressed.uncompress();
+  auto solver = make_linear_solver("pcg-jacobi", threaded_options(2, 0, 0));
+  solver->setup(uncompressed);
+  Eigen::VectorXd x;
+  EXPECT_TRUE(solver->solve(b, x).converged);
+  EXPECT_EQ(solver->counters().parallel_solves, 0);
+}
+
+TEST(PcgSolver, RejectsBadThreadCounts) {
+  EXPECT_THROW(make_linear_solver("pcg-jacobi", threaded_options(-1, 0, 0)), std::invalid_argument);
+  EXPECT_THROW(make_linear_solver("pcg-jacobi", threaded_options(2, -5, 0)), std::invalid_argument);
+  auto solver = make_linear_solver("pcg-jacobi");
+  EXPECT_THROW(solver->set_default_num_threads(0), std::invalid_argument);
+}
+
+// A non-positive-definite matrix is still reported as such on threads (p^T A p <= 0), and the
+// team of threads survives it: the next solve with a good matrix works.
+TEST(PcgSolver, AThreadedSolveRejectsAnIndefiniteMatrixAndRecovers) {
+  SystemMatrix system(0.1);
+  const Eigen::VectorXd b = test_rhs(system.matrix.rows());
+  SparseMatrix indefinite = system.matrix;
+  indefinite.coeffRef(5, 5) = -1e3 * std::abs(indefinite.coeff(5, 5));  // negative diagonal: Jacobi rejects it
+  SparseMatrix shifted = system.matrix;
+  for (int i = 0; i < shifted.rows(); ++i) shifted.coeffRef(i, i) *= 1e-6;  // diagonal tiny, off-diagonal kept
+  auto solver = make_linear_solver("pcg-jacobi", threaded_options(2, 0, 0));
+  EXPECT_THROW(solver->setup(indefinite), LinearSolverError);
+  solver->setup(shifted);
+  Eigen::VectorXd x;
+  EXPECT_THROW(solver->solve(b, x), LinearSolverError);
+  solver->setup(system.matrix);
+  x.setZero(b.size());
+  EXPECT_TRUE(solver->solve(b, x).converged);
+}
+
+}  // namespace
+}  // namespace softcut::fem

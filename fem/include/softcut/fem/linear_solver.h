@@ -70,6 +70,15 @@ struct LinearSolverOptions {
   // result is unaffected (PCG still stops at relative_tolerance), only the iterations change.
   // 0: rebuild at every setup.
   double preconditioner_refresh_growth = 1.5;
+  // pcg-*: threads of the products A p and the vector updates (rows split between them; each
+  // iteration has three fork-joins with a team of threads kept by the solver). 0: the count
+  // passed to LinearSolver::set_default_num_threads (the implicit integrators pass their
+  // system's FemSystemOptions::num_threads), 1 if none was. The result differs from the serial
+  // one by rounding only (other sums in other orders).
+  int num_threads = 0;
+  // ... used only for systems of at least this many rows: below, one iteration is too short for
+  // the fork-joins to pay (measured in benchmarks/results/microbenchmarks/step-breakdown.md).
+  int parallel_min_rows = 6000;
 };
 
 struct LinearSolveReport {
@@ -90,6 +99,7 @@ struct LinearSolverCounters {
   int full_refactorizations = 0;   // changes answered by a full factorisation instead
   int unchanged_matrix_reuses = 0; // cholmod: setups whose matrix equalled the factorised one
   int preconditioner_reuses = 0;   // pcg-ic: setups that kept the factor of an earlier matrix
+  int parallel_solves = 0;         // pcg-*: solves whose iterations ran on more than one thread
 };
 
 // What a topology change did to the linear systems (LinearSolver::notify_topology_change).
@@ -142,6 +152,10 @@ class LinearSolver {
   virtual void notify_topology_change(const LinearSystemChange& change) {
     notify_topology_change(change.pattern_changed);
   }
+
+  // The thread count to use when LinearSolverOptions::num_threads is 0 (>= 1; solvers without
+  // threads ignore it).
+  virtual void set_default_num_threads(int num_threads) { (void)num_threads; }
 
   // Reciprocal condition estimate of the last factorised matrix, if the backend has one.
   virtual std::optional<double> reciprocal_condition_estimate() const { return std::nullopt; }
