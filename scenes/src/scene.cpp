@@ -241,6 +241,9 @@ Scene read_scene(const nlohmann::json& document, const std::string& source,
     if (solver->has("preconditioner_refresh_growth"))
       scene.solver.preconditioner_refresh_growth =
           solver->number("preconditioner_refresh_growth", NumberRange::non_negative());
+    if (solver->has("threads")) scene.solver.threads = static_cast<int>(solver->integer("threads", 0, 64));
+    if (solver->has("parallel_min_rows"))
+      scene.solver.parallel_min_rows = static_cast<int>(solver->integer("parallel_min_rows", 0, 1'000'000'000));
     solver->finish();
   }
   if (auto cutter = root.optional_object("cutter")) scene.cutter = read_cutter(*cutter);

@@ -126,6 +126,9 @@ std::unique_ptr<coupling::Simulation> build_simulation(const Scene& scene) {
   if (scene.solver.preconditioner_refresh_growth)
     setup.integrator_options.linear_solver_options.preconditioner_refresh_growth =
         *scene.solver.preconditioner_refresh_growth;
+  if (scene.solver.threads) setup.integrator_options.linear_solver_options.num_threads = *scene.solver.threads;
+  if (scene.solver.parallel_min_rows)
+    setup.integrator_options.linear_solver_options.parallel_min_rows = *scene.solver.parallel_min_rows;
   setup.dt = scene.time.dt;
   if (scene.probes) {
     setup.probe_energy = scene.probes->energy;

@@ -58,7 +58,8 @@ TEST(Scene, ASceneUsingEveryKeyReadsThemAll) {
     "loads": [{"select": {"nodes": [3]}, "force": [0, 0, -1]}],
     "time": {"dt": 0.002, "duration": 0.5},
     "integrator": {"type": "backward-euler-newton", "newton_tolerance": 1e-9, "max_newton_iterations": 12},
-    "solver": {"type": "pcg-jacobi", "tolerance": 1e-6, "max_iterations": 500, "preconditioner_refresh_growth": 2},
+    "solver": {"type": "pcg-jacobi", "tolerance": 1e-6, "max_iterations": 500, "preconditioner_refresh_growth": 2,
+               "threads": 2, "parallel_min_rows": 100},
     "cutter": {"variant": "progressive-ss-shortcut", "snap_threshold": 0.05, "shape": "current",
                "blade": {"points": [[0, 0, -1], [0, 0, 0], [0.1, 0, 1]]},
                "trajectory": [{"time": 0, "position": [0, -1, 0]},
@@ -90,6 +91,8 @@ TEST(Scene, ASceneUsingEveryKeyReadsThemAll) {
   EXPECT_EQ(scene.solver.type, "pcg-jacobi");
   EXPECT_EQ(scene.solver.max_iterations.value(), 500);
   EXPECT_EQ(scene.solver.preconditioner_refresh_growth.value(), 2.0);
+  EXPECT_EQ(scene.solver.threads.value(), 2);
+  EXPECT_EQ(scene.solver.parallel_min_rows.value(), 100);
   ASSERT_TRUE(scene.cutter.has_value());
   EXPECT_EQ(scene.cutter->variant, CutterVariant::progressive_ss_shortcut);
   EXPECT_EQ(scene.cutter->blade_points.size(), 3u);

@@ -34,7 +34,10 @@
 //                               "tolerance" > 0, "max_iterations" >= 0,
 //                               "preconditioner_refresh_growth" >= 0: pcg-ic rebuilds its factor
 //                               when the iterations pass this times those after the last build
-//                               (default 1.5; 0 = every step)}
+//                               (default 1.5; 0 = every step), "threads" 0..64: threads of
+//                               the pcg-* products (0, the default, = the assembly's), and
+//                               "parallel_min_rows" >= 0: only systems this large use them
+//                               (default 6000)}
 //   cutter                     {"variant"*: progressive-ss | progressive-ss-shortcut | mes |
 //                               hybrid | element-deletion | nearest-node,
 //                               "snap_threshold": in [0, 0.5) as a fraction of edge length,
@@ -135,6 +138,8 @@ struct SolverSpec {
   std::optional<double> tolerance;
   std::optional<int> max_iterations;
   std::optional<double> preconditioner_refresh_growth;
+  std::optional<int> threads;
+  std::optional<int> parallel_min_rows;
 };
 
 enum class CutterVariant { progressive_ss, progressive_ss_shortcut, mes, hybrid, element_deletion, nearest_node };
