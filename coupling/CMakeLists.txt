@@ -3,7 +3,6 @@
 softcut_library(coupling
   SOURCES
     src/simulation.cpp
-    src/blade_trajectory.cpp
     src/rebuild_verification.cpp
     src/incision_lag.cpp
   PUBLIC_DEPENDS softcut::fem softcut::cutting

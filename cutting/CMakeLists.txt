@@ -13,6 +13,7 @@ softcut_library(cutting
     src/subdivision_pattern.cpp
     src/exact_predicates.cpp
     src/blade.cpp
+    src/blade_trajectory.cpp
     src/symbolic_perturbation.cpp
     src/segment_triangle.cpp
     src/spatial_grid.cpp

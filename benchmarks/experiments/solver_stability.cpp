@@ -47,7 +47,7 @@
 
 #include "experiment_output.h"
 #include "stability_results.h"
-#include "softcut/coupling/blade_trajectory.h"
+#include "softcut/cutting/blade_trajectory.h"
 #include "softcut/coupling/simulation.h"
 #include "softcut/cutting/cutter_variant.h"
 #include "softcut/fem/dirichlet_constraints.h"

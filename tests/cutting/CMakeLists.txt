@@ -21,6 +21,7 @@ softcut_add_test(cutting_geometry_tests
     exact_predicates_test.cpp
     symbolic_perturbation_test.cpp
     segment_triangle_test.cpp
+    blade_trajectory_test.cpp
     spatial_grid_test.cpp
     mes_through_cut_test.cpp
     element_deletion_test.cpp

@@ -24,12 +24,16 @@
 #include "softcut/fem/stability_probes.h"
 #include "softcut/fem/tet_mesh.h"
 #include "softcut/fem/topology_change.h"
-#include "softcut/coupling/blade_trajectory.h"
+#include "softcut/cutting/blade_trajectory.h"
 #include "softcut/coupling/rebuild_verification.h"
 
 #include <functional>
 
 namespace softcut::coupling {
+
+// The keyframed blade lives in the cutter library (cutting/blade_trajectory.h).
+using cutting::BladeKeyframe;
+using cutting::BladeTrajectory;
 
 // A Dirichlet set: nodes held at rest, or moving rigidly with a constant velocity from t = 0.
 struct ConstraintSet {

@@ -11,7 +11,7 @@
 
 #include "softcut/cutting/blade.h"
 
-namespace softcut::coupling {
+namespace softcut::cutting {
 
 struct BladeKeyframe {
   double time = 0.0;
@@ -29,7 +29,7 @@ class BladeTrajectory {
   double end_time() const { return keyframes_.back().time; }
 
   // The blade's pose at `time`, clamped to [start_time, end_time].
-  cutting::BladePose pose(double time) const;
+  BladePose pose(double time) const;
 
   // The part of the step [t0, t1] in which the blade moves, clamped to the trajectory, or
   // nothing if the step lies wholly before its start or after its end.
@@ -40,4 +40,4 @@ class BladeTrajectory {
   std::vector<BladeKeyframe> keyframes_;
 };
 
-}  // namespace softcut::coupling
+}  // namespace softcut::cutting

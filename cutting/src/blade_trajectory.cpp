@@ -1,11 +1,11 @@
-#include "softcut/coupling/blade_trajectory.h"
+#include "softcut/cutting/blade_trajectory.h"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-namespace softcut::coupling {
+namespace softcut::cutting {
 
 BladeTrajectory::BladeTrajectory(std::vector<Eigen::Vector3d> edge, std::vector<BladeKeyframe> keyframes)
     : edge_(std::move(edge)), keyframes_(std::move(keyframes)) {
@@ -28,7 +28,7 @@ BladeTrajectory::BladeTrajectory(std::vector<Eigen::Vector3d> edge, std::vector<
   }
 }
 
-cutting::BladePose BladeTrajectory::pose(double time) const {
+BladePose BladeTrajectory::pose(double time) const {
   const double t = std::clamp(time, start_time(), end_time());
   // The keyframe interval holding t: the first keyframe whose time is >= t ends it.
   const auto after = std::lower_bound(keyframes_.begin(), keyframes_.end(), t,
@@ -38,7 +38,7 @@ cutting::BladePose BladeTrajectory::pose(double time) const {
   const double s = b.time > a.time ? (t - a.time) / (b.time - a.time) : 0.0;
   const Eigen::Vector3d position = (1.0 - s) * a.position + s * b.position;
   const Eigen::Quaterniond rotation = a.rotation.slerp(s, b.rotation);
-  cutting::BladePose pose;
+  BladePose pose;
   pose.points.reserve(edge_.size());
   for (const Eigen::Vector3d& p : edge_) pose.points.push_back(rotation * p + position);
   return pose;
@@ -51,4 +51,4 @@ std::optional<std::pair<double, double>> BladeTrajectory::active_interval(double
   return std::pair{from, to};
 }
 
-}  // namespace softcut::coupling
+}  // namespace softcut::cutting
