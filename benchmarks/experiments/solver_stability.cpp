@@ -88,13 +88,13 @@ constexpr double kDefaultSnapThresholds[] = {0.05, 0.15};
 
 // ---- the cut ----
 
-coupling::BladeTrajectory scene_trajectory(const scenes::CutterSpec& spec) {
-  std::vector<coupling::BladeKeyframe> keyframes;
+cutting::BladeTrajectory scene_trajectory(const scenes::CutterSpec& spec) {
+  std::vector<cutting::BladeKeyframe> keyframes;
   for (const scenes::BladeKeyframe& k : spec.trajectory)
-    keyframes.push_back(coupling::BladeKeyframe{
+    keyframes.push_back(cutting::BladeKeyframe{
         k.time, k.position,
         Eigen::Quaterniond(Eigen::AngleAxisd(k.rotation_degrees * std::numbers::pi / 180.0, k.rotation_axis))});
-  return coupling::BladeTrajectory(spec.blade_points, keyframes);
+  return cutting::BladeTrajectory(spec.blade_points, keyframes);
 }
 
 // The scene's cut on the rest shape: the blade steps over [t, t + dt] as in Simulation::cut.
@@ -106,7 +106,7 @@ CutMesh cut_with(const std::string& variant, const fem::TetMesh& original, const
   try {
     if (variant != kUncut) {
       if (!scene.cutter) throw std::invalid_argument("the scene has no cutter");
-      const coupling::BladeTrajectory trajectory = scene_trajectory(*scene.cutter);
+      const cutting::BladeTrajectory trajectory = scene_trajectory(*scene.cutter);
       // "name:delta" runs the variant with a snap threshold (a variant that snaps).
       const auto colon = variant.find(':');
       const double snap = colon == std::string::npos

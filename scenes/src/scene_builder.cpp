@@ -159,7 +159,7 @@ std::unique_ptr<coupling::Simulation> build_simulation(const Scene& scene) {
     cutter.cut_current_shape = spec.cut_current_shape;
     cutter.blade_edge = spec.blade_points;
     for (const BladeKeyframe& k : spec.trajectory)
-      cutter.keyframes.push_back(coupling::BladeKeyframe{
+      cutter.keyframes.push_back(cutting::BladeKeyframe{
           k.time, k.position,
           Eigen::Quaterniond(Eigen::AngleAxisd(k.rotation_degrees * M_PI / 180.0, k.rotation_axis))});
     setup.cutter = std::move(cutter);
