@@ -1,22 +1,33 @@
 #include "cut_point_placement.h"
 
+#include <algorithm>
 #include <array>
 #include <span>
+#include <utility>
+#include <vector>
 
 #include "cut_geometry.h"
 
 namespace softcut::cutting::detail {
 namespace {
 
+// The fractions of the way (to the face's centroid, to the edge's middle) tried, smallest first:
+// the first is far above the 1e-6 spacing of the points the perturbation resolved, the last
+// leaves the point mid-face or mid-edge.
+constexpr std::array<double, 6> kFractions{1e-4, 1e-3, 1e-2, 0.05, 0.2, 0.5};
+
+// The tet positive in the rest shape and at `current`.
+bool tet_is_positive(const fem::TetMesh& mesh, std::span<const fem::Vec3> current, fem::TetId t) {
+  const fem::TetNodes& n = mesh.tet(t);
+  auto at = [&](int k) -> const fem::Vec3& { return current[static_cast<std::size_t>(n[static_cast<std::size_t>(k)])]; };
+  return mesh.signed_volume(t) > 0.0 && fem::signed_tet_volume(at(0), at(1), at(2), at(3)) > 0.0;
+}
+
 // Every live tet around `node` positive in the rest shape and at `current`.
 bool tets_around_are_positive(const fem::TetMesh& mesh, std::span<const fem::Vec3> current,
                               fem::NodeId node) {
-  for (fem::TetId t : mesh.tets_of_node(node)) {
-    const fem::TetNodes& n = mesh.tet(t);
-    if (mesh.signed_volume(t) <= 0.0) return false;
-    auto at = [&](int k) -> const fem::Vec3& { return current[static_cast<std::size_t>(n[static_cast<std::size_t>(k)])]; };
-    if (fem::signed_tet_volume(at(0), at(1), at(2), at(3)) <= 0.0) return false;
-  }
+  for (fem::TetId t : mesh.tets_of_node(node))
+    if (!tet_is_positive(mesh, current, t)) return false;
   return true;
 }
 
@@ -26,21 +37,6 @@ CutNode* entry_of(CutStepReport& report, fem::NodeId node) {
     for (CutNode& entry : *list)
       if (entry.node == node) return &entry;
   return nullptr;
-}
-
-}  // namespace
-
-namespace {
-
-// The fractions of the way (to the face's centroid, to the edge's middle) tried, smallest first:
-// the first is far above the 1e-6 spacing of the points the perturbation resolved, the last
-// leaves the point mid-face or mid-edge.
-constexpr std::array<double, 6> kFractions{1e-4, 1e-3, 1e-2, 0.05, 0.2, 0.5};
-
-bool tet_is_positive(const fem::TetMesh& mesh, std::span<const fem::Vec3> current, fem::TetId t) {
-  const fem::TetNodes& n = mesh.tet(t);
-  auto at = [&](int k) -> const fem::Vec3& { return current[static_cast<std::size_t>(n[static_cast<std::size_t>(k)])]; };
-  return mesh.signed_volume(t) > 0.0 && fem::signed_tet_volume(at(0), at(1), at(2), at(3)) > 0.0;
 }
 
 }  // namespace
@@ -66,10 +62,9 @@ int keep_edge_point_tets_positive(fem::TetMesh& mesh, TrackingGrid& grid,
       copies_of_edge[edge].push_back(node);
     }
   auto all_positive_around = [&](const std::vector<fem::NodeId>& nodes) {
-    for (fem::NodeId node : nodes)
-      for (fem::TetId t : mesh.tets_of_node(node))
-        if (!tet_is_positive(mesh, grid.positions(), t)) return false;
-    return true;
+    return std::all_of(nodes.begin(), nodes.end(), [&](fem::NodeId node) {
+      return tets_around_are_positive(mesh, grid.positions(), node);
+    });
   };
   int moved = 0;
   for (fem::TetId t : flat) {
@@ -80,6 +75,9 @@ int keep_edge_point_tets_positive(fem::TetMesh& mesh, TrackingGrid& grid,
       const fem::EdgeKey& edge = found->second;
       const std::vector<fem::NodeId>& copies = copies_of_edge.at(edge);
       const double t0 = edge_parameter.at(edge);
+      std::vector<std::pair<fem::Vec3, fem::Vec3>> before;  // (rest, current) of each copy
+      for (fem::NodeId copy : copies)
+        before.emplace_back(mesh.rest_position(copy), grid.positions()[static_cast<std::size_t>(copy)]);
       const auto place = [&](double parameter) {
         const auto [a, b] = edge.nodes;
         for (fem::NodeId copy : copies) {
@@ -108,7 +106,11 @@ int keep_edge_point_tets_positive(fem::TetMesh& mesh, TrackingGrid& grid,
         ++moved;
         break;
       }
-      if (!repaired) place(t0);
+      if (!repaired)
+        for (std::size_t c = 0; c < copies.size(); ++c) {
+          mesh.set_rest_position(copies[c], before[c].first);
+          grid.move_node(mesh, copies[c], before[c].second);
+        }
       if (tet_is_positive(mesh, grid.positions(), t)) break;
     }
   }
