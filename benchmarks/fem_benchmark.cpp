@@ -124,6 +124,31 @@ BENCHMARK(BM_AssembleForcesAndExactTangent)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+// What the linearised backward Euler step assembles: forces, w K and K v in one pass
+// (CorotationalAssembler::assemble_weighted_tangent); args: cells across, threads.
+void BM_AssembleWeightedTangentAndKv(benchmark::State& state) {
+  const TetMesh mesh = make_beam_mesh(static_cast<int>(state.range(0)));
+  const ElasticBody body(mesh, kMaterial);
+  CorotationalAssembler assembler(body);
+  assembler.set_num_threads(static_cast<int>(state.range(1)));
+  const Eigen::VectorXd x = deformed_positions(mesh);
+  const Eigen::VectorXd v = Eigen::VectorXd::Constant(x.size(), 0.01);
+  SparseMatrix matrix = assembler.pattern().make_matrix();
+  Eigen::VectorXd stiffness_times_velocity;
+  ElasticForces forces;
+  for (auto _ : state) {
+    assembler.assemble_weighted_tangent(x, v, StiffnessMode::exact_tangent, 1e-4, forces, matrix,
+                                        stiffness_times_velocity);
+    benchmark::DoNotOptimize(matrix.valuePtr());
+  }
+  set_per_tet_counter(state, mesh.num_tets());
+}
+BENCHMARK(BM_AssembleWeightedTangentAndKv)
+    ->ArgsProduct({{4, 8, 12}, {1, 2}})
+    ->ArgNames({"n", "threads"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 // One linearised backward Euler step (assembly on 2 threads + one solve) per linear solver.
 void backward_euler_step(benchmark::State& state, const std::string& solver) {
   const TetMesh mesh = make_beam_mesh(static_cast<int>(state.range(0)));

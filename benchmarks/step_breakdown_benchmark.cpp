@@ -6,10 +6,11 @@
 // The step is the timed region (wall clock). Its parts, as counters in ms per step:
 //   setup_ms     LinearSolver::setup (factorisation or preconditioner build)
 //   solve_ms     LinearSolver::solve (triangular solves or PCG iterations, true residual)
-//   assembly_ms  forces + exact tangent at the step's positions, as the step assembles them
-//                (timed in a separate call outside the timed region)
-//   other_ms     the rest: forming A = (1 + h alpha) M + (h beta + h^2) K and the right-hand
-//                side, Dirichlet rows, state update (step - setup - solve - assembly)
+//   assembly_ms  forces, W = (h beta + h^2) K and W v at the step's positions, as the step assembles
+//                them (CorotationalAssembler::assemble_weighted_tangent; timed in a separate call
+//                outside the timed region)
+//   other_ms     the rest: adding the mass to A = (1 + h alpha) M + (h beta + h^2) K, the
+//                right-hand side, Dirichlet rows, state update (step - setup - solve - assembly)
 // setup and solve are timed inside the real step by a wrapper solver registered under
 // "timed-<name>", which forwards to the named solver and adds up its wall times.
 //
@@ -98,7 +99,10 @@ void step_breakdown(benchmark::State& state, const std::string& solver) {
   integrator->step(system, fem_state, 0.01);  // symbolic analysis, first preconditioner
 
   SparseMatrix stiffness = system.assembler().pattern().make_matrix();
+  Eigen::VectorXd stiffness_times_velocity;
   ElasticForces forces;
+  const double h = 0.01;
+  const double stiffness_weight = h * system.damping().stiffness_coefficient + h * h;
   double step_seconds = 0.0, assembly_seconds = 0.0;
   int linear_iterations = 0;
   solver_times() = {};
@@ -110,7 +114,8 @@ void step_breakdown(benchmark::State& state, const std::string& solver) {
     step_seconds += step;
     // The assembly the next step will do (same positions), outside the timed region.
     const Clock::time_point assembly_start = Clock::now();
-    system.assembler().assemble_tangent(fem_state.positions, system.stiffness_mode(), forces, stiffness);
+    system.assembler().assemble_weighted_tangent(fem_state.positions, fem_state.velocities, system.stiffness_mode(),
+                                                 stiffness_weight, forces, stiffness, stiffness_times_velocity);
     assembly_seconds += seconds_since(assembly_start);
     benchmark::DoNotOptimize(stiffness.valuePtr());
   }

@@ -4,49 +4,101 @@
 
 #include <algorithm>
 #include <array>
+#include <mutex>
+#include <optional>
 #include <stdexcept>
-#include <thread>
 #include <string>
 
 #include "softcut/fem/corotational_tet_batch.h"
 #include "softcut/fem/fem_state.h"
+#include "worker_team.h"
 
 namespace softcut::fem {
 namespace {
-// Threads the row-ownership partition supports (the per-tet owner masks are kept on the stack).
-constexpr std::size_t kMaxAssemblyThreads = 64;
+constexpr int kMaxAssemblyThreads = 64;
+// With more than one thread, kChunksPerThread chunks per thread once every chunk would still
+// hold kMinTetsPerChunk tets: a member that starts late or is descheduled then leaves only a
+// small part of the work to wait for. Every chunk boundary adds a cross-section of tets that two
+// chunks evaluate (on the 10 x 1 x 1 beam with 8 chunks: 8.7 % of the tets at 31k tets, 5.8 % at
+// 104k); below the threshold, one chunk per thread.
+constexpr int kChunksPerThread = 4;
+constexpr std::size_t kMinTetsPerChunk = 2048;
 }  // namespace
+
+struct CorotationalAssembler::AssemblyTeam {
+  explicit AssemblyTeam(int threads) : team(threads) {}
+  detail::WorkerTeam team;
+  std::mutex busy;  // held by the call running a loop on the team
+};
 
 CorotationalAssembler::CorotationalAssembler(const ElasticBody& body)
     : body_(&body), pattern_(body.mesh()) {
+  update_first_tets(std::nullopt);
   partition();
 }
 
+CorotationalAssembler::~CorotationalAssembler() = default;
+
 PatternPatch CorotationalAssembler::update_topology(std::span<const TetId> removed_tets,
                                                    std::span<const TetId> added_tets) {
+  // The nodes whose set of live tets changed, read before the patch re-indexes re-used slots.
+  std::vector<NodeId> touched;
+  for (TetId tet : removed_tets)
+    if (tet >= 0 && static_cast<std::size_t>(tet) < pattern_.num_tet_slots())
+      for (NodeId node : pattern_.tet_nodes(tet)) touched.push_back(node);
   PatternPatch patch = pattern_.patch(body_->mesh(), removed_tets, added_tets);
-  update_partition(removed_tets, added_tets);
+  for (TetId tet : added_tets)
+    for (NodeId node : body_->mesh().tet(tet)) touched.push_back(node);
+  for (std::size_t node = first_tet_.size(); node < body_->mesh().num_nodes(); ++node)
+    touched.push_back(static_cast<NodeId>(node));
+  std::sort(touched.begin(), touched.end());
+  touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+  update_partition(touched, removed_tets, added_tets);
   return patch;
 }
 
 void CorotationalAssembler::set_num_threads(int num_threads) {
-  if (num_threads < 1 || static_cast<std::size_t>(num_threads) > kMaxAssemblyThreads)
+  if (num_threads < 1 || num_threads > kMaxAssemblyThreads)
     throw std::invalid_argument("CorotationalAssembler::set_num_threads: need 1 to 64 threads (got " +
                                 std::to_string(num_threads) + ")");
   num_threads_ = num_threads;
+  team_ = num_threads > 1 ? std::make_shared<AssemblyTeam>(num_threads) : nullptr;
   partition();
+}
+
+int CorotationalAssembler::chunk_count() const {
+  if (num_threads_ == 1) return 1;
+  const std::size_t many = static_cast<std::size_t>(kChunksPerThread * num_threads_);
+  return body_->mesh().num_tets() >= many * kMinTetsPerChunk ? static_cast<int>(many) : num_threads_;
+}
+
+void CorotationalAssembler::update_first_tets(std::optional<std::span<const NodeId>> nodes) {
+  const TetMesh& mesh = body_->mesh();
+  first_tet_.resize(mesh.num_nodes(), kInvalidTet);
+  const auto update = [&](NodeId node) {
+    const auto tets = mesh.tets_of_node(node);
+    first_tet_[static_cast<std::size_t>(node)] = tets.empty() ? kInvalidTet : *std::min_element(tets.begin(), tets.end());
+  };
+  if (nodes) {
+    for (NodeId node : *nodes) update(node);
+  } else {
+    for (std::size_t node = 0; node < mesh.num_nodes(); ++node) update(static_cast<NodeId>(node));
+  }
+  idle_nodes_.clear();
+  for (std::size_t node = 0; node < first_tet_.size(); ++node)
+    if (first_tet_[node] == kInvalidTet) idle_nodes_.push_back(static_cast<NodeId>(node));
 }
 
 void CorotationalAssembler::partition() {
   const TetMesh& mesh = body_->mesh();
   const std::size_t num_nodes = mesh.num_nodes();
   // Slabs: the nodes in order along the longest axis of the rest bounding box (ties by id), cut
-  // into num_threads runs holding about 1/T of the tet incidences (the kernel work) each.
-  const auto threads = static_cast<std::size_t>(num_threads_);
+  // into runs holding about equal numbers of tet incidences (the kernel and scatter work).
+  const auto chunks = static_cast<std::size_t>(chunk_count());
   std::vector<std::size_t> owner(num_nodes, 0);
   std::vector<NodeId> order(num_nodes);
   for (std::size_t node = 0; node < num_nodes; ++node) order[node] = static_cast<NodeId>(node);
-  if (threads > 1 && num_nodes > 0) {
+  if (chunks > 1 && num_nodes > 0) {
     Eigen::AlignedBox3d box;
     for (const Vec3& p : mesh.rest_positions()) box.extend(p);
     Eigen::Index axis = 0;
@@ -59,25 +111,34 @@ void CorotationalAssembler::partition() {
   double running = 0.0;
   for (NodeId node : order) {
     owner[static_cast<std::size_t>(node)] =
-        std::min(threads - 1, static_cast<std::size_t>(running * static_cast<double>(threads) /
-                                                       std::max(total_incidences, 1.0)));
+        std::min(chunks - 1, static_cast<std::size_t>(running * static_cast<double>(chunks) /
+                                                      std::max(total_incidences, 1.0)));
     running += static_cast<double>(mesh.tets_of_node(node).size());
   }
   owner_ = owner;
-  shares_.assign(threads, ThreadShare{});
+  chunks_.assign(chunks, AssemblyChunk{});
   mesh.for_each_tet([&](TetId tet, const TetNodes& nodes) {
-    std::array<std::uint8_t, kMaxAssemblyThreads> masks{};
-    for (int a = 0; a < 4; ++a)
-      masks[owner[static_cast<std::size_t>(nodes[a])]] |= static_cast<std::uint8_t>(1u << a);
-    for (std::size_t t = 0; t < threads; ++t)
-      if (masks[t] != 0) {
-        shares_[t].tets.push_back(tet);
-        shares_[t].owned_nodes.push_back(masks[t]);
-      }
+    // The distinct owners of the tet's nodes, each with the mask of the local nodes it owns.
+    std::array<std::size_t, 4> owners{};
+    std::array<std::uint8_t, 4> masks{};
+    int distinct = 0;
+    for (int a = 0; a < 4; ++a) {
+      const std::size_t chunk = owner[static_cast<std::size_t>(nodes[a])];
+      int k = 0;
+      while (k < distinct && owners[static_cast<std::size_t>(k)] != chunk) ++k;
+      if (k == distinct) owners[static_cast<std::size_t>(distinct++)] = chunk;
+      masks[static_cast<std::size_t>(k)] |= static_cast<std::uint8_t>(1u << a);
+    }
+    for (int k = 0; k < distinct; ++k) {
+      AssemblyChunk& chunk = chunks_[owners[static_cast<std::size_t>(k)]];
+      chunk.tets.push_back(tet);
+      chunk.owned_nodes.push_back(masks[static_cast<std::size_t>(k)]);
+    }
   });
 }
 
-void CorotationalAssembler::update_partition(std::span<const TetId> removed_tets,
+void CorotationalAssembler::update_partition(std::span<const NodeId> touched_nodes,
+                                             std::span<const TetId> removed_tets,
                                              std::span<const TetId> added_tets) {
   const TetMesh& mesh = body_->mesh();
   const std::size_t old_nodes = owner_.size();
@@ -88,49 +149,53 @@ void CorotationalAssembler::update_partition(std::span<const TetId> removed_tets
       for (NodeId other : mesh.tet(tet)) lowest = std::min(lowest, other);
     owner_[node] = owner_[static_cast<std::size_t>(lowest)];  // itself (0) for an orphan
   }
+  update_first_tets(touched_nodes);
   std::vector<char> removed(mesh.tet_slot_count(), 0);
   for (TetId tet : removed_tets) removed[static_cast<std::size_t>(tet)] = 1;
   std::vector<TetId> added(added_tets.begin(), added_tets.end());
   std::sort(added.begin(), added.end());
 
   std::size_t largest = 0;
-  for (std::size_t t = 0; t < shares_.size(); ++t) {
-    ThreadShare& share = shares_[t];
-    ThreadShare updated;
-    updated.tets.reserve(share.tets.size() + added.size());
-    updated.owned_nodes.reserve(share.tets.size() + added.size());
+  for (std::size_t c = 0; c < chunks_.size(); ++c) {
+    AssemblyChunk& chunk = chunks_[c];
+    AssemblyChunk updated;
+    updated.tets.reserve(chunk.tets.size() + added.size());
+    updated.owned_nodes.reserve(chunk.tets.size() + added.size());
     std::size_t next_added = 0;
     const auto merge_added_below = [&](TetId limit) {
       for (; next_added < added.size() && added[next_added] < limit; ++next_added) {
         const TetNodes& nodes = mesh.tet(added[next_added]);
         std::uint8_t mask = 0;
         for (int a = 0; a < 4; ++a)
-          if (owner_[static_cast<std::size_t>(nodes[a])] == t) mask |= static_cast<std::uint8_t>(1u << a);
+          if (owner_[static_cast<std::size_t>(nodes[a])] == c) mask |= static_cast<std::uint8_t>(1u << a);
         if (mask != 0) {
           updated.tets.push_back(added[next_added]);
           updated.owned_nodes.push_back(mask);
         }
       }
     };
-    for (std::size_t k = 0; k < share.tets.size(); ++k) {
-      const TetId tet = share.tets[k];
+    for (std::size_t k = 0; k < chunk.tets.size(); ++k) {
+      const TetId tet = chunk.tets[k];
       merge_added_below(tet);
       if (removed[static_cast<std::size_t>(tet)]) continue;
       updated.tets.push_back(tet);
-      updated.owned_nodes.push_back(share.owned_nodes[k]);
+      updated.owned_nodes.push_back(chunk.owned_nodes[k]);
     }
     merge_added_below(static_cast<TetId>(mesh.tet_slot_count()));
-    share = std::move(updated);
-    largest = std::max(largest, share.tets.size());
+    chunk = std::move(updated);
+    largest = std::max(largest, chunk.tets.size());
   }
-  // Rebalance when one thread carries much more than its part of the work.
-  const double mean = static_cast<double>(mesh.num_tets()) / static_cast<double>(shares_.size());
-  if (shares_.size() > 1 && static_cast<double>(largest) > 1.25 * mean + 64.0) partition();
+  // Rebalance when one chunk carries much more than its part of the work, or when the mesh
+  // crossed the size at which the number of chunks changes.
+  const double mean = static_cast<double>(mesh.num_tets()) / static_cast<double>(chunks_.size());
+  if ((chunks_.size() > 1 && static_cast<double>(largest) > 1.25 * mean + 64.0) ||
+      static_cast<int>(chunks_.size()) != chunk_count())
+    partition();
 }
 
 void CorotationalAssembler::assemble_forces(const Eigen::VectorXd& positions,
                                             ElasticForces& out) const {
-  assemble<false>(positions, StiffnessMode::warped, out, nullptr);
+  assemble<false>(positions, StiffnessMode::warped, out, TangentOutputs{});
 }
 
 void CorotationalAssembler::assemble_tangent(const Eigen::VectorXd& positions, StiffnessMode mode,
@@ -138,12 +203,31 @@ void CorotationalAssembler::assemble_tangent(const Eigen::VectorXd& positions, S
   if (stiffness.rows() != pattern_.num_dofs() || stiffness.nonZeros() != pattern_.num_entries())
     throw std::invalid_argument(
         "CorotationalAssembler::assemble_tangent: stiffness matrix does not have the pattern");
-  assemble<true>(positions, mode, out, &stiffness);
+  assemble<true>(positions, mode, out, TangentOutputs{.values = stiffness.valuePtr()});
+}
+
+void CorotationalAssembler::assemble_weighted_tangent(const Eigen::VectorXd& positions,
+                                                      const Eigen::VectorXd& velocity, StiffnessMode mode,
+                                                      double weight, ElasticForces& out,
+                                                      SparseMatrix& weighted_stiffness,
+                                                      Eigen::VectorXd& weighted_stiffness_times_velocity) const {
+  if (weighted_stiffness.rows() != pattern_.num_dofs() || weighted_stiffness.nonZeros() != pattern_.num_entries())
+    throw std::invalid_argument(
+        "CorotationalAssembler::assemble_weighted_tangent: matrix does not have the pattern");
+  if (velocity.size() != pattern_.num_dofs())
+    throw std::invalid_argument("CorotationalAssembler::assemble_weighted_tangent: velocity has " +
+                                std::to_string(velocity.size()) + " entries, expected " +
+                                std::to_string(pattern_.num_dofs()));
+  weighted_stiffness_times_velocity.resize(pattern_.num_dofs());  // every entry written by assemble
+  assemble<true>(positions, mode, out,
+                 TangentOutputs{.values = weighted_stiffness.valuePtr(), .weight = weight,
+                                .velocity = velocity.data(),
+                                .stiffness_times_velocity = weighted_stiffness_times_velocity.data()});
 }
 
 template <bool with_stiffness>
 void CorotationalAssembler::assemble(const Eigen::VectorXd& positions, StiffnessMode mode,
-                                     ElasticForces& out, SparseMatrix* stiffness) const {
+                                     ElasticForces& out, const TangentOutputs& tangent) const {
   const TetMesh& mesh = body_->mesh();
   if (positions.size() != pattern_.num_dofs())
     throw std::invalid_argument("CorotationalAssembler: positions have " +
@@ -153,35 +237,46 @@ void CorotationalAssembler::assemble(const Eigen::VectorXd& positions, Stiffness
       pattern_.num_tet_slots() != mesh.tet_slot_count())
     throw std::logic_error("CorotationalAssembler: the mesh changed since the assembler was built");
 
-  out.forces.setZero(positions.size());
+  // Every force entry and every stored matrix entry is written below: the rows of a node with
+  // tets are cleared by its first tet, those of an idle node here.
+  out.forces.resize(positions.size());
   out.tet_energies.assign(mesh.tet_slot_count(), 0.0);
-  double* stiffness_values = nullptr;
-  if constexpr (with_stiffness) stiffness_values = stiffness->valuePtr();  // cleared per thread below
+  double* const stiffness_values = tangent.values;
+  double* const stiffness_times_velocity = tangent.stiffness_times_velocity;
+  const bool with_velocity = with_stiffness && tangent.velocity != nullptr;
   double* forces = out.forces.data();
   double* energies = out.tet_energies.data();
-  const std::size_t num_shares = shares_.size();
-  std::vector<int> inverted(num_shares, 0), fallbacks(num_shares, 0);
-
-  const auto assemble_share = [&](std::size_t share_index) {
-    const ThreadShare& share = shares_[share_index];
+  for (NodeId node : idle_nodes_) {
+    std::fill(forces + 3 * node, forces + 3 * node + 3, 0.0);
+    if (with_velocity) std::fill(stiffness_times_velocity + 3 * node, stiffness_times_velocity + 3 * node + 3, 0.0);
     if constexpr (with_stiffness) {
-      // Each thread clears the rows it owns (a node's 3 rows are one contiguous block), so the
-      // clearing is split like the scatter and touches memory the same thread then writes.
-      for (std::size_t node = 0; node < owner_.size(); ++node) {
-        if (owner_[node] != share_index) continue;
-        const auto id = static_cast<NodeId>(node);
-        double* block = stiffness_values + pattern_.node_offset(id);
-        std::fill(block, block + 3 * pattern_.node_row_width(id), 0.0);
-      }
+      double* rows = stiffness_values + pattern_.node_offset(node);
+      std::fill(rows, rows + 3 * pattern_.node_row_width(node), 0.0);
     }
+  }
+  const std::size_t num_chunks = chunks_.size();
+  std::vector<int> inverted(num_chunks, 0), fallbacks(num_chunks, 0);
+
+  auto assemble_chunk = [&](int chunk_index) {
+    const AssemblyChunk& chunk = chunks_[static_cast<std::size_t>(chunk_index)];
     TetBatchInput input;
+    input.stiffness_weight = tangent.weight;
+    input.with_velocities = with_velocity;
     CorotationalTetBatch batch;
-    for (std::size_t first = 0; first < share.tets.size(); first += kTetBatchWidth) {
-      input.size = static_cast<int>(std::min<std::size_t>(kTetBatchWidth, share.tets.size() - first));
+    // Counted locally and stored once: counters of different threads side by side in one vector
+    // would share a cache line, bounced between the cores at every tet.
+    int chunk_inverted = 0, chunk_fallbacks = 0;
+    for (std::size_t first = 0; first < chunk.tets.size(); first += kTetBatchWidth) {
+      input.size = static_cast<int>(std::min<std::size_t>(kTetBatchWidth, chunk.tets.size() - first));
       for (int lane = 0; lane < input.size; ++lane) {
-        const TetId tet = share.tets[first + static_cast<std::size_t>(lane)];
+        const TetId tet = chunk.tets[first + static_cast<std::size_t>(lane)];
         input.rest[static_cast<std::size_t>(lane)] = &body_->rest_data(tet);
-        input.positions[static_cast<std::size_t>(lane)] = gather_tet_positions(mesh.tet(tet), positions);
+        const TetNodes& nodes = pattern_.tet_nodes(tet);  // = mesh.tet(tet), without its check
+        input.positions[static_cast<std::size_t>(lane)] = gather_tet_positions(nodes, positions);
+        if (with_velocity)
+          for (int a = 0; a < 4; ++a)
+            for (int k3 = 0; k3 < 3; ++k3)
+              input.velocities[static_cast<std::size_t>(lane)](3 * a + k3) = tangent.velocity[3 * nodes[a] + k3];
       }
       if constexpr (with_stiffness)
         corotational_tet_tangent_batch(input, mode, element_model_, batch);
@@ -189,47 +284,63 @@ void CorotationalAssembler::assemble(const Eigen::VectorXd& positions, Stiffness
         corotational_tet_forces_batch(input, element_model_, batch);
 
       // Scatter lane by lane (so every entry still sums its tets in increasing id order). Element
-      // entry (3 a + k, 3 b + l) goes to row k of node a's block, at node b's columns.
+      // entry (3 a + k, 3 b + l), at batch.stiffness[12 (3 b + l) + 3 a + k][lane], goes to row k
+      // of node a's block, at node b's columns. Pointers and a pointer-sized row width let every
+      // entry be one load-add-store at a constant offset.
       for (int lane = 0; lane < input.size; ++lane) {
         const std::size_t k = first + static_cast<std::size_t>(lane);
-        const TetId tet = share.tets[k];
-        const unsigned owned = share.owned_nodes[k];
-        const TetNodes& nodes = mesh.tet(tet);
-        if constexpr (with_stiffness) {
-          const auto& block_columns = pattern_.tet_block_columns(tet);
-          for (int a = 0; a < 4; ++a) {
-            if ((owned & (1u << a)) == 0) continue;
-            double* rows = stiffness_values + pattern_.node_offset(nodes[a]);
-            const int width = pattern_.node_row_width(nodes[a]);
+        const TetId tet = chunk.tets[k];
+        const unsigned owned = chunk.owned_nodes[k];
+        const TetNodes& nodes = pattern_.tet_nodes(tet);  // = mesh.tet(tet), without its check
+        for (int a = 0; a < 4; ++a) {
+          if ((owned & (1u << a)) == 0) continue;
+          const NodeId node = nodes[a];
+          const bool first_use = first_tet_[static_cast<std::size_t>(node)] == tet;
+          double* node_forces = forces + 3 * node;
+          if (first_use) std::fill(node_forces, node_forces + 3, 0.0);
+          for (int k3 = 0; k3 < 3; ++k3) node_forces[k3] += batch.forces[3 * a + k3][lane];
+          if (with_velocity) {
+            double* node_product = stiffness_times_velocity + 3 * node;
+            if (first_use) std::fill(node_product, node_product + 3, 0.0);
+            for (int k3 = 0; k3 < 3; ++k3) node_product[k3] += batch.stiffness_times_velocity[3 * a + k3][lane];
+          }
+          if constexpr (with_stiffness) {
+            const auto& block_columns = pattern_.tet_block_columns(tet);
+            double* const row0 = stiffness_values + pattern_.node_offset(node);
+            const std::ptrdiff_t width = pattern_.node_row_width(node);
+            double* const row1 = row0 + width;
+            double* const row2 = row1 + width;
+            if (first_use) std::fill(row0, row0 + 3 * width, 0.0);
             for (int b = 0; b < 4; ++b) {
-              double* block = rows + block_columns[static_cast<std::size_t>(4 * a + b)];
-              for (int row = 0; row < 3; ++row)
-                for (int column = 0; column < 3; ++column)
-                  block[row * width + column] += batch.stiffness[12 * (3 * b + column) + 3 * a + row][lane];
+              const std::ptrdiff_t column = block_columns[static_cast<std::size_t>(4 * a + b)];
+              for (int l = 0; l < 3; ++l) {
+                const int element_column = 12 * (3 * b + l) + 3 * a;
+                row0[column + l] += batch.stiffness[element_column][lane];
+                row1[column + l] += batch.stiffness[element_column + 1][lane];
+                row2[column + l] += batch.stiffness[element_column + 2][lane];
+              }
             }
           }
         }
-        for (int a = 0; a < 4; ++a)
-          if ((owned & (1u << a)) != 0)
-            for (int k3 = 0; k3 < 3; ++k3) forces[3 * nodes[a] + k3] += batch.forces[3 * a + k3][lane];
         if ((owned & 1u) != 0) {  // the owner of local node 0 records the per-tet results
           energies[static_cast<std::size_t>(tet)] = batch.elastic_energy[lane];
-          inverted[share_index] += batch.deformation_determinant[lane] <= 0.0 ? 1 : 0;
+          chunk_inverted += batch.deformation_determinant[lane] <= 0.0 ? 1 : 0;
           if constexpr (with_stiffness)
-            fallbacks[share_index] += batch.used_warped_fallback[static_cast<std::size_t>(lane)] ? 1 : 0;
+            chunk_fallbacks += batch.used_warped_fallback[static_cast<std::size_t>(lane)] ? 1 : 0;
         }
       }
     }
+    inverted[static_cast<std::size_t>(chunk_index)] = chunk_inverted;
+    fallbacks[static_cast<std::size_t>(chunk_index)] = chunk_fallbacks;
   };
-  // Plain threads, started per call (tens of microseconds against milliseconds of work) and
-  // joined at the end of the scope: no worker spins between calls, which on a shared machine
-  // would steal the core the solver runs on. The kernel does not throw.
-  {
-    std::vector<std::jthread> workers;
-    workers.reserve(num_shares - 1);
-    for (std::size_t share_index = 1; share_index < num_shares; ++share_index)
-      workers.emplace_back(assemble_share, share_index);
-    assemble_share(0);
+  // The team's members claim chunks; a call that finds the team busy (another thread using a
+  // copy of this assembler) runs them itself. The kernel does not throw.
+  std::unique_lock<std::mutex> team_lock;
+  if (team_ && num_chunks > 1) team_lock = std::unique_lock(team_->busy, std::try_to_lock);
+  if (team_lock.owns_lock()) {
+    team_->team.for_each_chunk(static_cast<int>(num_chunks), assemble_chunk);
+  } else {
+    for (std::size_t chunk = 0; chunk < num_chunks; ++chunk) assemble_chunk(static_cast<int>(chunk));
   }
 
   // Summed serially in slot order so the energy, too, is independent of the thread count.
@@ -238,9 +349,9 @@ void CorotationalAssembler::assemble(const Eigen::VectorXd& positions, Stiffness
   out.elastic_energy = energy;
   out.inverted_tets = 0;
   out.warped_fallback_tets = 0;
-  for (std::size_t share_index = 0; share_index < num_shares; ++share_index) {
-    out.inverted_tets += inverted[share_index];
-    out.warped_fallback_tets += fallbacks[share_index];
+  for (std::size_t chunk = 0; chunk < num_chunks; ++chunk) {
+    out.inverted_tets += inverted[chunk];
+    out.warped_fallback_tets += fallbacks[chunk];
   }
 }
 

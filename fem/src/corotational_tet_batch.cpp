@@ -140,6 +140,13 @@ template <class Lanes>
   std::memcpy(lanes, &value, sizeof value);
 }
 
+template <class Lanes>
+[[gnu::always_inline]] inline Lanes load(const double* lanes) {
+  Lanes value;
+  std::memcpy(&value, lanes, sizeof value);
+  return value;
+}
+
 using LaneFlags = std::array<bool, kTetBatchWidth>;
 
 // The batch path for lanes first_lane .. first_lane + W - 1 of the batch, for every lane that can
@@ -273,6 +280,9 @@ template <int W>
       for (int j = 0; j < 3; ++j) middle.e[i][j] = i == j ? -mu : Lanes{};
   }
 
+  // The input's weight w enters through the volume, K = (w V) (...): one product per batch, and
+  // exactly K for w = 1.
+  const Lanes stiffness_volume = volume * input.stiffness_weight;
   Lanes rotated[4][3];       // h_a = R g_a
   Lanes weighted[4][3][3];   // rows of V [h_a]x W: weighted[a][i] is row i
   for (int a = 0; a < 4; ++a) {
@@ -281,14 +291,15 @@ template <int W>
                       rotation.e[i][2] * gradients[a][2];
     // Column j of [h]x W is h x (column j of W).
     for (int j = 0; j < 3; ++j) {
-      const Lanes column[3] = {volume * middle.e[0][j], volume * middle.e[1][j], volume * middle.e[2][j]};
+      const Lanes column[3] = {stiffness_volume * middle.e[0][j], stiffness_volume * middle.e[1][j],
+                               stiffness_volume * middle.e[2][j]};
       Lanes product_column[3];
       cross(rotated[a], column, product_column);
       for (int i = 0; i < 3; ++i) weighted[a][i][j] = product_column[i];
     }
   }
-  const Lanes lambda_volume = lambda * volume;
-  const Lanes two_mu_volume = 2.0 * mu * volume;
+  const Lanes lambda_volume = lambda * stiffness_volume;
+  const Lanes two_mu_volume = 2.0 * mu * stiffness_volume;
   for (int a = 0; a < 4; ++a)
     for (int b = a; b < 4; ++b) {
       const Lanes gradient_dot =
@@ -306,6 +317,19 @@ template <int W>
         }
       }
     }
+  if (!input.with_velocities) return;
+  // (W v)_r = sum_c W_rc v_c, W = w K, from the entries just stored (in L1): a pass of its own, so
+  // that the loop above keeps its registers.
+  Lanes product[12] = {};
+  for (int c = 0; c < 12; ++c) {
+    Lanes velocity;
+    for (int l = 0; l < W; ++l) {
+      const int source = first_lane + l < input.size ? first_lane + l : 0;
+      velocity[l] = input.velocities[static_cast<std::size_t>(source)](c);
+    }
+    for (int r = 0; r < 12; ++r) product[r] += load<Lanes>(out.stiffness[12 * c + r] + first_lane) * velocity;
+  }
+  for (int r = 0; r < 12; ++r) store(out.stiffness_times_velocity[r] + first_lane, product[r]);
 }
 
 
@@ -427,7 +451,12 @@ void corotational_tet_tangent_batch(const TetBatchInput& input, StiffnessMode mo
     const CorotationalTetTangent result =
         corotational_tet_tangent(*input.rest[lane], input.positions[lane], mode, model);
     store_lane(result, l, out);
-    for (int e = 0; e < 144; ++e) out.stiffness[e][l] = result.stiffness(e);
+    const Matrix12 stiffness = input.stiffness_weight * result.stiffness;
+    for (int e = 0; e < 144; ++e) out.stiffness[e][l] = stiffness(e);
+    if (input.with_velocities) {
+      const Vector12 stiffness_times_velocity = stiffness * input.velocities[lane];
+      for (int r = 0; r < 12; ++r) out.stiffness_times_velocity[r][l] = stiffness_times_velocity(r);
+    }
     out.used_warped_fallback[lane] = result.used_warped_fallback;
   }
 }

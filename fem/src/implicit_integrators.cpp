@@ -10,7 +10,6 @@
 #include "topology_change_forwarder.h"
 #include "softcut/fem/stability_probes.h"
 #include "system_matrix.h"
-#include "worker_team.h"
 
 namespace softcut::fem::detail {
 namespace {
@@ -34,7 +33,6 @@ class LinearizedBackwardEuler final : public Integrator {
   void notify_topology_change(bool pattern_changed) override {
     topology_changes_.note(pattern_changed);
     pattern_id_ = 0;
-    stiffness_ = SparseMatrix();
     matrix_ = SparseMatrix();
     velocity_change_.resize(0);
   }
@@ -48,25 +46,23 @@ class LinearizedBackwardEuler final : public Integrator {
     const auto& pattern = system.assembler().pattern();
     if (pattern_id_ != pattern.pattern_id()) {
       pattern_id_ = pattern.pattern_id();
-      stiffness_ = pattern.make_matrix();
       matrix_ = pattern.make_matrix();
     }
     StepReport report;
     ElasticForces forces;
-    system.assembler().assemble_tangent(state.positions, system.stiffness_mode(), forces, stiffness_);
-    report.inverted_tets = forces.inverted_tets;
-
     const double h = dt;
     const double alpha = system.damping().mass_coefficient;
     const double beta = system.damping().stiffness_coefficient;
     const Eigen::VectorXd& v = state.velocities;
-    // A and K v in one pass over K, on the system's threads for a large system.
-    const int threads = stiffness_.rows() >= kParallelCombineMinRows ? system.assembler().num_threads() : 1;
-    if (!team_ || team_->size() != threads) team_ = std::make_unique<WorkerTeam>(threads);
-    combine_mass_and_stiffness(system, 1.0 + h * alpha, stiffness_, h * beta + h * h, matrix_, v,
-                               stiffness_times_v_, team_.get());
-    Eigen::VectorXd rhs = h * (forces.forces + system.external_forces() - alpha * system.mass().apply(v) -
-                               (beta + h) * stiffness_times_v_);
+    // A = (1 + h alpha) M + (h beta + h^2) K: the assembly writes the stiffness part W and W v
+    // directly (K itself is never stored), then the mass is added (the diagonal, if lumped). The
+    // rhs term h (beta + h) K v is W v.
+    system.assembler().assemble_weighted_tangent(state.positions, v, system.stiffness_mode(), h * beta + h * h,
+                                                 forces, matrix_, weighted_stiffness_times_v_);
+    add_mass(system, 1.0 + h * alpha, matrix_);
+    report.inverted_tets = forces.inverted_tets;
+    Eigen::VectorXd rhs = h * (forces.forces + system.external_forces() - alpha * system.mass().apply(v)) -
+                          weighted_stiffness_times_v_;
 
     const std::vector<int> constrained = system.constraints().constrained_dofs();
     topology_changes_.forward(system, constrained, *solver_);
@@ -96,11 +92,10 @@ class LinearizedBackwardEuler final : public Integrator {
  private:
   std::unique_ptr<LinearSolver> solver_;
   TopologyChangeForwarder topology_changes_;
-  SparseMatrix stiffness_, matrix_;
-  std::uint64_t pattern_id_ = 0;     // pattern the matrices were made for
+  SparseMatrix matrix_;
+  std::uint64_t pattern_id_ = 0;     // pattern the matrix was made for
   Eigen::VectorXd velocity_change_;  // warm start of iterative solvers
-  Eigen::VectorXd stiffness_times_v_;
-  std::unique_ptr<WorkerTeam> team_;  // of combine_mass_and_stiffness
+  Eigen::VectorXd weighted_stiffness_times_v_;  // (h beta + h^2) K v
 };
 
 // Newton's method with backtracking (Armijo) line search on

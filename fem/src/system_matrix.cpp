@@ -1,7 +1,5 @@
 #include "system_matrix.h"
 
-#include "worker_team.h"
-
 #include <algorithm>
 #include <stdexcept>
 #include <string>
@@ -9,74 +7,32 @@
 
 namespace softcut::fem::detail {
 
-namespace {
-
-// out = mass_weight M + stiffness_weight K over the pattern and, if `velocity` is given,
-// k_v = K velocity, in one pass over the rows of K, split between the members of `team` (all on
-// the caller if null or of one member). Each row's product sums in storage order whatever the split.
-void combine_rows(const FemSystem& system, double mass_weight, const SparseMatrix& stiffness,
-                  double stiffness_weight, SparseMatrix& out, const double* velocity, double* k_v,
-                  WorkerTeam* team) {
+void add_mass(const FemSystem& system, double mass_weight, SparseMatrix& out) {
   const StiffnessPattern& pattern = system.assembler().pattern();
-  const int entries = pattern.num_entries();
-  const int rows = pattern.num_dofs();
-  if (stiffness.nonZeros() != entries || out.nonZeros() != entries || !stiffness.isCompressed() ||
-      stiffness.rows() != rows)
-    throw std::invalid_argument("combine_mass_and_stiffness: matrices do not have the pattern");
-  const int* row_start = stiffness.outerIndexPtr();
-  const int* columns = stiffness.innerIndexPtr();
-  const double* k = stiffness.valuePtr();
-  double* result = out.valuePtr();
+  if (out.nonZeros() != pattern.num_entries() || out.rows() != pattern.num_dofs())
+    throw std::invalid_argument("add_mass: the matrix does not have the pattern");
   const MassMatrix& mass = system.mass();
-  const bool consistent = mass.model() == MassModel::consistent;
-  const double* m = consistent ? mass.consistent().valuePtr() : nullptr;
-  const double* lumped = consistent ? nullptr : mass.lumped().data();
-  const auto combine = [&](int begin, int end) {
-    for (int row = begin; row < end; ++row) {
-      if (velocity != nullptr) {
-        double sum = 0.0;
-        for (int e = row_start[row]; e < row_start[row + 1]; ++e) {
-          sum += k[e] * velocity[columns[e]];
-          result[e] = stiffness_weight * k[e];
-        }
-        k_v[row] = sum;
-      } else {
-        for (int e = row_start[row]; e < row_start[row + 1]; ++e) result[e] = stiffness_weight * k[e];
-      }
-      if (consistent) {
-        for (int e = row_start[row]; e < row_start[row + 1]; ++e) result[e] += mass_weight * m[e];
-      } else {
-        result[pattern.diagonal_entry(row)] += mass_weight * lumped[row];
-      }
-    }
-  };
-  if (team == nullptr || team->size() == 1) {
-    combine(0, rows);
-    return;
+  double* result = out.valuePtr();
+  if (mass.model() == MassModel::consistent) {
+    const double* m = mass.consistent().valuePtr();
+    for (int e = 0; e < pattern.num_entries(); ++e) result[e] += mass_weight * m[e];
+  } else {
+    const Eigen::VectorXd& lumped = mass.lumped();
+    for (int dof = 0; dof < pattern.num_dofs(); ++dof) result[pattern.diagonal_entry(dof)] += mass_weight * lumped(dof);
   }
-  const int chunks = std::min(8 * team->size(), rows);
-  team->for_each_chunk(chunks, [&](int chunk) {
-    const auto [begin, end] = WorkerTeam::balanced_range(row_start, rows, chunk, chunks);
-    combine(begin, end);
-  });
 }
-
-}  // namespace
 
 void combine_mass_and_stiffness(const FemSystem& system, double mass_weight, const SparseMatrix& stiffness,
                                 double stiffness_weight, SparseMatrix& out) {
-  combine_rows(system, mass_weight, stiffness, stiffness_weight, out, nullptr, nullptr, nullptr);
-}
-
-void combine_mass_and_stiffness(const FemSystem& system, double mass_weight, const SparseMatrix& stiffness,
-                                double stiffness_weight, SparseMatrix& out, const Eigen::VectorXd& v,
-                                Eigen::VectorXd& stiffness_times_v, WorkerTeam* team) {
-  const int rows = system.assembler().pattern().num_dofs();
-  if (v.size() != rows)
-    throw std::invalid_argument("combine_mass_and_stiffness: v has " + std::to_string(v.size()) +
-                                " entries, the system " + std::to_string(rows) + " dofs");
-  stiffness_times_v.resize(rows);
-  combine_rows(system, mass_weight, stiffness, stiffness_weight, out, v.data(), stiffness_times_v.data(), team);
+  const StiffnessPattern& pattern = system.assembler().pattern();
+  const int entries = pattern.num_entries();
+  if (stiffness.nonZeros() != entries || out.nonZeros() != entries || !stiffness.isCompressed() ||
+      stiffness.rows() != pattern.num_dofs())
+    throw std::invalid_argument("combine_mass_and_stiffness: matrices do not have the pattern");
+  const double* k = stiffness.valuePtr();
+  double* result = out.valuePtr();
+  for (int e = 0; e < entries; ++e) result[e] = stiffness_weight * k[e];
+  add_mass(system, mass_weight, out);
 }
 
 void impose_dirichlet(const StiffnessPattern& pattern, std::span<const int> dofs,

@@ -13,18 +13,10 @@ namespace softcut::fem::detail {
 void combine_mass_and_stiffness(const FemSystem& system, double mass_weight, const SparseMatrix& stiffness,
                                 double stiffness_weight, SparseMatrix& out);
 
-class WorkerTeam;
-
-// Systems of fewer rows are combined on one thread: the pass (~1 ns per entry) is then shorter
-// than a fork-join is worth.
-inline constexpr int kParallelCombineMinRows = 6000;
-
-// The same, and stiffness_times_v = K v, in one pass over K (each value read once), the rows split
-// between the members of `team` (the whole on the caller if null). The products are those of
-// `stiffness * v` (row sums in storage order) whatever the split.
-void combine_mass_and_stiffness(const FemSystem& system, double mass_weight, const SparseMatrix& stiffness,
-                                double stiffness_weight, SparseMatrix& out, const Eigen::VectorXd& v,
-                                Eigen::VectorXd& stiffness_times_v, WorkerTeam* team);
+// out += mass_weight M in the shared pattern: the diagonal for a lumped mass, every entry for a
+// consistent one. With CorotationalAssembler::assemble_weighted_tangent this forms the system
+// matrix of the linearised implicit step without a pass over K.
+void add_mass(const FemSystem& system, double mass_weight, SparseMatrix& out);
 
 // Imposes u_c = values(c) on the dofs `dofs` of A u = rhs while keeping A symmetric and its pattern:
 // rhs_r -= A_rc values(c) for free r, then row and column c are zeroed except the diagonal d_c

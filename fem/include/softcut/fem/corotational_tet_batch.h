@@ -34,6 +34,14 @@ struct TetBatchInput {
   int size = 0;
   std::array<const TetRestData*, kTetBatchWidth> rest{};
   std::array<TetPositions, kTetBatchWidth> positions;
+  // Tangent only. The batch's stiffness is w K for w = stiffness_weight (w enters through the
+  // element volume: a weight of 1 gives K bitwise); with with_velocities, the batch also gives
+  // (w K) v_e for the nodal velocities velocities[lane] (node-major, like forces). What the
+  // linearised implicit step needs of K, (h beta + h^2) K and its product with v, is then made
+  // while the element matrix is in cache.
+  double stiffness_weight = 1.0;
+  bool with_velocities = false;
+  std::array<Vector12, kTetBatchWidth> velocities;
 };
 
 // Results of one batch, structure of arrays: quantity q of lane l is at [q][l], with the same
@@ -45,7 +53,8 @@ struct CorotationalTetBatch {
   alignas(64) double forces[12][kTetBatchWidth];
   alignas(64) double elastic_energy[kTetBatchWidth];
   alignas(64) double deformation_determinant[kTetBatchWidth];
-  alignas(64) double stiffness[144][kTetBatchWidth];  // tangent only
+  alignas(64) double stiffness[144][kTetBatchWidth];  // tangent only (times the input's stiffness_weight)
+  alignas(64) double stiffness_times_velocity[12][kTetBatchWidth];  // with velocities only: (w K) v_e
   std::array<bool, kTetBatchWidth> used_warped_fallback{};  // tangent only
   // True for the lanes the scalar kernel computed (the batch could not).
   std::array<bool, kTetBatchWidth> used_scalar_kernel{};
