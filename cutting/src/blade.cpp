@@ -1,5 +1,7 @@
 #include "softcut/cutting/blade.h"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -17,6 +19,35 @@ void check_pose(const BladePose& pose, const char* name) {
                                   std::to_string(i) + " has a non-finite coordinate");
 }
 
+int twist_subdivisions(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  // The quad a b c d of one segment is the bilinear patch
+  //   P(u, s) = a + u (b - a) + s (d - a) + u s w,   w = a - b + c - d,
+  // which the blade's points sweep when they move straight. Split along one diagonal, the piece
+  // u in [u0, u0 + du] deviates from its two triangles by at most |w . n| du / 4 (at the middle
+  // of each triangle; n the unit normal of the piece, spanned by b - a and the travel
+  // d - a + u w at its middle): a blade turning about its direction of travel (w across the
+  // strip) folds two long triangles by as much as the whole twist. Pieces are made narrow enough
+  // that every fold stays below kFlatness of the step's mean travel.
+  constexpr double kFlatness = 1.0 / 64.0;
+  constexpr int kMostPieces = 64;
+  const Vec3 w = a - b + c - d;
+  const double travel = 0.5 * ((d - a).norm() + (c - b).norm());
+  if (!(travel > 0.0) || !(w.norm() > 0.0)) return 1;  // a pause, or a planar parallelogram
+  const auto largest_fold = [&](int pieces) {
+    double largest = 0.0;
+    for (int k = 0; k < pieces; ++k) {
+      const double u = (k + 0.5) / pieces;
+      const Vec3 normal = (b - a).cross(d - a + u * w);
+      if (normal.norm() > 0.0)
+        largest = std::max(largest, std::abs(w.dot(normal.normalized())) / (4.0 * pieces));
+    }
+    return largest;
+  };
+  int pieces = 1;  // a power of two, so that the split points of any two steps nest
+  while (pieces < kMostPieces && largest_fold(pieces) > kFlatness * travel) pieces *= 2;
+  return pieces;
+}
+
 }  // namespace
 
 SweptSurface sweep(const BladePose& from, const BladePose& to) {
@@ -29,16 +60,27 @@ SweptSurface sweep(const BladePose& from, const BladePose& to) {
   SweptSurface surface;
   surface.bounds.setEmpty();
   for (std::size_t i = 0; i + 1 < from.points.size(); ++i) {
-    const Vec3& a = from.points[i];
-    const Vec3& b = from.points[i + 1];
-    const Vec3& c = to.points[i + 1];
-    const Vec3& d = to.points[i];
-    // Quad a b c d: triangles (a, b, c) and (a, c, d) share a-c in opposite directions; the next
-    // segment's (b, ., c) shares b-c with (a, b, c) reversed as well.
-    surface.triangles.push_back({a, b, c});
-    surface.triangles.push_back({a, c, d});
-    surface.front.push_back({d, c});
-    for (const Vec3* p : {&a, &b, &c, &d}) surface.bounds.extend(*p);
+    const int pieces = twist_subdivisions(from.points[i], from.points[i + 1], to.points[i + 1],
+                                          to.points[i]);
+    // Piece ends along the segment in both poses; the ends themselves are the pose's points.
+    const auto along = [&](const BladePose& pose, int k) -> Vec3 {
+      if (k == 0) return pose.points[i];
+      if (k == pieces) return pose.points[i + 1];
+      const double u = static_cast<double>(k) / pieces;
+      return (1.0 - u) * pose.points[i] + u * pose.points[i + 1];
+    };
+    Vec3 a = along(from, 0), d = along(to, 0);
+    for (int k = 0; k < pieces; ++k) {
+      const Vec3 b = along(from, k + 1), c = along(to, k + 1);
+      // Quad a b c d: triangles (a, b, c) and (a, c, d) share a-c in opposite directions; the
+      // next piece's (b, ., c) shares b-c with (a, b, c) reversed as well.
+      surface.triangles.push_back({a, b, c});
+      surface.triangles.push_back({a, c, d});
+      surface.front.push_back({d, c});
+      for (const Vec3& p : {a, b, c, d}) surface.bounds.extend(p);
+      a = b;
+      d = c;
+    }
   }
   return surface;
 }

@@ -2,7 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <bit>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <random>
 
@@ -99,6 +104,58 @@ TEST(Blade, SweepBuildsAConsistentlyOrientedStripAndRejectsBadPoses) {
   EXPECT_THROW(sweep(from, BladePose{{Vec3(0, 1, 0), Vec3(1, 1, 0)}}), std::invalid_argument);
   EXPECT_THROW(sweep(from, BladePose{{Vec3(0, 1, 0), Vec3(1, 1, 0), Vec3(NAN, 0, 0)}}),
                std::invalid_argument);
+}
+
+// A blade that turns about its direction of travel sweeps a twisted (bilinear) quad per segment.
+// Its strip is cut along the segment into 2^k pieces until each piece's two triangles fold from
+// the bilinear surface by at most 1/64 of the step's travel (blade.h); a planar quad stays whole.
+TEST(Blade, ATwistedStepIsCutIntoPiecesThatStayCloseToTheSweptSurface) {
+  const BladePose from{{Vec3(-3, 0, 0), Vec3(3, 0, 0)}};
+  // A planar step (a translation within the blade's plane and across it) is not split.
+  EXPECT_EQ(sweep(from, BladePose{{Vec3(-3, 0.2, 0.1), Vec3(3, 0.2, 0.1)}}).triangles.size(), 2u);
+  for (const double turn : {0.005, 0.035, 0.2, 1.0}) {
+    // The blade advances 0.2 along y while it turns by `turn` radians about y: its ends move
+    // by 3 turn across the plane, the fold of one undivided quad.
+    const Eigen::AngleAxisd rotation(turn, Vec3::UnitY());
+    const BladePose to{{Vec3(0, 0.2, 0) + rotation * Vec3(-3, 0, 0), Vec3(0, 0.2, 0) + rotation * Vec3(3, 0, 0)}};
+    const SweptSurface strip = sweep(from, to);
+    const std::size_t pieces = strip.triangles.size() / 2;
+    ASSERT_EQ(strip.front.size(), pieces);
+    EXPECT_TRUE(std::has_single_bit(pieces)) << pieces;
+    EXPECT_LE(pieces, 64u);
+    // The strip starts and ends at the poses' points, exactly.
+    EXPECT_EQ(strip.triangles.front()[0], from.points[0]);
+    EXPECT_EQ(strip.triangles.back()[1], to.points[1]);
+    EXPECT_EQ(strip.front.front()[0], to.points[0]);
+    EXPECT_EQ(strip.front.back()[1], to.points[1]);
+    // The bilinear surface P(u, s) against the strip, sampled: the distance of each sample to
+    // the nearest strip triangle's plane, within that triangle's piece.
+    const double travel = 0.5 * ((to.points[0] - from.points[0]).norm() + (to.points[1] - from.points[1]).norm());
+    double worst = 0.0;
+    for (int i = 0; i <= 200; ++i)
+      for (int j = 0; j <= 20; ++j) {
+        const double u = i / 200.0, s = j / 20.0;
+        const Vec3 p = (1 - s) * ((1 - u) * from.points[0] + u * from.points[1]) +
+                       s * ((1 - u) * to.points[0] + u * to.points[1]);
+        const std::size_t piece = std::min(pieces - 1, static_cast<std::size_t>(u * static_cast<double>(pieces)));
+        double nearest = std::numeric_limits<double>::infinity();
+        for (std::size_t k = 2 * piece; k < 2 * piece + 2; ++k) {
+          const auto& [a, b, c] = strip.triangles[k];
+          const Vec3 normal = (b - a).cross(c - a).normalized();
+          nearest = std::min(nearest, std::abs(normal.dot(p - a)));
+        }
+        worst = std::max(worst, nearest);
+      }
+    // The fold |w . n| du / 4 bounds the deviation within a piece (the sampled maximum), up to
+    // the normal of each triangle differing from the piece's middle one: 1/64 of the travel with
+    // a 10 % allowance, unless the 64-piece cap was reached.
+    if (pieces < 64) {
+      EXPECT_LE(worst, 1.1 * travel / 64.0) << "turn " << turn << ", " << pieces << " pieces";
+    }
+    if (turn >= 0.035) {
+      EXPECT_GT(pieces, 1u) << "turn " << turn;
+    }
+  }
 }
 
 }  // namespace

@@ -21,11 +21,16 @@ struct BladePose {
 // The triangles swept by the blade between two poses. Segment i (points i, i+1) sweeps the quad
 // from[i], from[i+1], to[i+1], to[i], split along from[i]-to[i+1] into two triangles, listed in
 // segment order; every triangle is ordered so that adjacent triangles of the strip traverse
-// their shared edge in opposite directions (a consistently oriented strip).
+// their shared edge in opposite directions (a consistently oriented strip). A segment that
+// turns about the direction of travel sweeps a twisted (bilinear) quad: it is cut along the
+// segment into 2, 4, ... 64 equal pieces, each split the same way, until each piece's two
+// triangles fold from the bilinear surface by at most 1/64 of the step's travel; a planar quad
+// stays whole (blade.cpp, twist_subdivisions).
 struct SweptSurface {
   std::vector<std::array<Vec3, 3>> triangles;
-  // The cutting edge at the end of the step (the segments of the second pose): where it stands
-  // inside a tet, it is the crack front and crosses the tet's faces at front points.
+  // The cutting edge at the end of the step (the segments of the second pose, in the pieces of
+  // the strip): where it stands inside a tet, it is the crack front and crosses the tet's faces
+  // at front points.
   std::vector<std::array<Vec3, 2>> front;
   Eigen::AlignedBox3d bounds;  // of all triangles
 };
