@@ -64,8 +64,10 @@ CutStepReport NonProgressiveCutter::step(const BladePose& from, const BladePose&
 
   std::vector<detail::TrackedTet> tracked;
   for (const auto& [key, tet] : waiting_) tracked.push_back({key, tet.nodes, tet.state});
-  const detail::StepObservation observation = detail::observe_step(
+  detail::StepObservation observation = detail::observe_step(
       grid_, surface, tracked, waiting_of_piece_, mesh_, edge_parameter_, catalog);
+  detail::reconcile_crossings(observation, machine_, mesh_, waiting_of_piece_, edge_parameter_,
+                              grid_.positions(), surface, original_surface_.size());
 
   // New states, all checked before any edit.
   std::vector<Plan> plans;
@@ -94,6 +96,7 @@ CutStepReport NonProgressiveCutter::step(const BladePose& from, const BladePose&
   }
 
   CutStepReport report;
+  report.counters.crossings_reconciled = observation.crossings_reconciled;
   for (const auto& [edge, t] : observation.new_edges) {
     edge_parameter_.emplace(edge, t);
     const auto [a, b] = edge.nodes;

@@ -33,6 +33,7 @@ CutterCounters& CutterCounters::operator+=(const CutterCounters& other) {
   snapped_vertices += other.snapped_vertices;
   snaps_refused += other.snaps_refused;
   points_moved_inside += other.points_moved_inside;
+  crossings_reconciled += other.crossings_reconciled;
   seconds += other.seconds;
   return *this;
 }
@@ -91,6 +92,8 @@ CutStepReport ProgressiveCutter::step(const BladePose& from, const BladePose& to
   for (const auto& [key, record] : records_) tracked.push_back({key, record.nodes, record.state});
   detail::StepObservation observation = detail::observe_step(
       grid_, surface, tracked, record_of_piece_, mesh_, edge_parameter_, catalog);
+  detail::reconcile_crossings(observation, machine_, mesh_, record_of_piece_, edge_parameter_,
+                              grid_.positions(), surface, original_surface_.size());
   const auto& new_edges = observation.new_edges;
   const auto& fronts = observation.fronts;
   std::vector<Change> changes;
@@ -120,6 +123,7 @@ CutStepReport ProgressiveCutter::step(const BladePose& from, const BladePose& to
 
   // 4. Edit: commit the cut data, move or create the temporary front nodes, re-subdivide.
   CutStepReport report;
+  report.counters.crossings_reconciled = observation.crossings_reconciled;
   for (const auto& [edge, t] : new_edges) edge_parameter_.emplace(edge, t);
   // Faces held by a hull tet (one with a vertex on the original surface, or a node a cut made):
   // their front nodes always follow the blade.

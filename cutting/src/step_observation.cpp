@@ -1,10 +1,85 @@
 #include "step_observation.h"
 
+#include "softcut/cutting/segment_triangle.h"
+
+#include <algorithm>
+#include <bit>
+#include <limits>
 #include <set>
 #include <stdexcept>
 #include <string>
 
 namespace softcut::cutting::detail {
+namespace {
+
+// The cut a tet with `nodes` holds: its edges cut before or in this step, this step's fronts.
+CutState held_cut(const fem::TetNodes& nodes, const std::map<fem::EdgeKey, double>& cut_edges,
+                  const std::map<fem::EdgeKey, double>& new_edges,
+                  const std::map<fem::FaceKey, FrontPoint>& fronts) {
+  CutState cut;
+  for (int e = 0; e < 6; ++e) {
+    const fem::EdgeKey edge = fem::edge_key_of(nodes, e);
+    if (cut_edges.count(edge) || new_edges.count(edge))
+      cut.cut_edges = static_cast<std::uint8_t>(cut.cut_edges | 1u << e);
+  }
+  for (int f = 0; f < 4; ++f)
+    if (fronts.count(fem::face_key_of(nodes, f))) cut.front_points[static_cast<std::size_t>(f)] = 1;
+  cut.tool_inside = cut.front_point_count() > 0;
+  return cut;
+}
+
+// Distance from p to the triangle (a, b, c): the closest point by the Voronoi regions of its
+// vertices, edges and face (Ericson, Real-Time Collision Detection, 2005, section 5.1.5).
+double distance_to_triangle(const fem::Vec3& p, const fem::Vec3& a, const fem::Vec3& b,
+                            const fem::Vec3& c) {
+  const fem::Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0.0 && d2 <= 0.0) return ap.norm();
+  const fem::Vec3 bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0.0 && d4 <= d3) return bp.norm();
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) return (p - (a + d1 / (d1 - d3) * ab)).norm();
+  const fem::Vec3 cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0.0 && d5 <= d6) return cp.norm();
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return (p - (a + d2 / (d2 - d6) * ac)).norm();
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0.0 && d4 - d3 >= 0.0 && d5 - d6 >= 0.0)
+    return (p - (b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b))).norm();
+  const double denominator = va + vb + vc;
+  if (!(denominator > 0.0)) return std::min({ap.norm(), bp.norm(), cp.norm()});  // flat triangle
+  return (p - (a + vb / denominator * ab + vc / denominator * ac)).norm();
+}
+
+double distance_to_surface(const fem::Vec3& p, const SweptSurface& surface) {
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const auto& [a, b, c] : surface.triangles)
+    nearest = std::min(nearest, distance_to_triangle(p, a, b, c));
+  return nearest;
+}
+
+// An uncut edge cut by reconcile_crossings: where, and what it costs.
+struct ImpliedCrossing {
+  double t = 0.5;
+  double cost = 0.0;
+};
+
+ImpliedCrossing implied_crossing(std::span<const fem::Vec3> positions, const fem::EdgeKey& edge,
+                                 const SweptSurface& surface) {
+  const double d0 = distance_to_surface(positions[static_cast<std::size_t>(edge.nodes[0])], surface);
+  const double d1 = distance_to_surface(positions[static_cast<std::size_t>(edge.nodes[1])], surface);
+  // Where the line through the two ends would meet a surface at those distances on either side
+  // of it: next to the end nearer the surface.
+  // Kept kImpliedEndMargin of the edge from either end: the crack only has to pass the vertex on
+  // the other side, and a point closer would make slivers for no gain.
+  constexpr double kImpliedEndMargin = 0.15;
+  const double t = d0 + d1 > 0.0 ? d0 / (d0 + d1) : 0.5;
+  return {std::clamp(t, kImpliedEndMargin, 1.0 - kImpliedEndMargin), std::min(d0, d1)};
+}
+
+}  // namespace
 
 std::string tet_text(const fem::TetNodes& nodes) {
   return "tet (" + std::to_string(nodes[0]) + ", " + std::to_string(nodes[1]) + ", " +
@@ -78,19 +153,145 @@ StepObservation observe_step(const TrackingGrid& grid, const SweptSurface& surfa
   }
 
   // 3. The cut each tet now holds.
-  for (ObservedTet& tet : observation.tets) {
-    CutState& cut = tet.cut;
-    for (int e = 0; e < 6; ++e) {
-      const fem::EdgeKey edge = fem::edge_key_of(tet.nodes, e);
-      if (cut_edges.count(edge) || observation.new_edges.count(edge))
-        cut.cut_edges = static_cast<std::uint8_t>(cut.cut_edges | 1u << e);
-    }
-    for (int f = 0; f < 4; ++f)
-      if (observation.fronts.count(fem::face_key_of(tet.nodes, f)))
-        cut.front_points[static_cast<std::size_t>(f)] = 1;
-    cut.tool_inside = cut.front_point_count() > 0;
-  }
+  for (ObservedTet& tet : observation.tets)
+    tet.cut = held_cut(tet.nodes, cut_edges, observation.new_edges, observation.fronts);
   return observation;
+}
+
+void reconcile_crossings(StepObservation& observation, const CutStateMachine& machine,
+                         const fem::TetMesh& mesh,
+                         const std::unordered_map<fem::TetId, int>& record_of_piece,
+                         const std::map<fem::EdgeKey, double>& cut_edges,
+                         std::span<const fem::Vec3> positions, const SweptSurface& surface,
+                         std::size_t first_cut_node) {
+  const StateCatalog& catalog = machine.catalog();
+  std::vector<ObservedTet>& tets = observation.tets;
+  // The step's edge decisions under trial, and the edges toggled to reach them.
+  struct Trial {
+    std::map<fem::EdgeKey, double> new_edges;
+    std::set<fem::EdgeKey> fixed;
+  };
+  // The cutters' reading of a tet's cut: a state reachable from its last one; a tracked tet
+  // with no front and no new edge keeps its state (the tissue moved it off the blade).
+  const auto acceptable = [&](const ObservedTet& tet, const Trial& trial) {
+    const CutState cut = held_cut(tet.nodes, cut_edges, trial.new_edges, observation.fronts);
+    if (tet.record >= 0 && cut.front_point_count() == 0 &&
+        cut.cut_edges == catalog.at(tet.from).state.cut_edges)
+      return true;
+    const auto id = catalog.observe(cut);
+    return id && machine.plan_step(tet.from, *id).kind != StepKind::unreachable;
+  };
+  Trial observed{observation.new_edges, {}};
+  std::vector<int> unsettled;
+  for (std::size_t i = 0; i < tets.size(); ++i)
+    if (!acceptable(tets[i], observed)) unsettled.push_back(static_cast<int>(i));
+  if (unsettled.empty()) return;  // the usual step
+
+  std::map<fem::EdgeKey, std::vector<int>> tets_of_edge;
+  std::set<fem::TetId> ordinary_seen;
+  const auto index = [&](std::size_t i) {
+    for (int e = 0; e < 6; ++e) tets_of_edge[fem::edge_key_of(tets[i].nodes, e)].push_back(static_cast<int>(i));
+    if (tets[i].record < 0) ordinary_seen.insert(tets[i].ordinary);
+  };
+  for (std::size_t i = 0; i < tets.size(); ++i) index(i);
+  // Ordinary tets around `edge` the grid did not bring (a toggled edge may lie off the strip).
+  const auto bring_tets_around = [&](const fem::EdgeKey& edge) {
+    const auto [a, b] = edge.nodes;
+    for (fem::TetId t : mesh.tets_of_node(a)) {
+      const fem::TetNodes& nodes = mesh.tet(t);
+      if (std::find(nodes.begin(), nodes.end(), b) == nodes.end()) continue;
+      if (record_of_piece.count(t) || ordinary_seen.count(t)) continue;
+      tets.push_back({-1, t, nodes, catalog.start(), {}});
+      index(tets.size() - 1);
+    }
+  };
+  // Where an uncut edge would be cut, and what it costs (memoised: the search asks again).
+  std::map<fem::EdgeKey, ImpliedCrossing> implied;
+  const auto implied_for = [&](const fem::EdgeKey& edge) {
+    auto found = implied.find(edge);
+    if (found == implied.end()) found = implied.emplace(edge, implied_crossing(positions, edge, surface)).first;
+    return found->second;
+  };
+
+  // A vertex the bent surface passes on both sides moves to one side with the few edges around
+  // it; a search that needs more is moving the crack, not mending it.
+  constexpr std::size_t kMostToggles = 12;
+  // Depth-first over the cheapest choices, tet by tet, until every tet a toggle touched holds a
+  // reachable state; `budget` bounds the tets tried (an unresolvable step stays as observed).
+  int budget = 400;
+  const auto settle = [&](auto& self, Trial& trial, std::vector<int> pending) -> bool {
+    const auto first = std::find_if(pending.begin(), pending.end(), [&](int i) {
+      return !acceptable(tets[static_cast<std::size_t>(i)], trial);
+    });
+    if (first == pending.end()) return true;
+    if (--budget < 0) return false;
+    const fem::TetNodes nodes = tets[static_cast<std::size_t>(*first)].nodes;
+    std::array<int, 6> local{};
+    std::array<double, 6> cost{};
+    int count = 0;
+    for (int e = 0; e < 6; ++e) {
+      const fem::EdgeKey edge = fem::edge_key_of(nodes, e);
+      if (cut_edges.count(edge) || trial.fixed.count(edge)) continue;
+      const auto crossing = trial.new_edges.find(edge);
+      // A node a cut made lies on the crack: a point implied next to it would lay a second
+      // sheet along the first (a pinched crack).
+      const bool on_crack = static_cast<std::size_t>(edge.nodes[0]) >= first_cut_node ||
+                            static_cast<std::size_t>(edge.nodes[1]) >= first_cut_node;
+      if (crossing == trial.new_edges.end() && on_crack) continue;
+      const double length = (positions[static_cast<std::size_t>(edge.nodes[1])] -
+                             positions[static_cast<std::size_t>(edge.nodes[0])]).norm();
+      cost[static_cast<std::size_t>(count)] =
+          crossing != trial.new_edges.end()
+              ? std::min(crossing->second, 1.0 - crossing->second) * length
+              : implied_for(edge).cost;
+      local[static_cast<std::size_t>(count++)] = e;
+    }
+    struct Choice {
+      unsigned edges;
+      double cost;
+    };
+    std::vector<Choice> choices;
+    for (unsigned choice = 1; choice < (1u << count); ++choice) {
+      Trial toggled{trial.new_edges, {}};
+      double total = 0.0;
+      for (int k = 0; k < count; ++k)
+        if (choice >> k & 1u) {
+          const fem::EdgeKey edge = fem::edge_key_of(nodes, local[static_cast<std::size_t>(k)]);
+          if (!toggled.new_edges.erase(edge)) toggled.new_edges.emplace(edge, implied_for(edge).t);
+          total += cost[static_cast<std::size_t>(k)];
+        }
+      if (acceptable(tets[static_cast<std::size_t>(*first)], toggled)) choices.push_back({choice, total});
+    }
+    std::sort(choices.begin(), choices.end(), [](const Choice& a, const Choice& b) {
+      return a.cost != b.cost ? a.cost < b.cost : std::popcount(a.edges) < std::popcount(b.edges);
+    });
+    for (const Choice& choice : choices) {
+      if (trial.fixed.size() + static_cast<std::size_t>(std::popcount(choice.edges)) > kMostToggles) continue;
+      Trial next = trial;
+      std::vector<int> next_pending = pending;
+      for (int k = 0; k < count; ++k) {
+        if (!(choice.edges >> k & 1u)) continue;
+        const fem::EdgeKey edge = fem::edge_key_of(nodes, local[static_cast<std::size_t>(k)]);
+        if (!next.new_edges.erase(edge)) next.new_edges.emplace(edge, implied_for(edge).t);
+        next.fixed.insert(edge);
+        bring_tets_around(edge);
+        const auto& around = tets_of_edge[edge];
+        next_pending.insert(next_pending.end(), around.begin(), around.end());
+      }
+      if (self(self, next, std::move(next_pending))) {
+        trial = std::move(next);
+        return true;
+      }
+      if (budget < 0) return false;
+    }
+    return false;
+  };
+  Trial trial = observed;
+  if (!settle(settle, trial, unsettled)) return;  // the cutter refuses the step, naming a tet
+  observation.crossings_reconciled = static_cast<int>(trial.fixed.size());
+  observation.new_edges = std::move(trial.new_edges);
+  for (ObservedTet& tet : tets)
+    tet.cut = held_cut(tet.nodes, cut_edges, observation.new_edges, observation.fronts);
 }
 
 StateId checked_next_state(const CutStateMachine& machine, const ObservedTet& tet,

@@ -44,6 +44,7 @@ struct StepObservation {
   std::vector<ObservedTet> tets;
   std::map<fem::EdgeKey, double> new_edges;   // edges first crossed in this step
   std::map<fem::FaceKey, FrontPoint> fronts;  // where the final cutting edge pierces faces
+  int crossings_reconciled = 0;  // edge decisions changed by reconcile_crossings (below)
 };
 
 // `record_of_piece` names the record each tracked tet's live sub-tets belong to (a temporary
@@ -56,6 +57,30 @@ StepObservation observe_step(const TrackingGrid& grid, const SweptSurface& surfa
                              const fem::TetMesh& mesh,
                              const std::map<fem::EdgeKey, double>& cut_edges,
                              const StateCatalog& catalog);
+
+// A swept surface that bends or twists (a curved blade, a blade turning about its direction of
+// travel) is piecewise flat: two strip triangles of one step, or of two steps, can each cross one
+// edge, and the line through a nearly parallel edge may cross the bent surface twice. Every
+// decision is exact, but an edge keeps one point, so a tet can end up with a cut no state has:
+// three cut edges on one face, when the surface really crossed one of them twice (the vertex
+// between lies on the same side of the crack as before). The exact answer (take the earlier
+// point back) is not possible once that point has been used; instead this step's own decisions
+// are changed, as little as possible, until every tet holds a state `machine` can reach:
+// for each such tet the cheapest set of its edges not cut before this step is toggled (a new
+// crossing dropped, costing its distance to the nearer end; an uncut edge cut near the end
+// closest to the surface, costing that distance), the edges toggled are fixed for the rest of
+// the step, and the tets around them are checked in turn. The crack then passes a vertex on the
+// other side than the flat pieces put it, by about the distance it lay from them. A tet no
+// choice mends is left as it is (the cutter refuses the step, naming it). Ordinary tets around
+// a toggled edge that the grid did not find are added to `observation.tets`. An edge with an end
+// at or above `first_cut_node` (nodes the cutter made: on the crack) is never cut by implication,
+// and at most a dozen edges are toggled in one step.
+void reconcile_crossings(StepObservation& observation, const CutStateMachine& machine,
+                         const fem::TetMesh& mesh,
+                         const std::unordered_map<fem::TetId, int>& record_of_piece,
+                         const std::map<fem::EdgeKey, double>& cut_edges,
+                         std::span<const fem::Vec3> positions, const SweptSurface& surface,
+                         std::size_t first_cut_node);
 
 // The state `tet` moves to: `observed` (the cutter's reading of tet.cut, after its own rule for
 // a tet the tissue moved off the blade). Throws std::runtime_error, naming `where` and the tet,

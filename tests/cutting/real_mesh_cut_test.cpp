@@ -339,6 +339,57 @@ TEST(RealMeshCutSweeps, FacePlaneSweepsKeepTheirTemporarySubTetsPositive) {
   EXPECT_GT(totals.points_moved_inside, 0);
 }
 
+// Blades that bend (1 to 3 segments bowed out of their plane) and turn about their direction of
+// travel, with pauses (real_mesh_sweeps.h, BendingBladeSweep): every variant at 0 to 30 %
+// snapping, validate() clean after every step and no step refused. Before the strip of a twisted
+// step was cut into pieces (blade.h), 2 of these 16 sweeps were refused ("a face holds more than
+// 2 boundary points": the two long triangles of a twisted quad fold by as much as the twist, and
+// the surface crossed edges back and forth). The long census counts the rare refusals left.
+TEST(RealMeshCutSweeps, BendingAndTwistingBladesCutWithoutRefusal) {
+  const CutterVariant variants[] = {CutterVariant::mes, CutterVariant::hybrid, CutterVariant::progressive_ss,
+                                    CutterVariant::progressive_ss_shortcut};
+  const double thresholds[] = {0.0, 0.05, 0.15, 0.3};
+  SweepTotals totals;
+  for (const char* file : {"sofa/liver2.msh", "ipc/bar-2523.msh"}) {
+    const std::filesystem::path path = ::softcut::testing::external_mesh(file);
+    if (path.empty()) continue;
+    const fem::TetMesh original = scenes::read_mesh(path).mesh;
+    for (unsigned seed = 0; seed < 8; ++seed) {
+      const BendingBladeSweep sweep(bounds_of(original), seed, true, true, true);
+      const CutterVariant variant = variants[seed % 4];
+      const double snap = thresholds[(seed / 2) % 4];
+      fem::TetMesh mesh = original;
+      run_checked_sweep(mesh, sweep.poses(), variant, snap,
+                        std::string(file) + " bending seed " + std::to_string(seed) + " " +
+                            std::string(to_string(variant)) + " snap " + std::to_string(snap),
+                        totals);
+    }
+  }
+  RecordProperty("steps_checked", totals.steps_checked);
+}
+
+// A bent cut whose pieces of surface put a vertex on both sides (liver2, BendingBladeSweep seed 92,
+// bowed and twisted, mes at 30 % snapping): with one point per edge a tet would hold three cut
+// edges on one face, and the step was refused. reconcile_crossings (step_observation.h) changes
+// that step's decisions around the vertex instead: the sweep runs to the end, valid after every
+// step.
+TEST(RealMeshCutSweeps, ABentCutThatPassesAVertexOnBothSidesIsReconciled) {
+  const std::filesystem::path path = ::softcut::testing::external_mesh("sofa/liver2.msh");
+  if (path.empty()) GTEST_SKIP() << "SOFTCUT_EXTERNAL_DATA is not set";
+  fem::TetMesh mesh = scenes::read_mesh(path).mesh;
+  const BendingBladeSweep sweep(bounds_of(mesh), 92, true, true, true);
+  const std::vector<BladePose> poses = sweep.poses();
+  Cutter cutter(CutterVariant::mes, mesh, {}, 0.3);
+  for (std::size_t k = 0; k + 1 < poses.size(); ++k) {
+    ASSERT_NO_THROW(cutter.step(poses[k], poses[k + 1])) << "step " << k;
+    const auto violations = mesh.validate();
+    ASSERT_TRUE(violations.empty()) << "step " << k << ": " << violations.front().message;
+  }
+  EXPECT_GT(cutter.totals().crossings_reconciled, 0);
+  cutter.withdraw();
+  EXPECT_TRUE(mesh.validate().empty());
+}
+
 INSTANTIATE_TEST_SUITE_P(SharedData, RealMeshCut,
                          ::testing::Values("sofa/liver.msh", "sofa/liver2.msh", "ipc/bunny.msh",
                                            "ipc/bar-2523.msh"),

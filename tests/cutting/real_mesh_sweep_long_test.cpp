@@ -6,6 +6,8 @@
 #include <gtest/gtest-spi.h>
 
 #include <cstdio>
+#include <stdexcept>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -66,6 +68,61 @@ TEST(RealMeshCutSweepsLong, FacePlaneSweepsCensusOfNearCoplanarFailures) {
                   std::string(to_string(variant)).c_str(), snap, failed, runs);
       EXPECT_LE(failed, worst) << to_string(variant) << " snap " << snap;
     }
+}
+
+// A census of bending and twisting blades (real_mesh_sweeps.h, BendingBladeSweep, with pauses):
+// 200 seeds per mesh (liver2, bar-2523) for each of bowed, twisted and both, every variant in
+// turn at 0 / 5 / 15 / 30 % snapping. No step may leave the mesh invalid; refused steps are
+// counted. Measured 2026-12-13 on the 1200 sweeps: 4 refused (a blade bending inside one tet:
+// its cutting edge pierces a face twice, or the strip crosses an edge three times; one tet the
+// reconciliation of bent crossings could not mend). Without that reconciliation
+// (step_observation.h) 6; with two long triangles per twisted step (before blade.h cut them into
+// pieces) 171, and 129 with the reconciliation. Fails if the count grows.
+TEST(RealMeshCutSweepsLong, BendingBladeSweepsCensusOfRefusals) {
+  constexpr int kMeasuredRefusals = 4;
+  const CutterVariant variants[] = {CutterVariant::mes, CutterVariant::hybrid, CutterVariant::progressive_ss,
+                                    CutterVariant::progressive_ss_shortcut};
+  const double thresholds[] = {0.0, 0.05, 0.15, 0.3};
+  int refused = 0, runs = 0, invalid = 0, reconciled = 0;
+  for (const char* file : {"sofa/liver2.msh", "ipc/bar-2523.msh"}) {
+    const std::filesystem::path path = ::softcut::testing::external_mesh(file);
+    if (path.empty()) continue;
+    const fem::TetMesh original = scenes::read_mesh(path).mesh;
+    const Eigen::AlignedBox3d bounds = bounds_of(original);
+    for (const auto& [bowed, twisted] : {std::pair{true, false}, std::pair{false, true}, std::pair{true, true}})
+      for (unsigned seed = 0; seed < 200; ++seed) {
+        const BendingBladeSweep sweep(bounds, seed, bowed, twisted, true);
+        const CutterVariant variant = variants[seed % 4];
+        const double snap = thresholds[(seed / 4) % 4];
+        fem::TetMesh mesh = original;
+        Cutter cutter(variant, mesh, {}, snap);
+        const std::vector<BladePose> poses = sweep.poses();
+        ++runs;
+        try {
+          for (std::size_t k = 0; k + 1 < poses.size(); ++k) {
+            cutter.step(poses[k], poses[k + 1]);
+            const auto violations = mesh.validate();
+            if (!violations.empty()) {
+              ++invalid;
+              ADD_FAILURE() << file << " seed " << seed << " bow " << bowed << " twist " << twisted << " "
+                            << to_string(variant) << " snap " << snap << " step " << k << ": "
+                            << violations.front().message;
+              break;
+            }
+          }
+        } catch (const std::runtime_error& error) {
+          ++refused;
+          std::printf("refused: %s seed %u bow %d twist %d %s snap %.2f: %s\n", file, seed, bowed, twisted,
+                      std::string(to_string(variant)).c_str(), snap, error.what());
+        }
+        reconciled += cutter.totals().crossings_reconciled;
+      }
+  }
+  std::printf("bending-blade sweeps: %d of %d refused, %d left the mesh invalid, %d crossings reconciled\n",
+              refused, runs, invalid, reconciled);
+  EXPECT_EQ(invalid, 0);
+  EXPECT_LE(refused, kMeasuredRefusals);
+  EXPECT_GT(reconciled, 0);  // the reconciliation of bent crossings ran
 }
 
 }  // namespace

@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 #include "softcut/cutting/cutter_variant.h"
 #include "softcut/scenes/mesh_reader.h"
 #include "test_data.h"
@@ -63,15 +65,17 @@ inline bool run_checked_sweep(fem::TetMesh& mesh, const std::vector<BladePose>& 
 // through a random centre in the middle 40 % of the box, the blade (longer than the box's
 // diagonal, its middle point listed too) swept along the plane from outside in 6 to 29 steps,
 // through the mesh or stopping midway.
-struct RandomPlanarSweep {
+// The random plane of a sweep: a centre in the middle 40 % of the box, a normal, the blade's
+// direction `along` and the direction of travel `across` in the plane, the reach (the box's
+// diagonal) and where the sweep stops along `across` (beyond the box, or midway).
+struct RandomSweepPlane {
   fem::Vec3 centre, normal, along, across;
   double reach = 0, stop = 0;
-  int steps = 0;
+  // Kept for the sweeps that draw more: the distribution caches the second value of each pair.
+  std::normal_distribution<double> gaussian;
 
-  RandomPlanarSweep(const Eigen::AlignedBox3d& bounds, unsigned seed) {
-    std::mt19937 random(seed);
+  RandomSweepPlane(const Eigen::AlignedBox3d& bounds, std::mt19937& random) {
     std::uniform_real_distribution<double> uniform(0.0, 1.0);
-    std::normal_distribution<double> gaussian;
     reach = bounds.sizes().norm();
     centre = bounds.min() +
              (0.3 * fem::Vec3::Ones() + 0.4 * fem::Vec3(uniform(random), uniform(random), uniform(random)))
@@ -80,7 +84,17 @@ struct RandomPlanarSweep {
     along = normal.unitOrthogonal();
     across = normal.cross(along);
     stop = uniform(random) < 0.5 ? reach : (uniform(random) - 0.5) * 0.5 * reach;
-    steps = 6 + static_cast<int>(uniform(random) * 24);
+  }
+};
+
+struct RandomPlanarSweep : RandomSweepPlane {
+  int steps = 0;
+
+  RandomPlanarSweep(const Eigen::AlignedBox3d& bounds, unsigned seed)
+      : RandomPlanarSweep(bounds, std::mt19937(seed)) {}
+  RandomPlanarSweep(const Eigen::AlignedBox3d& bounds, std::mt19937 random)
+      : RandomSweepPlane(bounds, random) {
+    steps = 6 + static_cast<int>(std::uniform_real_distribution<double>(0.0, 1.0)(random) * 24);
   }
   // The sweep parameter of pose k (the blade's offset along `across` from the centre).
   double offset(int k) const { return -reach + (stop + reach) * k / steps; }
@@ -193,6 +207,54 @@ struct FacePlaneSweep {
     std::sort(ordered.begin(), ordered.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     std::vector<BladePose> out;
     for (auto& [s, pose] : ordered) out.push_back(std::move(pose));
+    return out;
+  }
+};
+
+// A random sweep whose strips bend and twist, replayable from its seed: the curved blade and the
+// blade turned about its direction of travel that a hand holds. Like RandomPlanarSweep (random
+// plane, centre in the middle 40 % of the box, 6 to 35 steps from outside, through the mesh or
+// stopping midway), but with `bow` the blade has 1 to 3 segments bowed out of the plane by a
+// parabola of standard deviation 0.3 reach at its middle; with `twist` it turns about the
+// direction of travel by a random angle (standard deviation 0.6 rad) over the sweep, so that its
+// far parts move across the plane (each step sweeps a twisted quad); with `pauses` a fifth of
+// the poses repeat the one before. Used by the bending-blade tests in real_mesh_cut_test.cpp and
+// their census in real_mesh_sweep_long_test.cpp.
+struct BendingBladeSweep : RandomSweepPlane {
+  double bow = 0, twist = 0;
+  int steps = 0, segments = 1;
+  std::vector<double> progress;  // per pose, the sweep parameter in [0, 1]
+
+  BendingBladeSweep(const Eigen::AlignedBox3d& bounds, unsigned seed, bool bowed, bool twisted, bool pauses)
+      : BendingBladeSweep(bounds, std::mt19937(seed * 7919u + 13u), bowed, twisted, pauses) {}
+  BendingBladeSweep(const Eigen::AlignedBox3d& bounds, std::mt19937 random, bool bowed, bool twisted,
+                    bool pauses)
+      : RandomSweepPlane(bounds, random) {
+    std::uniform_real_distribution<double> uniform(0.0, 1.0);
+    steps = 6 + static_cast<int>(uniform(random) * 30);
+    if (bowed) {
+      segments = 1 + static_cast<int>(uniform(random) * 3);
+      bow = 0.3 * gaussian(random);
+    }
+    if (twisted) twist = 0.6 * gaussian(random);
+    for (int k = 0; k <= steps; ++k) {
+      const bool paused = pauses && k > 0 && k < steps && uniform(random) < 0.2;
+      progress.push_back(paused ? progress.back() : static_cast<double>(k) / steps);
+    }
+  }
+  BladePose at(double s) const {
+    const fem::Vec3 middle = centre + (-reach + (stop + reach) * s) * across;
+    const Eigen::AngleAxisd turn(twist * s, across);
+    BladePose pose;
+    for (int i = 0; i <= segments; ++i) {
+      const double u = -1.0 + 2.0 * i / segments;
+      pose.points.push_back(middle + turn * (u * reach * along + bow * reach * (1 - u * u) * normal));
+    }
+    return pose;
+  }
+  std::vector<BladePose> poses() const {
+    std::vector<BladePose> out;
+    for (double s : progress) out.push_back(at(s));
     return out;
   }
 };

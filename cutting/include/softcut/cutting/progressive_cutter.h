@@ -62,6 +62,8 @@ struct CutterCounters {
   int points_moved_inside = 0;  // front nodes and cut edges whose points moved toward their
                                 // face's centroid / edge's middle to keep the tets around them
                                 // positive (near-degenerate contacts: cut_point_placement.h)
+  int crossings_reconciled = 0;  // edge decisions changed so that a tet a bending or twisting
+                                 // blade crossed twice keeps a state (step_observation.h)
   double seconds = 0.0;         // wall time spent in step() / withdraw()
 
   CutterCounters& operator+=(const CutterCounters& other);
