@@ -62,6 +62,7 @@ CutStepReport NonProgressiveCutter::step(const BladePose& from, const BladePose&
   detail::follow_current_positions(mesh_, grid_, grid_at_rest_, current_positions,
                                    "NonProgressiveCutter::step");
 
+  retire_finished_snaps();
   std::vector<detail::TrackedTet> tracked;
   for (const auto& [key, tet] : waiting_) tracked.push_back({key, tet.nodes, tet.state});
   detail::StepObservation observation = detail::observe_step(
@@ -430,6 +431,25 @@ void NonProgressiveCutter::release_finished_tets() {
 }
 
 // A cut tet is not finished while a point of it is joined or a vertex of it may still snap.
+void NonProgressiveCutter::retire_finished_snaps() {
+  if (snapped_copy_.empty()) return;
+  std::set<fem::NodeId> tracked;
+  for (const auto& [key, tet] : waiting_) tracked.insert(tet.nodes.begin(), tet.nodes.end());
+  for (const auto& [key, tet] : unopened_) tracked.insert(tet.nodes.begin(), tet.nodes.end());
+  // The crossed edges at a retired vertex stay in the cut data (and in cut_at_vertex_): no live
+  // tet holds them any more, as every tet around such an edge was re-patterned by the snap,
+  // with the copy on the far side.
+  for (auto snap = snapped_copy_.begin(); snap != snapped_copy_.end();) {
+    const auto [vertex, copy] = *snap;
+    if (tracked.count(vertex) || tracked.count(copy)) {
+      ++snap;
+      continue;
+    }
+    snapped_.erase(vertex);
+    snap = snapped_copy_.erase(snap);
+  }
+}
+
 bool NonProgressiveCutter::is_pending(const CutTet& tet) const {
   return has_joined_edge(tet.nodes, tet.state) ||
          std::any_of(tet.nodes.begin(), tet.nodes.end(), [&](fem::NodeId n) { return snap_candidates_.count(n) > 0; });

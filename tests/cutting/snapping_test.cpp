@@ -278,6 +278,45 @@ TEST(Snapping, RefusedSnapsLeaveNoTetUnfinished) {
   EXPECT_GT(refused, 0);  // the case this test is about happened
 }
 
+// A crossing second cut (recursive cutting) with snapping: once the first cut around a snapped
+// vertex is finished, the vertex and its copy are ordinary (retire_finished_snaps), so the second
+// blade cuts their tets like any other. Before, every step that reached a tet around a snapped
+// vertex was refused (the fuzzing of session 7: 120 of 400 crossing cuts of liver2 and bar-2523;
+// these four variants at 15 and 30 % on the 6^3 box were all refused). Four pieces, valid after
+// every step, and the snaps of the second cut are made too.
+TEST(Snapping, ACrossingSecondCutCutsThroughTheFirstCutsSnappedVertices) {
+  auto second = [](double y) {
+    auto on = [](double x, double y_at) { return fem::Vec3(x, y_at, 0.53 + 0.07 * x + 0.04 * y_at); };
+    return BladePose{{on(-0.5, y), on(1.6, y)}};
+  };
+  constexpr int kSteps = 10;
+  int second_cut_snaps = 0;
+  for (const CutterVariant variant : {CutterVariant::mes, CutterVariant::hybrid, CutterVariant::progressive_ss,
+                                      CutterVariant::progressive_ss_shortcut})
+    for (const double threshold : {0.15, 0.3}) {
+      const std::string context = std::string(to_string(variant)) + " at " + std::to_string(threshold);
+      fem::TetMesh mesh = box_mesh(6);
+      Cutter cutter(variant, mesh, {}, threshold);
+      for (int k = 0; k < kSteps; ++k)
+        cutter.step(tilted_blade(-0.45 + 1.95 * k / kSteps), tilted_blade(-0.45 + 1.95 * (k + 1) / kSteps));
+      cutter.withdraw();
+      const int first_snaps = cutter.totals().snapped_vertices;
+      ASSERT_GT(first_snaps, 0) << context;
+      ASSERT_EQ(mesh.connected_components().count, 2) << context;
+      for (int k = 0; k < kSteps; ++k) {
+        ASSERT_NO_THROW(cutter.step(second(-0.45 + 1.95 * k / kSteps), second(-0.45 + 1.95 * (k + 1) / kSteps)))
+            << context << ", second cut step " << k;
+        const auto violations = mesh.validate();
+        ASSERT_TRUE(violations.empty()) << context << ", second cut step " << k << ": " << violations.front().message;
+      }
+      cutter.withdraw();
+      EXPECT_TRUE(mesh.validate().empty()) << context;
+      EXPECT_EQ(mesh.connected_components().count, 4) << context;
+      second_cut_snaps += cutter.totals().snapped_vertices - first_snaps;
+    }
+  EXPECT_GT(second_cut_snaps, 0);  // the second cut snaps as well (not the hybrid's at 15 %: its core)
+}
+
 TEST(Snapping, BaselinesDoNotSnapAndThresholdsAreChecked) {
   fem::TetMesh mesh = box_mesh(6);
   EXPECT_THROW(Cutter(CutterVariant::element_deletion, mesh, {}, 0.05), std::invalid_argument);

@@ -176,6 +176,10 @@ class NonProgressiveCutter {
                     std::set<int>& relabel, CutStepReport& report);
   void keep_if_unopened(const CutTet& tet);
   void release_finished_tets();
+  // A snap belongs to the cut it was made for: once no tet of that cut around the vertex (or
+  // its copy) is tracked, waiting or unopened, both are ordinary vertices of the crack's
+  // boundary, and a later cut through their tets (a crossing second cut) cuts them as any other.
+  void retire_finished_snaps();
   bool is_pending(const CutTet& tet) const;
   void refine_waiting_tets(CutStepReport& report);
 
