@@ -62,10 +62,13 @@ CutStepReport NonProgressiveCutter::step(const BladePose& from, const BladePose&
   detail::follow_current_positions(mesh_, grid_, grid_at_rest_, current_positions,
                                    "NonProgressiveCutter::step");
 
+  retire_finished_snaps();
   std::vector<detail::TrackedTet> tracked;
   for (const auto& [key, tet] : waiting_) tracked.push_back({key, tet.nodes, tet.state});
-  const detail::StepObservation observation = detail::observe_step(
+  detail::StepObservation observation = detail::observe_step(
       grid_, surface, tracked, waiting_of_piece_, mesh_, edge_parameter_, catalog);
+  detail::reconcile_crossings(observation, machine_, mesh_, waiting_of_piece_, edge_parameter_,
+                              grid_.positions(), surface, original_surface_.size());
 
   // New states, all checked before any edit.
   std::vector<Plan> plans;
@@ -94,6 +97,7 @@ CutStepReport NonProgressiveCutter::step(const BladePose& from, const BladePose&
   }
 
   CutStepReport report;
+  report.counters.crossings_reconciled = observation.crossings_reconciled;
   for (const auto& [edge, t] : observation.new_edges) {
     edge_parameter_.emplace(edge, t);
     const auto [a, b] = edge.nodes;
@@ -427,6 +431,25 @@ void NonProgressiveCutter::release_finished_tets() {
 }
 
 // A cut tet is not finished while a point of it is joined or a vertex of it may still snap.
+void NonProgressiveCutter::retire_finished_snaps() {
+  if (snapped_copy_.empty()) return;
+  std::set<fem::NodeId> tracked;
+  for (const auto& [key, tet] : waiting_) tracked.insert(tet.nodes.begin(), tet.nodes.end());
+  for (const auto& [key, tet] : unopened_) tracked.insert(tet.nodes.begin(), tet.nodes.end());
+  // The crossed edges at a retired vertex stay in the cut data (and in cut_at_vertex_): no live
+  // tet holds them any more, as every tet around such an edge was re-patterned by the snap,
+  // with the copy on the far side.
+  for (auto snap = snapped_copy_.begin(); snap != snapped_copy_.end();) {
+    const auto [vertex, copy] = *snap;
+    if (tracked.count(vertex) || tracked.count(copy)) {
+      ++snap;
+      continue;
+    }
+    snapped_.erase(vertex);
+    snap = snapped_copy_.erase(snap);
+  }
+}
+
 bool NonProgressiveCutter::is_pending(const CutTet& tet) const {
   return has_joined_edge(tet.nodes, tet.state) ||
          std::any_of(tet.nodes.begin(), tet.nodes.end(), [&](fem::NodeId n) { return snap_candidates_.count(n) > 0; });
