@@ -85,4 +85,38 @@ SweptSurface sweep(const BladePose& from, const BladePose& to) {
   return surface;
 }
 
+std::optional<BladePose> CuttingDirection::sweep_start(const BladePose& from, const BladePose& to) {
+  if (from.points.size() != to.points.size()) return from;
+  const std::size_t count = from.points.size();
+  const bool directed = last_motion_.size() == count;
+  if (resume_from_ && resume_from_->points.size() == count && directed) {
+    // Behind the pose it retracted from: no point beyond it along the cutting direction.
+    bool beyond = false;
+    for (std::size_t i = 0; i < count; ++i)
+      beyond = beyond || (to.points[i] - resume_from_->points[i]).dot(last_motion_[i]) > 0.0;
+    if (!beyond) return std::nullopt;
+    BladePose start = std::move(*resume_from_);
+    resume_from_.reset();
+    for (std::size_t i = 0; i < count; ++i) last_motion_[i] = to.points[i] - start.points[i];
+    return start;
+  }
+  const double cos_45 = std::sqrt(0.5);
+  bool moved = false, all_back = directed;
+  std::vector<Vec3> motion(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    motion[i] = to.points[i] - from.points[i];
+    if (motion[i].squaredNorm() == 0.0) continue;
+    moved = true;
+    all_back = all_back && motion[i].dot(last_motion_[i]) <
+                               -cos_45 * motion[i].norm() * last_motion_[i].norm();
+  }
+  if (!moved) return from;  // a pause sweeps nothing anyway
+  if (all_back) {
+    resume_from_ = from;
+    return std::nullopt;
+  }
+  last_motion_ = std::move(motion);
+  return from;
+}
+
 }  // namespace softcut::cutting

@@ -57,10 +57,20 @@ std::vector<IncisionPoint> NonProgressiveCutter::open_incision() const {
 CutStepReport NonProgressiveCutter::step(const BladePose& from, const BladePose& to,
                                          std::span<const fem::Vec3> current_positions) {
   const auto start_time = std::chrono::steady_clock::now();
-  const SweptSurface surface = sweep(from, to);
+  SweptSurface surface = sweep(from, to);  // checks the poses first
+  const std::optional<BladePose> start = cutting_direction_.sweep_start(from, to);
+  if (start && start->points != from.points) surface = sweep(*start, to);  // back past a retraction
   const StateCatalog& catalog = machine_.catalog();
   detail::follow_current_positions(mesh_, grid_, grid_at_rest_, current_positions,
                                    "NonProgressiveCutter::step");
+  if (!start) {  // the back of the blade cuts nothing (blade.h, CuttingDirection)
+    CutStepReport report;
+    report.counters.retractions = 1;
+    report.counters.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+    totals_ += report.counters;
+    return report;
+  }
 
   retire_finished_snaps();
   std::vector<detail::TrackedTet> tracked;
@@ -122,6 +132,7 @@ CutStepReport NonProgressiveCutter::step(const BladePose& from, const BladePose&
 
 CutStepReport NonProgressiveCutter::withdraw() {
   const auto start_time = std::chrono::steady_clock::now();
+  cutting_direction_.reset();
   const StateCatalog& catalog = machine_.catalog();
   std::vector<Plan> plans;
   CutStepReport report;

@@ -34,6 +34,7 @@ CutterCounters& CutterCounters::operator+=(const CutterCounters& other) {
   snaps_refused += other.snaps_refused;
   points_moved_inside += other.points_moved_inside;
   crossings_reconciled += other.crossings_reconciled;
+  retractions += other.retractions;
   seconds += other.seconds;
   return *this;
 }
@@ -82,10 +83,20 @@ std::vector<IncisionPoint> ProgressiveCutter::open_incision() const {
 CutStepReport ProgressiveCutter::step(const BladePose& from, const BladePose& to,
                                       std::span<const fem::Vec3> current_positions) {
   const auto start_time = std::chrono::steady_clock::now();
-  const SweptSurface surface = sweep(from, to);
+  SweptSurface surface = sweep(from, to);  // checks the poses first
+  const std::optional<BladePose> start = cutting_direction_.sweep_start(from, to);
+  if (start && start->points != from.points) surface = sweep(*start, to);  // back past a retraction
   const StateCatalog& catalog = machine_.catalog();
   detail::follow_current_positions(mesh_, grid_, grid_at_rest_, current_positions,
                                    "ProgressiveCutter::step");
+  if (!start) {  // the back of the blade cuts nothing (blade.h, CuttingDirection)
+    CutStepReport report;
+    report.counters.retractions = 1;
+    report.counters.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+    totals_ += report.counters;
+    return report;
+  }
 
   // 1-2. The penetrated tets and those near the strip, with the cut each now holds.
   std::vector<detail::TrackedTet> tracked;
@@ -163,6 +174,7 @@ CutStepReport ProgressiveCutter::step(const BladePose& from, const BladePose& to
 
 CutStepReport ProgressiveCutter::withdraw() {
   const auto start_time = std::chrono::steady_clock::now();
+  cutting_direction_.reset();
   const StateCatalog& catalog = machine_.catalog();
   std::vector<Change> changes;
   for (const auto& [key, record] : records_) {

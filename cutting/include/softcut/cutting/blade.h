@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 
 #include <array>
+#include <optional>
 #include <vector>
 
 namespace softcut::cutting {
@@ -38,5 +39,30 @@ struct SweptSurface {
 // Throws std::invalid_argument (naming the pose and point) if a pose has fewer than two points,
 // the two poses differ in point count, or a coordinate is not finite.
 SweptSurface sweep(const BladePose& from, const BladePose& to);
+
+// The direction the blade cuts in, learnt from its motion. A scalpel cuts edge first: a step that
+// takes the blade back along its cut (every point that moves goes back within 45 degrees of
+// straight against its motion in the last forward step) is a retraction. Its back cuts nothing:
+// the cutters sweep nothing for it and the crack keeps its furthest extent. While the blade stays
+// behind the pose it retracted from (no point beyond it along the cutting direction), its steps
+// sweep nothing either; the step that takes it beyond sweeps from that pose, so the strip never
+// lies over the cut already made (where it would run along the crack's own faces).
+class CuttingDirection {
+ public:
+  // The pose the step from -> to sweeps from: `from` for a forward step (whose motion then
+  // becomes the cutting direction, if it moved), the pose the blade retracted from for the step
+  // that takes it beyond that pose again, nothing for a retraction or a step still behind it.
+  // Poses of different point counts are swept as they are (sweep() rejects them).
+  std::optional<BladePose> sweep_start(const BladePose& from, const BladePose& to);
+  // A withdrawn blade starts a new cut: no direction yet.
+  void reset() {
+    last_motion_.clear();
+    resume_from_.reset();
+  }
+
+ private:
+  std::vector<Vec3> last_motion_;       // per blade point, its motion in the last forward step
+  std::optional<BladePose> resume_from_;  // the pose the blade retracted from
+};
 
 }  // namespace softcut::cutting

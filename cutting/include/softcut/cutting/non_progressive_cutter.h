@@ -210,6 +210,7 @@ class NonProgressiveCutter {
   std::set<fem::NodeId> finished_;                 // vertices of cut tets no longer tracked
   int promoted_ = 0;
   CutterCounters totals_;
+  CuttingDirection cutting_direction_;  // a step back along the cut sweeps nothing
 };
 
 }  // namespace softcut::cutting

@@ -62,6 +62,8 @@ struct CutterCounters {
   int points_moved_inside = 0;  // front nodes and cut edges whose points moved toward their
                                 // face's centroid / edge's middle to keep the tets around them
                                 // positive (near-degenerate contacts: cut_point_placement.h)
+  int retractions = 0;          // steps that took the blade back along its cut (blade.h,
+                                // CuttingDirection): nothing swept
   int crossings_reconciled = 0;  // edge decisions changed so that a tet a bending or twisting
                                  // blade crossed twice keeps a state (step_observation.h)
   double seconds = 0.0;         // wall time spent in step() / withdraw()
@@ -150,6 +152,7 @@ class ProgressiveCutter {
   std::map<std::pair<fem::EdgeKey, fem::NodeId>, fem::NodeId> edge_copies_;
   std::map<fem::FaceKey, fem::NodeId> front_nodes_;  // current temporary front nodes
   CutterCounters totals_;
+  CuttingDirection cutting_direction_;  // a step back along the cut sweeps nothing
 };
 
 }  // namespace softcut::cutting
