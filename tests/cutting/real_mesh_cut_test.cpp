@@ -390,6 +390,40 @@ TEST(RealMeshCutSweeps, ABentCutThatPassesAVertexOnBothSidesIsReconciled) {
   EXPECT_TRUE(mesh.validate().empty());
 }
 
+// The same with a hand that goes back and forth: 15 % of the poses step back by 0.3 of a step
+// (BendingBladeSweep's reversals), straight and bending blades, every variant at 0 to 30 %
+// snapping: valid after every step, no step refused (a step back sweeps nothing, blade.h
+// CuttingDirection; without it 3 of these 16 sweeps were refused, and 90 of 400 in fuzzing were
+// refused or left the mesh invalid).
+TEST(RealMeshCutSweeps, BladesThatStepBackAlongTheirCutCutWithoutRefusal) {
+  const CutterVariant variants[] = {CutterVariant::mes, CutterVariant::hybrid, CutterVariant::progressive_ss,
+                                    CutterVariant::progressive_ss_shortcut};
+  const double thresholds[] = {0.0, 0.05, 0.15, 0.3};
+  SweepTotals totals;
+  int retractions = 0;
+  for (const char* file : {"sofa/liver2.msh", "ipc/bar-2523.msh"}) {
+    const std::filesystem::path path = ::softcut::testing::external_mesh(file);
+    if (path.empty()) continue;
+    const fem::TetMesh original = scenes::read_mesh(path).mesh;
+    for (unsigned seed = 0; seed < 8; ++seed) {
+      const bool bending = seed % 2 == 1;
+      const BendingBladeSweep sweep(bounds_of(original), seed, bending, bending, true, true);
+      const CutterVariant variant = variants[(seed / 2) % 4];
+      const double snap = thresholds[seed % 4];
+      fem::TetMesh mesh = original;
+      const std::string context = std::string(file) + " step-back seed " + std::to_string(seed) + " " +
+                                  std::string(to_string(variant)) + " snap " + std::to_string(snap);
+      run_checked_sweep(mesh, sweep.poses(), variant, snap, context, totals);
+      retractions += static_cast<int>(std::count_if(sweep.progress.begin() + 1, sweep.progress.end(),
+                                                    [&, k = std::size_t{0}](double s) mutable {
+                                                      return s < sweep.progress[k++];
+                                                    }));
+    }
+  }
+  EXPECT_GT(retractions, 0);  // the sweeps did step back
+  RecordProperty("steps_checked", totals.steps_checked);
+}
+
 INSTANTIATE_TEST_SUITE_P(SharedData, RealMeshCut,
                          ::testing::Values("sofa/liver.msh", "sofa/liver2.msh", "ipc/bunny.msh",
                                            "ipc/bar-2523.msh"),

@@ -218,17 +218,19 @@ struct FacePlaneSweep {
 // parabola of standard deviation 0.3 reach at its middle; with `twist` it turns about the
 // direction of travel by a random angle (standard deviation 0.6 rad) over the sweep, so that its
 // far parts move across the plane (each step sweeps a twisted quad); with `pauses` a fifth of
-// the poses repeat the one before. Used by the bending-blade tests in real_mesh_cut_test.cpp and
+// the poses repeat the one before; with `reversals` (and pauses) another 15 % step back by 0.3 of
+// a step along the path (a hand going back and forth). Used by the bending-blade tests in real_mesh_cut_test.cpp and
 // their census in real_mesh_sweep_long_test.cpp.
 struct BendingBladeSweep : RandomSweepPlane {
   double bow = 0, twist = 0;
   int steps = 0, segments = 1;
   std::vector<double> progress;  // per pose, the sweep parameter in [0, 1]
 
-  BendingBladeSweep(const Eigen::AlignedBox3d& bounds, unsigned seed, bool bowed, bool twisted, bool pauses)
-      : BendingBladeSweep(bounds, std::mt19937(seed * 7919u + 13u), bowed, twisted, pauses) {}
+  BendingBladeSweep(const Eigen::AlignedBox3d& bounds, unsigned seed, bool bowed, bool twisted, bool pauses,
+                    bool reversals = false)
+      : BendingBladeSweep(bounds, std::mt19937(seed * 7919u + 13u), bowed, twisted, pauses, reversals) {}
   BendingBladeSweep(const Eigen::AlignedBox3d& bounds, std::mt19937 random, bool bowed, bool twisted,
-                    bool pauses)
+                    bool pauses, bool reversals = false)
       : RandomSweepPlane(bounds, random) {
     std::uniform_real_distribution<double> uniform(0.0, 1.0);
     steps = 6 + static_cast<int>(uniform(random) * 30);
@@ -238,8 +240,13 @@ struct BendingBladeSweep : RandomSweepPlane {
     }
     if (twisted) twist = 0.6 * gaussian(random);
     for (int k = 0; k <= steps; ++k) {
-      const bool paused = pauses && k > 0 && k < steps && uniform(random) < 0.2;
-      progress.push_back(paused ? progress.back() : static_cast<double>(k) / steps);
+      const double r = pauses && k > 0 && k < steps ? uniform(random) : 1.0;
+      if (r < 0.2)
+        progress.push_back(progress.back());
+      else if (reversals && r < 0.35)
+        progress.push_back(progress.back() - 0.3 / steps);
+      else
+        progress.push_back(static_cast<double>(k) / steps);
     }
   }
   BladePose at(double s) const {
