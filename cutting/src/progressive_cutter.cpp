@@ -84,19 +84,12 @@ CutStepReport ProgressiveCutter::step(const BladePose& from, const BladePose& to
                                       std::span<const fem::Vec3> current_positions) {
   const auto start_time = std::chrono::steady_clock::now();
   SweptSurface surface = sweep(from, to);  // checks the poses first
-  const std::optional<BladePose> start = cutting_direction_.sweep_start(from, to);
-  if (start && start->points != from.points) surface = sweep(*start, to);  // back past a retraction
   const StateCatalog& catalog = machine_.catalog();
   detail::follow_current_positions(mesh_, grid_, grid_at_rest_, current_positions,
                                    "ProgressiveCutter::step");
-  if (!start) {  // the back of the blade cuts nothing (blade.h, CuttingDirection)
-    CutStepReport report;
-    report.counters.retractions = 1;
-    report.counters.seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
-    totals_ += report.counters;
-    return report;
-  }
+  // The back of the blade cuts nothing (blade.h, CuttingDirection).
+  if (!detail::sweep_in_cutting_direction(cutting_direction_, from, to, surface))
+    return detail::retraction_report(start_time, totals_);
 
   // 1-2. The penetrated tets and those near the strip, with the cut each now holds.
   std::vector<detail::TrackedTet> tracked;

@@ -173,19 +173,21 @@ void reconcile_crossings(StepObservation& observation, const CutStateMachine& ma
   };
   // The cutters' reading of a tet's cut: a state reachable from its last one; a tracked tet
   // with no front and no new edge keeps its state (the tissue moved it off the blade).
-  const auto acceptable = [&](const ObservedTet& tet, const Trial& trial) {
-    const CutState cut = held_cut(tet.nodes, cut_edges, trial.new_edges, observation.fronts);
+  const auto reachable = [&](const ObservedTet& tet, const CutState& cut) {
     if (tet.record >= 0 && cut.front_point_count() == 0 &&
         cut.cut_edges == catalog.at(tet.from).state.cut_edges)
       return true;
     const auto id = catalog.observe(cut);
     return id && machine.plan_step(tet.from, *id).kind != StepKind::unreachable;
   };
-  Trial observed{observation.new_edges, {}};
+  const auto acceptable = [&](const ObservedTet& tet, const Trial& trial) {
+    return reachable(tet, held_cut(tet.nodes, cut_edges, trial.new_edges, observation.fronts));
+  };
+  // The usual step: every tet's observed cut (observe_step's) is reachable; nothing is copied.
   std::vector<int> unsettled;
   for (std::size_t i = 0; i < tets.size(); ++i)
-    if (!acceptable(tets[i], observed)) unsettled.push_back(static_cast<int>(i));
-  if (unsettled.empty()) return;  // the usual step
+    if (!reachable(tets[i], tets[i].cut)) unsettled.push_back(static_cast<int>(i));
+  if (unsettled.empty()) return;
 
   std::map<fem::EdgeKey, std::vector<int>> tets_of_edge;
   std::set<fem::TetId> ordinary_seen;
@@ -286,7 +288,7 @@ void reconcile_crossings(StepObservation& observation, const CutStateMachine& ma
     }
     return false;
   };
-  Trial trial = observed;
+  Trial trial{observation.new_edges, {}};
   if (!settle(settle, trial, unsettled)) return;  // the cutter refuses the step, naming a tet
   observation.crossings_reconciled = static_cast<int>(trial.fixed.size());
   observation.new_edges = std::move(trial.new_edges);
@@ -306,6 +308,24 @@ StateId checked_next_state(const CutStateMachine& machine, const ObservedTet& te
     throw std::runtime_error(std::string(where) + ": " + tet_text(tet.nodes) + " cannot go from " +
                              to_string(catalog.at(tet.from).state) + " to " + to_string(tet.cut));
   return *observed;
+}
+
+bool sweep_in_cutting_direction(CuttingDirection& direction, const BladePose& from,
+                                const BladePose& to, SweptSurface& surface) {
+  const std::optional<BladePose> start = direction.sweep_start(from, to);
+  if (!start) return false;
+  if (start->points != from.points) surface = sweep(*start, to);  // back past a retraction
+  return true;
+}
+
+CutStepReport retraction_report(std::chrono::steady_clock::time_point start_time,
+                                CutterCounters& totals) {
+  CutStepReport report;
+  report.counters.retractions = 1;
+  report.counters.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+  totals += report.counters;
+  return report;
 }
 
 bool touches_surface(std::span<const fem::NodeId> nodes, const std::vector<bool>& original_surface) {

@@ -7,6 +7,7 @@
 // the final cutting edge once per edge and face key (exact predicates), and gives each tet the
 // cut it now holds. Mapping that cut to a state and acting on it is the cutter's business.
 
+#include <chrono>
 #include <map>
 #include <optional>
 #include <span>
@@ -17,6 +18,7 @@
 #include "softcut/cutting/blade.h"
 #include "softcut/cutting/cut_state.h"
 #include "softcut/cutting/incision.h"
+#include "softcut/cutting/progressive_cutter.h"
 #include "softcut/cutting/state_catalog.h"
 #include "softcut/cutting/state_machine.h"
 #include "softcut/cutting/tracking_grid.h"
@@ -72,7 +74,8 @@ StepObservation observe_step(const TrackingGrid& grid, const SweptSurface& surfa
 // the step, and the tets around them are checked in turn. The crack then passes a vertex on the
 // other side than the flat pieces put it, by about the distance it lay from them. A tet no
 // choice mends is left as it is (the cutter refuses the step, naming it). Ordinary tets around
-// a toggled edge that the grid did not find are added to `observation.tets`. An edge with an end
+// a toggled edge that the grid did not find are added to `observation.tets`. `observation` is
+// observe_step's, unchanged (each tet's cut is read as it made it). An edge with an end
 // at or above `first_cut_node` (nodes the cutter made: on the crack) is never cut by implication,
 // and at most a dozen edges are toggled in one step.
 void reconcile_crossings(StepObservation& observation, const CutStateMachine& machine,
@@ -102,6 +105,19 @@ std::span<const fem::Vec3> follow_current_positions(const fem::TetMesh& mesh, Tr
                                                     const char* where);
 
 std::string tet_text(const fem::TetNodes& nodes);
+
+// The step from -> to as `direction` says the blade cuts it (blade.h, CuttingDirection):
+// `surface` is sweep(from, to), made first because it checks the poses, and is swept again from
+// the pose the blade retracted from when this step passes that pose. False for a retraction,
+// which sweeps nothing; the cutter then returns retraction_report. Call it after every other
+// check of the step's input, since it moves the direction on.
+bool sweep_in_cutting_direction(CuttingDirection& direction, const BladePose& from,
+                                const BladePose& to, SweptSurface& surface);
+
+// A retraction's report: no change, one retraction and the time since `start_time`, also added
+// to `totals`.
+CutStepReport retraction_report(std::chrono::steady_clock::time_point start_time,
+                                CutterCounters& totals);
 
 // The crossings of a cutter's cut edges (edge -> parameter from its first node), for crossings().
 std::vector<EdgeCrossing> edge_crossings(const std::map<fem::EdgeKey, double>& edge_parameter);
