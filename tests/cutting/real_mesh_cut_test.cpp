@@ -414,10 +414,8 @@ TEST(RealMeshCutSweeps, BladesThatStepBackAlongTheirCutCutWithoutRefusal) {
       const std::string context = std::string(file) + " step-back seed " + std::to_string(seed) + " " +
                                   std::string(to_string(variant)) + " snap " + std::to_string(snap);
       run_checked_sweep(mesh, sweep.poses(), variant, snap, context, totals);
-      retractions += static_cast<int>(std::count_if(sweep.progress.begin() + 1, sweep.progress.end(),
-                                                    [&, k = std::size_t{0}](double s) mutable {
-                                                      return s < sweep.progress[k++];
-                                                    }));
+      for (std::size_t k = 1; k < sweep.progress.size(); ++k)
+        retractions += sweep.progress[k] < sweep.progress[k - 1] ? 1 : 0;
     }
   }
   EXPECT_GT(retractions, 0);  // the sweeps did step back
