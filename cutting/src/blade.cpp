@@ -77,11 +77,14 @@ SweptSurface sweep(const BladePose& from, const BladePose& to) {
       surface.triangles.push_back({a, b, c});
       surface.triangles.push_back({a, c, d});
       surface.front.push_back({d, c});
+      surface.start.push_back({a, b});
       for (const Vec3& p : {a, b, c, d}) surface.bounds.extend(p);
       a = b;
       d = c;
     }
   }
+  surface.end_paths = {{{from.points.front(), to.points.front()}, {from.points.back(), to.points.back()}}};
+  surface.moved = from.points != to.points;
   return surface;
 }
 

@@ -30,10 +30,8 @@ std::string face_text(const fem::FaceKey& face) {
          std::to_string(face.nodes[2]) + ")";
 }
 
-// Where the final cutting edge pierces `face` (at most once), or nullopt; decided like
-// crossing_of, with the face's nodes and the blade's points perturbed the same way.
-std::optional<FrontPoint> front_point_of(std::span<const fem::Vec3> positions,
-                                         const fem::FaceKey& face, const SweptSurface& surface) {
+FaceFront front_crossings(std::span<const fem::Vec3> positions, const fem::FaceKey& face,
+                          std::span<const std::array<Vec3, 2>> segments) {
   const std::array<Vec3, 3> triangle{positions[static_cast<std::size_t>(face.nodes[0])],
                                      positions[static_cast<std::size_t>(face.nodes[1])],
                                      positions[static_cast<std::size_t>(face.nodes[2])]};
@@ -44,14 +42,12 @@ std::optional<FrontPoint> front_point_of(std::span<const fem::Vec3> positions,
   Eigen::AlignedBox3d face_box;
   face_box.setEmpty();
   for (const Vec3& corner : triangle) face_box.extend(corner);
-  std::optional<FrontPoint> point;
-  for (const auto& [p, q] : surface.front) {
+  FaceFront front;
+  for (const auto& [p, q] : segments) {
     if (!Eigen::AlignedBox3d(p.cwiseMin(q), p.cwiseMax(q)).intersects(face_box)) continue;
     const std::optional<double> t =
         symbolic_crossing(SymbolicPoint::blade_point(p), SymbolicPoint::blade_point(q), symbolic_face);
-    if (!t) continue;
-    if (point)
-      throw std::runtime_error("cutting: the cutting edge pierces " + face_text(face) + " twice");
+    if (!t || ++front.crossings > 1) continue;
     // The weights of the rounded point, kept kLeastCutParameter inside the face (a piercing the
     // perturbation resolved on the face's edge or corner has a zero weight there).
     const fem::Vec3 x = p + *t * (q - p);
@@ -59,9 +55,19 @@ std::optional<FrontPoint> front_point_of(std::span<const fem::Vec3> positions,
     double sum = 0.0;
     for (double& w : weights) sum += (w = std::max(w, kLeastCutParameter));
     for (double& w : weights) w /= sum;
-    point = FrontPoint{interpolate(positions, face.nodes, weights), weights};
+    front.point = FrontPoint{interpolate(positions, face.nodes, weights), weights};
   }
-  return point;
+  return front;
+}
+
+// Where the final cutting edge pierces `face` (at most once), or nullopt.
+std::optional<FrontPoint> front_point_of(std::span<const fem::Vec3> positions,
+                                         const fem::FaceKey& face, const SweptSurface& surface) {
+  const FaceFront front = front_crossings(positions, face, surface.front);
+  if (front.crossings > 1)
+    throw std::runtime_error("cutting: the cutting edge pierces " + face_text(face) + " twice");
+  if (front.crossings == 0) return std::nullopt;
+  return front.point;
 }
 
 fem::Vec3 interpolate(std::span<const fem::Vec3> positions, std::span<const fem::NodeId> nodes,

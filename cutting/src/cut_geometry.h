@@ -39,6 +39,15 @@ struct FrontPoint {
 std::optional<FrontPoint> front_point_of(std::span<const fem::Vec3> positions,
                                          const fem::FaceKey& face, const SweptSurface& surface);
 
+// How often the crack front's `segments` pierce `face` (each decided like crossing_of, with the
+// segments' ends as blade points), and where the first piercing is.
+struct FaceFront {
+  int crossings = 0;
+  FrontPoint point{};
+};
+FaceFront front_crossings(std::span<const fem::Vec3> positions, const fem::FaceKey& face,
+                          std::span<const std::array<Vec3, 2>> segments);
+
 // sum_k weights[k] * positions[nodes[k]] over the first `count` nodes.
 fem::Vec3 interpolate(std::span<const fem::Vec3> positions, std::span<const fem::NodeId> nodes,
                       std::span<const double> weights);

@@ -19,7 +19,6 @@ TopologyChange cut_through(fem::TetMesh& mesh, SpatialGrid& grid, const SweptSur
 TopologyChange cut_through(fem::TetMesh& mesh, SpatialGrid& grid, const SweptSurface& surface,
                            std::span<const fem::Vec3> current_positions) {
   using detail::crossing_of;
-  using detail::front_point_of;
   // Current positions, extended below by those of the new nodes.
   std::vector<fem::Vec3> current =
       detail::current_positions_or_rest(mesh, current_positions, "cut_through");
@@ -38,12 +37,26 @@ TopologyChange cut_through(fem::TetMesh& mesh, SpatialGrid& grid, const SweptSur
       const fem::EdgeKey edge = fem::edge_key_of(mesh.tet(t), e);
       if (!crossing.count(edge)) crossing.emplace(edge, crossing_of(current, edge, surface));
     }
-  // Front points per face, likewise once per face key.
-  std::map<fem::FaceKey, std::optional<detail::FrontPoint>> front;
+  // Front points per face, likewise once per face key: where the cutting edge, or the path of an
+  // end of the blade or its first pose, pierces the face inside the tissue (cut_trail.h). A
+  // face pierced twice is a notch: the tip went through into the tet beyond and the cutting edge
+  // came back; the tet beyond keeps the face whole, the tet on this side drops both points.
+  std::vector<std::array<Vec3, 2>> sides(surface.end_paths.begin(), surface.end_paths.end());
+  if (surface.moved) sides.insert(sides.end(), surface.start.begin(), surface.start.end());
+  std::erase_if(sides, [](const std::array<Vec3, 2>& segment) { return segment[0] == segment[1]; });
+  std::map<fem::FaceKey, detail::FaceFront> front;
   for (fem::TetId t : candidates)
     for (int f = 0; f < 4; ++f) {
       const fem::FaceKey face = fem::face_key_of(mesh.tet(t), f);
-      if (!front.count(face)) front.emplace(face, front_point_of(current, face, surface));
+      if (front.count(face)) continue;
+      detail::FaceFront blade = detail::front_crossings(current, face, surface.front);
+      const detail::FaceFront side = detail::front_crossings(current, face, sides);
+      if (!blade.crossings) blade.point = side.point;
+      blade.crossings += side.crossings;
+      if (blade.crossings > 2)
+        throw std::runtime_error("cut_through: the crack front pierces " + detail::face_text(face) + " " +
+                                 std::to_string(blade.crossings) + " times");
+      front.emplace(face, blade);
     }
   // 3. Every tet holding a cut edge or a front point is cut, into a valid end state (all checked
   // before any change).
@@ -54,9 +67,14 @@ TopologyChange cut_through(fem::TetMesh& mesh, SpatialGrid& grid, const SweptSur
       if (crossing.at(fem::edge_key_of(mesh.tet(t), e)))
         state.cut_edges = static_cast<std::uint8_t>(state.cut_edges | 1u << e);
     for (int f = 0; f < 4; ++f)
-      if (front.at(fem::face_key_of(mesh.tet(t), f)))
-        state.front_points[static_cast<std::size_t>(f)] = 1;
-    if (state.cut_edges == 0 && state.front_point_count() == 0) continue;
+      state.front_points[static_cast<std::size_t>(f)] =
+          static_cast<std::uint8_t>(front.at(fem::face_key_of(mesh.tet(t), f)).crossings);
+    if (state.front_point_count() > 2)
+      for (std::uint8_t& points : state.front_points)
+        if (points == 2) points = 0;
+    // Nothing cut, or only a notch, which lies in one face (the frozen notch normalises to start).
+    const bool notch_only = state.front_point_count() == 2 && std::ranges::count(state.front_points, 2) == 1;
+    if (state.cut_edges == 0 && (state.front_point_count() == 0 || notch_only)) continue;
     const CutDefect defect = find_defect(state);
     if (defect != CutDefect::none)
       throw std::runtime_error("cut_through: tet " + std::to_string(t) + " would be left in " +
@@ -73,7 +91,7 @@ TopologyChange cut_through(fem::TetMesh& mesh, SpatialGrid& grid, const SweptSur
     if (node.kind == PatternNodeKind::face_point) {
       if (const auto found = front_nodes.find(node.face); found != front_nodes.end())
         return found->second;
-      const detail::FrontPoint& point = *front.at(node.face);
+      const detail::FrontPoint& point = front.at(node.face).point;
       const fem::NodeId id = mesh.add_node(
           detail::interpolate(mesh.rest_positions(), node.face.nodes, point.weights));
       current.push_back(point.position);

@@ -69,7 +69,7 @@ CutStepReport NonProgressiveCutter::step(const BladePose& from, const BladePose&
   std::vector<detail::TrackedTet> tracked;
   for (const auto& [key, tet] : waiting_) tracked.push_back({key, tet.nodes, tet.state});
   detail::StepObservation observation = detail::observe_step(
-      grid_, surface, tracked, waiting_of_piece_, mesh_, edge_parameter_, catalog);
+      grid_, surface, tracked, waiting_of_piece_, mesh_, edge_parameter_, catalog, trail_);
   detail::reconcile_crossings(observation, machine_, mesh_, waiting_of_piece_, edge_parameter_,
                               grid_.positions(), surface, original_surface_.size());
 
@@ -120,12 +120,14 @@ CutStepReport NonProgressiveCutter::step(const BladePose& from, const BladePose&
   }
   for (const auto& [face, point] : observation.fronts) last_fronts_[face] = point.weights;
   apply(plans, report, start_time, &observation.fronts);
+  trail_.add(observation.trail_crossings, surface.moved);
   return report;
 }
 
 CutStepReport NonProgressiveCutter::withdraw() {
   const auto start_time = std::chrono::steady_clock::now();
   cutting_direction_.reset();
+  trail_.reset();
   const StateCatalog& catalog = machine_.catalog();
   std::vector<Plan> plans;
   CutStepReport report;
@@ -406,7 +408,9 @@ void NonProgressiveCutter::update_hull_fronts(const std::map<fem::FaceKey, detai
                    fem::kInvalidNode};
     if (existing != front_nodes_.end()) {
       kept.emplace(face, existing->second);
-      if (front == fronts.end()) continue;
+      // Not followed: a tet the tissue moved off the blade, or a front that stays put (the
+      // path of the blade's tip, cut_trail.h, or a paused blade).
+      if (front == fronts.end() || mesh_.rest_position(existing->second) == rest) continue;
       mesh_.set_rest_position(existing->second, rest);
       grid_.move_node(mesh_, existing->second, current_point);
       placed.node = existing->second;

@@ -95,7 +95,7 @@ CutStepReport ProgressiveCutter::step(const BladePose& from, const BladePose& to
   std::vector<detail::TrackedTet> tracked;
   for (const auto& [key, record] : records_) tracked.push_back({key, record.nodes, record.state});
   detail::StepObservation observation = detail::observe_step(
-      grid_, surface, tracked, record_of_piece_, mesh_, edge_parameter_, catalog);
+      grid_, surface, tracked, record_of_piece_, mesh_, edge_parameter_, catalog, trail_);
   detail::reconcile_crossings(observation, machine_, mesh_, record_of_piece_, edge_parameter_,
                               grid_.positions(), surface, original_surface_.size());
   const auto& new_edges = observation.new_edges;
@@ -148,6 +148,9 @@ CutStepReport ProgressiveCutter::step(const BladePose& from, const BladePose& to
         ++report.counters.frozen_fronts;
         continue;
       }
+      // A front that stays put (the path of the blade's tip, cut_trail.h, or a paused blade)
+      // moves no node.
+      if (mesh_.rest_position(found->second) == rest) continue;
       mesh_.set_rest_position(found->second, rest);
       grid_.move_node(mesh_, found->second, point.position);
       report.change.moved_nodes.push_back(placed);
@@ -162,12 +165,14 @@ CutStepReport ProgressiveCutter::step(const BladePose& from, const BladePose& to
   }
   front_nodes_.swap(front_nodes);
   apply(effective, report, start_time);
+  trail_.add(observation.trail_crossings, surface.moved);
   return report;
 }
 
 CutStepReport ProgressiveCutter::withdraw() {
   const auto start_time = std::chrono::steady_clock::now();
   cutting_direction_.reset();
+  trail_.reset();
   const StateCatalog& catalog = machine_.catalog();
   std::vector<Change> changes;
   for (const auto& [key, record] : records_) {

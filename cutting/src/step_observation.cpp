@@ -14,16 +14,23 @@ namespace {
 
 // The cut a tet with `nodes` holds: its edges cut before or in this step, this step's fronts.
 CutState held_cut(const fem::TetNodes& nodes, const std::map<fem::EdgeKey, double>& cut_edges,
-                  const std::map<fem::EdgeKey, double>& new_edges,
-                  const std::map<fem::FaceKey, FrontPoint>& fronts) {
+                  const std::map<fem::EdgeKey, double>& new_edges, const StepObservation& observation) {
   CutState cut;
   for (int e = 0; e < 6; ++e) {
     const fem::EdgeKey edge = fem::edge_key_of(nodes, e);
     if (cut_edges.count(edge) || new_edges.count(edge))
       cut.cut_edges = static_cast<std::uint8_t>(cut.cut_edges | 1u << e);
   }
-  for (int f = 0; f < 4; ++f)
-    if (fronts.count(fem::face_key_of(nodes, f))) cut.front_points[static_cast<std::size_t>(f)] = 1;
+  for (int f = 0; f < 4; ++f) {
+    const fem::FaceKey face = fem::face_key_of(nodes, f);
+    if (observation.fronts.count(face)) cut.front_points[static_cast<std::size_t>(f)] = 1;
+    if (observation.notches.count(face)) cut.front_points[static_cast<std::size_t>(f)] = 2;
+  }
+  // The tip's path and the blade as two arcs through this tet, both through the notch face
+  // into the tet beyond, where they meet: without that excursion they are one arc.
+  if (cut.front_point_count() > 2)
+    for (std::uint8_t& points : cut.front_points)
+      if (points == 2) points = 0;
   cut.tool_inside = cut.front_point_count() > 0;
   return cut;
 }
@@ -118,7 +125,7 @@ StepObservation observe_step(const TrackingGrid& grid, const SweptSurface& surfa
                              const std::unordered_map<fem::TetId, int>& record_of_piece,
                              const fem::TetMesh& mesh,
                              const std::map<fem::EdgeKey, double>& cut_edges,
-                             const StateCatalog& catalog) {
+                             const StateCatalog& catalog, const CutTrail& trail) {
   const std::span<const fem::Vec3> current = grid.positions();
   // 1. The original tets to look at: the tracked ones, and those the grid finds near the strip.
   std::set<fem::TetId> ordinary;
@@ -135,7 +142,22 @@ StepObservation observe_step(const TrackingGrid& grid, const SweptSurface& surfa
   for (fem::TetId t : ordinary)
     observation.tets.push_back({-1, t, mesh.tet(t), catalog.start(), {}});
 
-  // 2. Cut data on the originals' edges and faces, once per key (exact decisions).
+  // 2. Cut data on the originals' edges and faces, once per key (exact decisions). The front
+  // besides the cutting edge: the paths of the blade's ends (and a cut's first pose) near these
+  // tets, and the faces the trail pierced in earlier steps.
+  Eigen::AlignedBox3d near;
+  near.setEmpty();
+  for (const ObservedTet& tet : observation.tets)
+    for (fem::NodeId n : tet.nodes) near.extend(current[static_cast<std::size_t>(n)]);
+  std::vector<std::array<Vec3, 2>> sides;
+  const auto add_side = [&](const std::array<Vec3, 2>& segment) {
+    if (segment[0] != segment[1] &&
+        Eigen::AlignedBox3d(segment[0].cwiseMin(segment[1]), segment[0].cwiseMax(segment[1])).intersects(near))
+      sides.push_back(segment);
+  };
+  for (const auto& path : surface.end_paths) add_side(path);
+  if (!trail.started && surface.moved)
+    for (const auto& segment : surface.start) add_side(segment);
   std::set<fem::EdgeKey> edges_seen;
   std::set<fem::FaceKey> faces_seen;
   for (const ObservedTet& tet : observation.tets) {
@@ -147,14 +169,27 @@ StepObservation observe_step(const TrackingGrid& grid, const SweptSurface& surfa
     for (int f = 0; f < 4; ++f) {
       const fem::FaceKey face = fem::face_key_of(tet.nodes, f);
       if (!faces_seen.insert(face).second) continue;
-      if (const auto x = front_point_of(current, face, surface))
-        observation.fronts.emplace(face, *x);
+      const FaceFront blade = front_crossings(current, face, surface.front);
+      const FaceFront side = front_crossings(current, face, sides);
+      const auto earlier = trail.faces.find(face);
+      const int earlier_count = earlier == trail.faces.end() ? 0 : earlier->second.count;
+      const int count = blade.crossings + side.crossings + earlier_count;
+      if (side.crossings > 0) observation.trail_crossings.emplace(face, TrailCrossing{side.point.weights, side.crossings});
+      if (count == 1) {
+        FrontPoint point = blade.crossings ? blade.point : side.point;
+        if (earlier_count) point = {interpolate(current, face.nodes, earlier->second.weights), earlier->second.weights};
+        observation.fronts.emplace(face, point);
+      }
+      if (count == 2) observation.notches.insert(face);
+      if (count > 2)
+        throw std::runtime_error("cutting: the crack front pierces " + face_text(face) + " " +
+                                 std::to_string(count) + " times");
     }
   }
 
   // 3. The cut each tet now holds.
   for (ObservedTet& tet : observation.tets)
-    tet.cut = held_cut(tet.nodes, cut_edges, observation.new_edges, observation.fronts);
+    tet.cut = held_cut(tet.nodes, cut_edges, observation.new_edges, observation);
   return observation;
 }
 
@@ -181,7 +216,7 @@ void reconcile_crossings(StepObservation& observation, const CutStateMachine& ma
     return id && machine.plan_step(tet.from, *id).kind != StepKind::unreachable;
   };
   const auto acceptable = [&](const ObservedTet& tet, const Trial& trial) {
-    return reachable(tet, held_cut(tet.nodes, cut_edges, trial.new_edges, observation.fronts));
+    return reachable(tet, held_cut(tet.nodes, cut_edges, trial.new_edges, observation));
   };
   // The usual step: every tet's observed cut (observe_step's) is reachable; nothing is copied.
   std::vector<int> unsettled;
@@ -293,7 +328,7 @@ void reconcile_crossings(StepObservation& observation, const CutStateMachine& ma
   observation.crossings_reconciled = static_cast<int>(trial.fixed.size());
   observation.new_edges = std::move(trial.new_edges);
   for (ObservedTet& tet : tets)
-    tet.cut = held_cut(tet.nodes, cut_edges, observation.new_edges, observation.fronts);
+    tet.cut = held_cut(tet.nodes, cut_edges, observation.new_edges, observation);
 }
 
 StateId checked_next_state(const CutStateMachine& machine, const ObservedTet& tet,

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <map>
 #include <optional>
+#include <set>
 #include <span>
 #include <unordered_map>
 #include <vector>
@@ -17,6 +18,7 @@
 #include "cut_geometry.h"
 #include "softcut/cutting/blade.h"
 #include "softcut/cutting/cut_state.h"
+#include "softcut/cutting/cut_trail.h"
 #include "softcut/cutting/incision.h"
 #include "softcut/cutting/progressive_cutter.h"
 #include "softcut/cutting/state_catalog.h"
@@ -45,12 +47,21 @@ struct ObservedTet {
 struct StepObservation {
   std::vector<ObservedTet> tets;
   std::map<fem::EdgeKey, double> new_edges;   // edges first crossed in this step
-  std::map<fem::FaceKey, FrontPoint> fronts;  // where the final cutting edge pierces faces
+  std::map<fem::FaceKey, FrontPoint> fronts;  // where the crack front pierces faces once
+  // Faces the front pierces twice: where the blade's tip has gone through into the next tet and
+  // the cutting edge comes back out of it (CutTrail). The tet beyond holds a notch in that one
+  // face, whose pattern leaves the face whole; the tet on this side drops the pair and keeps one
+  // front arc (the tip's path joined to the blade), so it never holds two.
+  std::set<fem::FaceKey> notches;
+  // Faces this step's end paths (and, on a cut's first step, its first pose) pierce: the step's
+  // addition to the cut's trail (cut_trail.h), for CutTrail::add once the step is taken.
+  std::map<fem::FaceKey, TrailCrossing> trail_crossings;
   int crossings_reconciled = 0;  // edge decisions changed by reconcile_crossings (below)
 };
 
 // `record_of_piece` names the record each tracked tet's live sub-tets belong to (a temporary
-// sub-tet stands for its original); other tets are ordinary. `cut_edges` are the edges cut in
+// sub-tet stands for its original); other tets are ordinary. The crack front after the step is the
+// strip's cutting edge, its end paths (and first pose if `trail` has not started) and `trail`. `cut_edges` are the edges cut in
 // earlier steps (never uncut). Throws std::runtime_error for a degenerate contact (nothing is
 // changed).
 StepObservation observe_step(const TrackingGrid& grid, const SweptSurface& surface,
@@ -58,7 +69,7 @@ StepObservation observe_step(const TrackingGrid& grid, const SweptSurface& surfa
                              const std::unordered_map<fem::TetId, int>& record_of_piece,
                              const fem::TetMesh& mesh,
                              const std::map<fem::EdgeKey, double>& cut_edges,
-                             const StateCatalog& catalog);
+                             const StateCatalog& catalog, const CutTrail& trail);
 
 // A swept surface that bends or twists (a curved blade, a blade turning about its direction of
 // travel) is piecewise flat: two strip triangles of one step, or of two steps, can each cross one

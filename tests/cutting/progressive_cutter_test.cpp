@@ -145,8 +145,11 @@ TEST(ProgressiveCutter, ACrossingSecondCutCutsTheFirstCutsSubTets) {
   EXPECT_EQ(mesh.connected_components().count, 4);
 }
 
-// A step the cutter cannot represent is refused before any edit: here a blade shorter than the
-// box, whose tip path would be a second front arc inside the tets it ends in.
+// A step the cutter cannot represent is refused before any edit: here, after a full-length blade
+// has cut into the box, a shorter blade jumps in beside it (its pose is not the last one), so the
+// part of the old cutting edge beyond the new tip is front that no step carries on (the trail of
+// cut_trail.h follows a continuous blade): a tet where the new blade meets the old cut holds one
+// front point, which no state has.
 TEST(ProgressiveCutter, ARefusedStepLeavesMeshAndCutterAsTheyWere) {
   fem::TetMesh mesh = box_4();
   const double volume = mesh.total_volume();

@@ -422,6 +422,39 @@ TEST(RealMeshCutSweeps, BladesThatStepBackAlongTheirCutCutWithoutRefusal) {
   RecordProperty("steps_checked", totals.steps_checked);
 }
 
+// Blades shorter than the tissue (BendingBladeSweep's short_blade: the tip stops near the sweep's
+// line through the middle of the mesh), straight and bending, with pauses: the tip's path is the
+// bottom of the cut (cut_trail.h). Every variant at 0 to 30 % snapping, valid after every step,
+// no step refused; each sweep through the mesh cut (made nodes: cut points, or copies of snapped
+// vertices). Before the trail every such sweep whose
+// tip met the tissue was refused ("front points must number 0 or 2"): 202 of 480 in fuzzing.
+TEST(RealMeshCutSweeps, ShortBladesCutWithTheirTipInsideTheTissue) {
+  const CutterVariant variants[] = {CutterVariant::mes, CutterVariant::hybrid, CutterVariant::progressive_ss,
+                                    CutterVariant::progressive_ss_shortcut};
+  const double thresholds[] = {0.0, 0.05, 0.15, 0.3};
+  SweepTotals totals;
+  for (const char* file : {"sofa/liver2.msh", "ipc/bar-2523.msh"}) {
+    const std::filesystem::path path = ::softcut::testing::external_mesh(file);
+    if (path.empty()) continue;
+    const fem::TetMesh original = scenes::read_mesh(path).mesh;
+    for (unsigned seed = 0; seed < 8; ++seed) {
+      const bool bending = seed % 2 == 1;
+      const BendingBladeSweep sweep(bounds_of(original), seed, bending, bending, true, false, true);
+      const CutterVariant variant = variants[(seed / 2) % 4];
+      const double snap = thresholds[seed % 4];
+      fem::TetMesh mesh = original;
+      const std::string context = std::string(file) + " short-blade seed " + std::to_string(seed) + " " +
+                                  std::string(to_string(variant)) + " snap " + std::to_string(snap);
+      run_checked_sweep(mesh, sweep.poses(), variant, snap, context, totals);
+      // A sweep through the mesh passes its middle: it cut (a sweep that stops may stop short).
+      if (sweep.stop == sweep.reach) {
+        EXPECT_GT(mesh.num_nodes(), original.num_nodes()) << context << ": nothing was cut";
+      }
+    }
+  }
+  RecordProperty("steps_checked", totals.steps_checked);
+}
+
 INSTANTIATE_TEST_SUITE_P(SharedData, RealMeshCut,
                          ::testing::Values("sofa/liver.msh", "sofa/liver2.msh", "ipc/bunny.msh",
                                            "ipc/bar-2523.msh"),

@@ -125,5 +125,63 @@ TEST(RealMeshCutSweepsLong, BendingBladeSweepsCensusOfRefusals) {
   EXPECT_GT(reconciled, 0);  // the reconciliation of bent crossings ran
 }
 
+// Blades shorter than the tissue, 200 seeds x {straight, bowed and turning} x {liver2, bar-2523},
+// with pauses, every variant at 0 / 5 / 15 / 30 % snapping: no step may leave the mesh invalid;
+// refused steps are counted (kMeasuredRefusals, measured 2026-12-13: the tip's path and the
+// blade as two front arcs of one tet that meet beyond an edge of it rather than a face, which no
+// state holds). Fails if the count grows.
+TEST(RealMeshCutSweepsLong, ShortBladeSweepsCensusOfRefusals) {
+  constexpr int kMeasuredRefusals = 4;
+  const CutterVariant variants[] = {CutterVariant::mes, CutterVariant::hybrid, CutterVariant::progressive_ss,
+                                    CutterVariant::progressive_ss_shortcut};
+  const double thresholds[] = {0.0, 0.05, 0.15, 0.3};
+  int refused = 0, runs = 0, invalid = 0;
+  for (const char* file : {"sofa/liver2.msh", "ipc/bar-2523.msh"}) {
+    const std::filesystem::path path = ::softcut::testing::external_mesh(file);
+    if (path.empty()) continue;
+    const fem::TetMesh original = scenes::read_mesh(path).mesh;
+    const Eigen::AlignedBox3d bounds = bounds_of(original);
+    for (const bool bending : {false, true})
+      for (unsigned seed = 0; seed < 200; ++seed) {
+        const BendingBladeSweep sweep(bounds, seed, bending, bending, true, false, true);
+        const CutterVariant variant = variants[seed % 4];
+        const double snap = thresholds[(seed / 4) % 4];
+        fem::TetMesh mesh = original;
+        Cutter cutter(variant, mesh, {}, snap);
+        const std::vector<BladePose> poses = sweep.poses();
+        ++runs;
+        try {
+          bool valid = true;
+          for (std::size_t k = 0; k + 1 < poses.size() && valid; ++k) {
+            cutter.step(poses[k], poses[k + 1]);
+            const auto violations = mesh.validate();
+            if (!violations.empty()) {
+              ++invalid;
+              valid = false;
+              ADD_FAILURE() << file << " seed " << seed << " bending " << bending << " "
+                            << to_string(variant) << " snap " << snap << " step " << k << ": "
+                            << violations.front().message;
+            }
+          }
+          if (valid) {
+            cutter.withdraw();
+            const auto violations = mesh.validate();
+            if (!violations.empty()) {
+              ++invalid;
+              ADD_FAILURE() << file << " seed " << seed << " withdrawn: " << violations.front().message;
+            }
+          }
+        } catch (const std::runtime_error& error) {
+          ++refused;
+          std::printf("refused: %s seed %u bending %d %s snap %.2f: %s\n", file, seed, bending,
+                      std::string(to_string(variant)).c_str(), snap, error.what());
+        }
+      }
+  }
+  std::printf("short-blade sweeps: %d of %d refused, %d left the mesh invalid\n", refused, runs, invalid);
+  EXPECT_EQ(invalid, 0);
+  EXPECT_LE(refused, kMeasuredRefusals);
+}
+
 }  // namespace
 }  // namespace softcut::cutting

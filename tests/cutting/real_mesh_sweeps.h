@@ -12,6 +12,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -225,12 +226,17 @@ struct BendingBladeSweep : RandomSweepPlane {
   double bow = 0, twist = 0;
   int steps = 0, segments = 1;
   std::vector<double> progress;  // per pose, the sweep parameter in [0, 1]
+  // With `short_blade`, the blade's last point (its tip) stops this far along `along` from the
+  // sweep's line through the centre, within a quarter of the box's smallest side of it (inside the
+  // box, as the centre lies in its middle 40 %), instead of reaching beyond the mesh.
+  std::optional<double> tip;
 
   BendingBladeSweep(const Eigen::AlignedBox3d& bounds, unsigned seed, bool bowed, bool twisted, bool pauses,
-                    bool reversals = false)
-      : BendingBladeSweep(bounds, std::mt19937(seed * 7919u + 13u), bowed, twisted, pauses, reversals) {}
+                    bool reversals = false, bool short_blade = false)
+      : BendingBladeSweep(bounds, std::mt19937(seed * 7919u + 13u), bowed, twisted, pauses, reversals,
+                          short_blade) {}
   BendingBladeSweep(const Eigen::AlignedBox3d& bounds, std::mt19937 random, bool bowed, bool twisted,
-                    bool pauses, bool reversals = false)
+                    bool pauses, bool reversals = false, bool short_blade = false)
       : RandomSweepPlane(bounds, random) {
     std::uniform_real_distribution<double> uniform(0.0, 1.0);
     steps = 6 + static_cast<int>(uniform(random) * 30);
@@ -248,6 +254,8 @@ struct BendingBladeSweep : RandomSweepPlane {
       else
         progress.push_back(static_cast<double>(k) / steps);
     }
+    // Drawn last, so the other sweeps stay as they were.
+    if (short_blade) tip = (uniform(random) - 0.5) * 0.5 * bounds.sizes().minCoeff();
   }
   BladePose at(double s) const {
     const fem::Vec3 middle = centre + (-reach + (stop + reach) * s) * across;
@@ -255,7 +263,8 @@ struct BendingBladeSweep : RandomSweepPlane {
     BladePose pose;
     for (int i = 0; i <= segments; ++i) {
       const double u = -1.0 + 2.0 * i / segments;
-      pose.points.push_back(middle + turn * (u * reach * along + bow * reach * (1 - u * u) * normal));
+      const double reach_along = tip ? -reach + (*tip + reach) * (u + 1.0) / 2.0 : u * reach;
+      pose.points.push_back(middle + turn * (reach_along * along + bow * reach * (1 - u * u) * normal));
     }
     return pose;
   }

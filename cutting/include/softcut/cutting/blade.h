@@ -33,6 +33,14 @@ struct SweptSurface {
   // the strip): where it stands inside a tet, it is the crack front and crosses the tet's faces
   // at front points.
   std::vector<std::array<Vec3, 2>> front;
+  // The rest of the strip's boundary: the first pose's segments (in the same pieces, a cut's
+  // first step starts there) and the paths of the blade's two ends (first point, last point),
+  // each from the first pose to the second. Where they run inside the tissue they are crack
+  // front too: a blade shorter than the tissue leaves its tip's path as the bottom of its cut
+  // (cut_trail.h).
+  std::vector<std::array<Vec3, 2>> start;
+  std::array<std::array<Vec3, 2>, 2> end_paths{};
+  bool moved = false;  // some point of the blade moved (a pause sweeps nothing)
   Eigen::AlignedBox3d bounds;  // of all triangles
 };
 

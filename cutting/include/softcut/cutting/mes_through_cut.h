@@ -11,11 +11,13 @@
 // taken there (the blade cuts the shape the user sees); the edge parameters and barycentric
 // weights found there place the new nodes in the rest shape, over their parents' rest positions.
 //
-// What it refuses, leaving the mesh untouched (std::runtime_error naming the tet, edge or
-// face): a degenerate contact (a vertex on the swept surface, the surface through an edge, the
-// cutting edge through a tet edge; snapping and symbolic perturbation are not built), an edge
-// crossed twice or a face pierced twice by the cutting edge, a tet left in a state the machine
-// cannot represent (e.g. the blade's tip inside it: tip paths are not built).
+// Contacts are decided with Simulation of Simplicity (symbolic_perturbation.h), so none is
+// degenerate. The paths of the blade's ends and its first pose are crack front where they run
+// inside the tissue (cut_trail.h): a short blade leaves a partial cut down to its tip's path.
+// What it refuses, leaving the mesh untouched (std::runtime_error naming the tet, edge or face):
+// an edge crossed more than once, a face pierced more than twice by the crack front, a tet left
+// in a state the machine cannot represent (e.g. the blade and its tip's path as two front arcs
+// meeting beyond an edge of it).
 
 #include <span>
 #include <vector>

@@ -35,9 +35,11 @@
 // A blade that later comes back into a tet around a snapped, duplicated vertex is refused
 // (std::runtime_error, mesh untouched): a monotone blade path never does.
 //
-// Limits: as ProgressiveCutter (degenerate contacts refused with std::runtime_error and the mesh
-// untouched, no blade tip inside a tet), and a blade crossing a cut whose edges have not all
-// opened yet is refused the same way (a recursive cut needs the first cut finished).
+// Limits: as ProgressiveCutter (a tet left in a state no pattern has is refused with
+// std::runtime_error and the mesh untouched; the tip of a short blade cuts down to its path,
+// cut_trail.h, and tets along that path wait until withdraw()), and a blade crossing a cut whose
+// edges have not all opened yet is refused the same way (a recursive cut needs the first cut
+// finished).
 
 #include <chrono>
 #include <map>
@@ -47,6 +49,7 @@
 #include <vector>
 
 #include "softcut/cutting/blade.h"
+#include "softcut/cutting/cut_trail.h"
 #include "softcut/cutting/incision.h"
 #include "softcut/cutting/progressive_cutter.h"
 #include "softcut/cutting/state_machine.h"
@@ -211,6 +214,7 @@ class NonProgressiveCutter {
   int promoted_ = 0;
   CutterCounters totals_;
   CuttingDirection cutting_direction_;  // a step back along the cut sweeps nothing
+  CutTrail trail_;                      // the crack front the blade left behind (cut_trail.h)
 };
 
 }  // namespace softcut::cutting

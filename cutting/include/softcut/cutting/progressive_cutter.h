@@ -22,9 +22,10 @@
 // being cut that the tissue's motion took off the blade (no front point, no new cut edge)
 // freezes into its partial class, as on withdraw().
 //
-// Same limits as cut_through (mes_through_cut.h): degenerate contacts refused
-// (std::runtime_error, mesh untouched), no blade tip inside a tet. An edge crossed again by a
-// later step (blade reversal) keeps its first point.
+// Same limits as cut_through (mes_through_cut.h): a tet left in a state the machine cannot
+// represent is refused (std::runtime_error, mesh untouched). A blade shorter than the tissue cuts
+// down to its tip, whose path stays crack front until withdraw() (cut_trail.h). An edge crossed
+// again by a later step (blade reversal) keeps its first point.
 
 #include <chrono>
 #include <map>
@@ -33,6 +34,7 @@
 #include <vector>
 
 #include "softcut/cutting/blade.h"
+#include "softcut/cutting/cut_trail.h"
 #include "softcut/cutting/incision.h"
 #include "softcut/cutting/mes_through_cut.h"
 #include "softcut/cutting/spatial_grid.h"
@@ -153,6 +155,7 @@ class ProgressiveCutter {
   std::map<fem::FaceKey, fem::NodeId> front_nodes_;  // current temporary front nodes
   CutterCounters totals_;
   CuttingDirection cutting_direction_;  // a step back along the cut sweeps nothing
+  CutTrail trail_;                      // the crack front the blade left behind (cut_trail.h)
 };
 
 }  // namespace softcut::cutting
