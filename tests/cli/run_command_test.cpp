@@ -289,6 +289,19 @@ TEST_F(ExtremeScene, ABladeOneMicrometreOffTheNodeLayerCutsThroughWithSlivers) {
   expect_cut_through_with_slivers();
 }
 
+// A blade shorter than the beam is wide descends through it (cutting/README.md, "The blade tip"):
+// its tip's path ends the cut, so the beam is slit through its height but stays one piece, and
+// every cut is verified against a rebuild like the through-cuts.
+TEST_F(ExtremeScene, ABladeShorterThanTheBeamSlitsItAndLeavesItInOnePiece) {
+  run_to_completion("beam-slit-cut.json", "1.1");
+  auto metrics = read_metrics(out_ / "metrics.csv");
+  expect_verified_cuts(metrics);
+  expect_energy_bounded(metrics);
+  const auto info = last_frame_info();
+  EXPECT_EQ(info["valid"], true);
+  EXPECT_EQ(info["components"], 1);
+}
+
 // The scene flag reaches the simulation: fem.update=verify on beam-cut fills the verification
 // columns; the default (local) leaves them empty.
 TEST_F(RunCommand, TheFemUpdateFlagSelectsVerification) {

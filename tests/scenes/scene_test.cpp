@@ -208,7 +208,8 @@ TEST(Scene, MissingMeshFileIsNamed) {
 
 TEST(Scene, ShippedScenesAreValid) {
   for (const char* name : {"kidney-hybrid-cut.json", "beam-sag.json", "beam-cut.json", "extreme-nu0499.json",
-                           "extreme-stiff.json", "extreme-grazing-cut.json", "extreme-near-grazing-cut.json"}) {
+                           "extreme-stiff.json", "extreme-grazing-cut.json", "extreme-near-grazing-cut.json",
+                           "beam-slit-cut.json"}) {
     SCOPED_TRACE(name);
     const Scene scene = load_scene(testing::source_dir() / "scenes" / name);
     EXPECT_FALSE(scene.name.empty());
