@@ -88,7 +88,39 @@ SweptSurface sweep(const BladePose& from, const BladePose& to) {
   return surface;
 }
 
-std::optional<BladePose> CuttingDirection::sweep_start(const BladePose& from, const BladePose& to) {
+namespace {
+
+// Whether two poses are the same up to rounding: every point within 1e-9 of the larger pose
+// size (its largest coordinate magnitude plus its extent).
+bool same_pose_but_rounding(const BladePose& a, const BladePose& b) {
+  if (a.points.size() != b.points.size()) return false;
+  Eigen::AlignedBox3d box;
+  box.setEmpty();
+  double magnitude = 0.0;
+  for (const Vec3& p : a.points) {
+    box.extend(p);
+    magnitude = std::max(magnitude, p.cwiseAbs().maxCoeff());
+  }
+  const double tolerance = 1e-9 * (magnitude + box.sizes().norm());
+  for (std::size_t i = 0; i < a.points.size(); ++i)
+    if ((a.points[i] - b.points[i]).norm() > tolerance) return false;
+  return true;
+}
+
+}  // namespace
+
+std::optional<BladePose> CuttingDirection::sweep_start(const BladePose& given_from, const BladePose& to) {
+  // Continue exactly from where the last step left the blade when `given_from` is that pose.
+  const BladePose& from =
+      last_to_ && last_to_->points != given_from.points && same_pose_but_rounding(*last_to_, given_from)
+          ? *last_to_
+          : given_from;
+  const std::optional<BladePose> start = sweep_start_from(from, to);
+  last_to_ = to;
+  return start;
+}
+
+std::optional<BladePose> CuttingDirection::sweep_start_from(const BladePose& from, const BladePose& to) {
   if (from.points.size() != to.points.size()) return from;
   const std::size_t count = from.points.size();
   const bool directed = last_motion_.size() == count;

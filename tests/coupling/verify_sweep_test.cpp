@@ -3,7 +3,9 @@
 // update must agree with a rebuild from scratch (Simulation throws FemUpdateMismatch if not), the
 // mesh must validate and the state stay finite. Each incision is a straight blade, longer than
 // the mesh, on a random plane near the middle, entering from outside to a random depth (partial
-// or through) and withdrawn.
+// or through) and withdrawn. Two more incisions per case use a blade shorter than the mesh, whose
+// tip stops near the middle, so the path of the tip ends the cut (cutting/README.md, "The blade
+// tip").
 
 #include <gtest/gtest.h>
 
@@ -25,6 +27,7 @@ namespace softcut::coupling {
 namespace {
 
 constexpr int kIncisionsPerCase = 4;
+constexpr int kShortBladeIncisionsPerCase = 2;
 constexpr int kStepsPerIncision = 14;  // 10 steps of blade travel, withdrawn, 4 more
 
 struct Bounds {
@@ -45,7 +48,10 @@ Bounds bounds_of(const fem::TetMesh& mesh) {
 // A random incision: the blade edge along `along`, sweeping along `travel` (both perpendicular
 // to the random cut normal), from outside the bounding sphere to a depth between 40% and 120%
 // of the diameter (beyond 100% the cut goes through).
-CutterSetup random_incision(const Bounds& bounds, const std::string& variant, std::mt19937& rng) {
+// With `short_blade`, the blade's second end (its tip) stops within a fifth of the radius of the
+// line through the cut plane's centre instead of beyond the mesh.
+CutterSetup random_incision(const Bounds& bounds, const std::string& variant, std::mt19937& rng,
+                            bool short_blade = false) {
   std::normal_distribution<double> gaussian;
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const fem::Vec3 centre = 0.5 * (bounds.min + bounds.max);
@@ -57,7 +63,8 @@ CutterSetup random_incision(const Bounds& bounds, const std::string& variant, st
   const double depth = (0.4 + 0.8 * unit(rng)) * 2.0 * radius;
   CutterSetup cutter;
   cutter.variant = variant;
-  cutter.blade_edge = {through - 1.5 * radius * along, through + 1.5 * radius * along};
+  const double tip = short_blade ? (unit(rng) - 0.5) * 0.4 * radius : 1.5 * radius;
+  cutter.blade_edge = {through - 1.5 * radius * along, through + tip * along};
   const fem::Vec3 start = -1.05 * radius * travel;
   cutter.keyframes = {BladeKeyframe{0.0, start, Eigen::Quaterniond::Identity()},
                       BladeKeyframe{0.1, fem::Vec3(start + depth * travel), Eigen::Quaterniond::Identity()}};
@@ -77,7 +84,7 @@ TEST_P(VerifySweep, RandomIncisionsMatchARebuildAfterEveryCut) {
   std::mt19937 rng(20261212);
   int cut_steps = 0;
   double largest_matrix_difference = 0.0, largest_solution_difference = 0.0;
-  for (int incision = 0; incision < kIncisionsPerCase; ++incision) {
+  for (int incision = 0; incision < kIncisionsPerCase + kShortBladeIncisionsPerCase; ++incision) {
     SCOPED_TRACE("incision " + std::to_string(incision));
     SimulationSetup setup;
     // Soft tissue (E = 3e4 Pa, rho = 1000) scaled to the mesh: the sag rho g L / E stays small.
@@ -97,7 +104,8 @@ TEST_P(VerifySweep, RandomIncisionsMatchARebuildAfterEveryCut) {
     setup.integrator_options.linear_solver_options.relative_tolerance = 1e-10;
     setup.dt = 0.01;
     setup.fem_update = FemUpdate::verify;
-    setup.cutter = random_incision(bounds, incision % 2 == 0 ? "hybrid" : "progressive-ss-shortcut", rng);
+    setup.cutter = random_incision(bounds, incision % 2 == 0 ? "hybrid" : "progressive-ss-shortcut", rng,
+                                   incision >= kIncisionsPerCase);
     Simulation simulation(fem::TetMesh(original), setup);
     for (int step = 1; step <= kStepsPerIncision; ++step) {
       StepMetrics m;

@@ -3,6 +3,7 @@
 // forward step sweeps from the retracted pose over the cut already made into new tissue.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -77,6 +78,22 @@ TEST(BladeReversal, AStepSweepsFromThePoseTheBladeRetractedFrom) {
   EXPECT_FALSE(direction.sweep_start(at(1.5, 1), at(1.5, 0.2)));  // back against the sideways motion
   direction.reset();
   EXPECT_EQ(direction.sweep_start(at(1.5, 0.2), at(0, 0))->points, at(1.5, 0.2).points);
+}
+
+// A step whose first pose is the last step's last one up to rounding sweeps from that pose exactly
+// (so the strips share their edge and the paths of the blade's ends join); a real jump of the
+// blade is swept from where the caller put it.
+TEST(CuttingDirection, AStepFromTheLastPoseUpToRoundingSweepsFromItExactly) {
+  CuttingDirection direction;
+  const BladePose first = tilted_blade(0.1), second = tilted_blade(0.3), third = tilted_blade(0.5);
+  ASSERT_EQ(direction.sweep_start(first, second)->points, first.points);
+  BladePose rounded = second;
+  for (Vec3& point : rounded.points) point.y() = std::nextafter(std::nextafter(point.y(), 2.0), 2.0);
+  ASSERT_NE(rounded.points, second.points);
+  EXPECT_EQ(direction.sweep_start(rounded, third)->points, second.points);
+  BladePose jumped = third;
+  for (Vec3& point : jumped.points) point.y() += 1e-3;
+  EXPECT_EQ(direction.sweep_start(jumped, tilted_blade(0.7))->points, jumped.points);
 }
 
 }  // namespace

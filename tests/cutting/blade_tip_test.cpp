@@ -154,6 +154,31 @@ TEST(BladeTip, AStabIncisionEntersFromAboveAndRunsAtDepth) {
     }
 }
 
+// Poses computed the way a caller often does, the end of step k as y0 + h and the start of step
+// k + 1 as -0.45 + (k + 1) h, differ by an ulp; here the tip then ends step 5 an ulp beyond the
+// node layer y = 0.75 and starts step 6 another ulp beyond it, so neither path of the tip crossed
+// the face there and a tet held one front point (refused). The cutters continue from the pose
+// the last step ended at when the new one is the same up to rounding (CuttingDirection).
+TEST(BladeTip, PosesThatDifferByRoundingBetweenStepsJoinTheTipsPath) {
+  const auto blade = [](double y) {
+    auto on_plane = [](double y_at, double z) { return Vec3(0.52 - 0.2 * y_at + 0.05 * z, y_at, z); };
+    return BladePose{{on_plane(y, 0.43), on_plane(y, 1.6)}};
+  };
+  for (const CutterVariant variant : kStateVariants) {
+    fem::TetMesh mesh = box_mesh(4);
+    const double volume = mesh.total_volume();
+    Cutter cutter(variant, mesh);
+    for (int k = 0; k < 9; ++k) {
+      const double y0 = -0.45 + 0.2 * k, y1 = y0 + 0.2;
+      ASSERT_NO_THROW(cutter.step(blade(y0), blade(y1))) << to_string(variant) << " step " << k;
+      ASSERT_NO_FATAL_FAILURE(expect_valid(mesh, volume, std::string(to_string(variant)) + " step " + std::to_string(k)));
+    }
+    cutter.withdraw();
+    EXPECT_TRUE(mesh.validate().empty());
+    EXPECT_EQ(mesh.connected_components().count, 1);
+  }
+}
+
 // The same short blade's whole sweep cut in one step (cut_through, non-progressive MES): the
 // tip's path is the front of a partial cut, so every tet along it is left in a partial class.
 TEST(BladeTip, OneStepCutOfAShortBladeLeavesAPartialCutDownToItsTip) {

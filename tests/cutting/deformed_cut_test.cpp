@@ -230,6 +230,40 @@ TEST(DeformedCut, ProgressiveCutOfAGrowingBendFollowsTheBladeInTheDeformedShape)
 // The blade is inside the box when the body moves away from it (a large rigid motion between
 // steps): the tets it was cutting no longer meet it and no new edge was crossed, so they freeze
 // into their partial classes, as on withdraw, instead of the step being refused.
+// A blade shorter than the box (its tip at z = 0.43) stepped across the sheared box: the path of
+// its tip is front kept as weights on faces (cut_trail.h), which an affine deformation keeps, so
+// after every step the cut equals the rest cut of the pulled-back blade: the same tet and node
+// counts, the same rest positions of the new nodes up to rounding (1e-12, O(1) coordinates).
+TEST(DeformedCut, AShortBladeInTheShearedBoxCutsLikeThePulledBackBladeInTheRestBox) {
+  const auto short_blade = [](double y) {
+    auto on_plane = [](double y_at, double z) { return Vec3(0.52 + 0.1 * y_at + 0.05 * z, y_at, z); };
+    return BladePose{{on_plane(y, 0.43), on_plane(y, 1.6)}};
+  };
+  fem::TetMesh mesh = box_4(), reference = box_4();
+  ProgressiveCutter deformed_cutter(mesh, ShortcutMode::off, map_nodes(mesh, sheared));
+  ProgressiveCutter rest_cutter(reference, ShortcutMode::off);
+  int face_points = 0;
+  for (int k = 0; k < 9; ++k) {
+    const double y0 = -0.43 + 0.2 * k, y1 = y0 + 0.2;  // off the node layers y = 0.25 i
+    const CutStepReport report = deformed_cutter.step(short_blade(y0), short_blade(y1), map_nodes(mesh, sheared));
+    rest_cutter.step(mapped(short_blade(y0), unsheared), mapped(short_blade(y1), unsheared));
+    ASSERT_TRUE(mesh.validate().empty()) << "step " << k;
+    ASSERT_EQ(mesh.num_tets(), reference.num_tets()) << "step " << k;
+    ASSERT_EQ(mesh.num_nodes(), reference.num_nodes()) << "step " << k;
+    for (std::size_t n = 0; n < mesh.num_nodes(); ++n) {
+      const auto node = static_cast<fem::NodeId>(n);
+      ASSERT_LT((mesh.rest_position(node) - reference.rest_position(node)).norm(), 1e-12) << "node " << n;
+    }
+    for (const CutNode& n : report.change.new_nodes) face_points += n.kind == PatternNodeKind::face_point;
+  }
+  deformed_cutter.withdraw();
+  rest_cutter.withdraw();
+  EXPECT_TRUE(mesh.validate().empty());
+  EXPECT_EQ(mesh.num_tets(), reference.num_tets());
+  EXPECT_EQ(mesh.connected_components().count, 1);
+  EXPECT_GT(face_points, 0);  // the tip's path and the blade left crack tips
+}
+
 TEST(DeformedCut, TetsTheTissueMovesOffTheBladeFreezeIntoPartialCuts) {
   fem::TetMesh mesh = box_4();
   const double volume = mesh.total_volume();

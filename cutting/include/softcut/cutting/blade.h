@@ -60,17 +60,25 @@ class CuttingDirection {
   // The pose the step from -> to sweeps from: `from` for a forward step (whose motion then
   // becomes the cutting direction, if it moved), the pose the blade retracted from for the step
   // that takes it beyond that pose again, nothing for a retraction or a step still behind it.
+  // A `from` that differs from the last step's `to` by rounding only (every point within 1e-9
+  // of the pose's size: the same pose computed twice, e.g. y0 + h against y0 + (k + 1) h) is
+  // taken as that `to`, so consecutive strips share their edge exactly and the paths of the
+  // blade's ends join (cut_trail.h: a gap of an ulp can let a path pass a face unseen).
   // Poses of different point counts are swept as they are (sweep() rejects them).
   std::optional<BladePose> sweep_start(const BladePose& from, const BladePose& to);
   // A withdrawn blade starts a new cut: no direction yet.
   void reset() {
     last_motion_.clear();
     resume_from_.reset();
+    last_to_.reset();
   }
 
  private:
+  std::optional<BladePose> sweep_start_from(const BladePose& from, const BladePose& to);
+
   std::vector<Vec3> last_motion_;       // per blade point, its motion in the last forward step
   std::optional<BladePose> resume_from_;  // the pose the blade retracted from
+  std::optional<BladePose> last_to_;      // where the last step left the blade
 };
 
 }  // namespace softcut::cutting
