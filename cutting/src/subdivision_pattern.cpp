@@ -1,8 +1,13 @@
 #include "softcut/cutting/subdivision_pattern.h"
 
 #include <algorithm>
+#include <cstdint>
+#include <mutex>
 #include <set>
+#include <shared_mutex>
 #include <stdexcept>
+#include <unordered_map>
+#include <vector>
 
 #include "softcut/cutting/canonical_form.h"
 
@@ -16,6 +21,60 @@ void check_distinct(const fem::TetNodes& tet, const char* where) {
         throw std::invalid_argument(std::string(where) + ": the tet repeats node " +
                                     std::to_string(tet[i]) + " (local vertices " +
                                     std::to_string(i) + " and " + std::to_string(j) + ")");
+}
+
+// The pattern in the tet's local labels when its local vertices' global ids rank as
+// `local_rank` (0 = lowest): all the global ids decide is the quad diagonals.
+SubdivisionPattern pattern_for_rank(PatternFamily family, const CutState& state,
+                                    const std::array<int, 4>& local_rank) {
+  const CanonicalForm canonical = canonicalize(state);
+  // Canonical vertex u is the tet's local vertex from_canonical.vertex(u).
+  const TetPermutation from_canonical = canonical.to_canonical.inverse();
+  std::array<int, 4> rank{};
+  for (int u = 0; u < kTetVertexCount; ++u)
+    rank[static_cast<std::size_t>(u)] = local_rank[static_cast<std::size_t>(from_canonical.vertex(u))];
+  SubdivisionPattern result = canonical_pattern(family, canonical.state, rank);
+  for (auto& sub_tet : result.tets) {
+    for (PatternNode& node : sub_tet) node = permuted(node, from_canonical);
+    // A mirror turns every sub-tet inside out; swapping two nodes turns it back.
+    if (canonical.mirrored) std::swap(sub_tet[2], sub_tet[3]);
+  }
+  return result;
+}
+
+// Key of a (family, labelled state, local rank) triple: 1 + 15 + 8 bits.
+std::uint32_t pattern_key(PatternFamily family, const CutState& state, const std::array<int, 4>& local_rank) {
+  std::uint32_t rank_bits = 0;
+  for (int r : local_rank) rank_bits = rank_bits << 2 | static_cast<std::uint32_t>(r);
+  return (family == PatternFamily::mes ? 1u << 23 : 0u) | static_cast<std::uint32_t>(state.code()) << 8 | rank_bits;
+}
+
+// The patterns made so far, shared by every cutter of the process (there are at most about 3000:
+// the 72 valid labelled states, MES for the end states only, times the 24 orders of a tet's
+// ids). A cutter asks for one per tet it re-subdivides, and canonicalising the state and building
+// the canonical pattern each time was a fifth of a hybrid step. Filled on demand rather than all
+// at once, so the first cut does not pay for all of them (about 20 ms); readers share the lock.
+class PatternCache {
+ public:
+  template <class Make>
+  SubdivisionPattern get(std::uint32_t key, Make&& make) {
+    {
+      std::shared_lock lock(mutex_);
+      if (const auto found = patterns_.find(key); found != patterns_.end()) return found->second;
+    }
+    SubdivisionPattern made = make();  // throws for a state without a pattern: nothing is kept
+    std::unique_lock lock(mutex_);
+    return patterns_.emplace(key, std::move(made)).first->second;
+  }
+
+ private:
+  std::shared_mutex mutex_;
+  std::unordered_map<std::uint32_t, SubdivisionPattern> patterns_;
+};
+
+PatternCache& pattern_cache() {
+  static PatternCache cache;
+  return cache;
 }
 
 }  // namespace
@@ -43,26 +102,17 @@ fem::NodeId quad_diagonal_vertex(fem::NodeId a, fem::NodeId b) {
 SubdivisionPattern pattern(PatternFamily family, const CutState& state, const fem::TetNodes& tet) {
   const char* where = family == PatternFamily::mes ? "mes_pattern" : "ss_pattern";
   check_distinct(tet, where);
-  if (const CutDefect defect = find_defect(state); defect != CutDefect::none)
-    throw std::invalid_argument(std::string(where) + ": state " + to_string(state) +
-                                " is invalid (" + std::string(to_string(defect)) + ")");
-  const CanonicalForm canonical = canonicalize(state);
-  // Canonical vertex u is the tet's local vertex from_canonical.vertex(u).
-  const TetPermutation from_canonical = canonical.to_canonical.inverse();
-  std::array<int, 4> rank{};
-  for (int u = 0; u < kTetVertexCount; ++u)
-    for (int w = 0; w < kTetVertexCount; ++w)
-      if (tet[static_cast<std::size_t>(from_canonical.vertex(w))] <
-          tet[static_cast<std::size_t>(from_canonical.vertex(u))])
-        ++rank[static_cast<std::size_t>(u)];
-
-  SubdivisionPattern result = canonical_pattern(family, canonical.state, rank);
-  for (auto& sub_tet : result.tets) {
-    for (PatternNode& node : sub_tet) node = permuted(node, from_canonical);
-    // A mirror turns every sub-tet inside out; swapping two nodes turns it back.
-    if (canonical.mirrored) std::swap(sub_tet[2], sub_tet[3]);
-  }
-  return result;
+  // The rank of each local vertex among the tet's global ids.
+  std::array<int, 4> local_rank{};
+  for (std::size_t v = 0; v < tet.size(); ++v)
+    for (std::size_t w = 0; w < tet.size(); ++w)
+      if (tet[w] < tet[v]) ++local_rank[v];
+  return pattern_cache().get(pattern_key(family, state, local_rank), [&] {
+    if (const CutDefect defect = find_defect(state); defect != CutDefect::none)
+      throw std::invalid_argument(std::string(where) + ": state " + to_string(state) +
+                                  " is invalid (" + std::string(to_string(defect)) + ")");
+    return pattern_for_rank(family, state, local_rank);  // throws for MES of a cutting state
+  });
 }
 
 SubdivisionPattern mes_pattern(const CutState& end_state, const fem::TetNodes& tet) {
