@@ -20,22 +20,12 @@ class CholmodSolver final : public LinearSolver {
 
   std::string_view name() const override { return "cholmod"; }
 
-  void setup(const SparseMatrix& matrix) override {
-    if (!matrix.isCompressed() || matrix.rows() != matrix.cols())
-      throw std::invalid_argument("cholmod: need a square compressed matrix");
-    matrix_ = &matrix;
-    // changed() also records the new pattern, so it is evaluated first.
-    const bool same_pattern = !pattern_.changed(matrix) && !analysis_outdated_;
-    if (pending_change_) {
-      pending_change_ = false;
-      if (modify_factor_for(matrix)) return;
-      ++counters_.full_refactorizations;
-    } else if (same_pattern && factor_.valid() && same_values(matrix)) {
-      ++counters_.unchanged_matrix_reuses;
-      return;
-    }
-    factorize(matrix, same_pattern);
-  }
+  // CHOLMOD reads the CSC upper triangle (stype +1) of either storage, i.e. the CSR lower one
+  // (cholmod_factor_update.cpp says why upper): a full matrix and its lower triangle give the
+  // same factor, and the lower one is copied into CHOLMOD's matrix at half the cost.
+  bool accepts(SymmetricStorage) const override { return true; }
+  void setup(const SparseMatrix& matrix) override { prepare(matrix, SymmetricStorage::full); }
+  void setup_lower_triangle(const SparseMatrix& lower) override { prepare(lower, SymmetricStorage::lower_triangle); }
 
   LinearSolveReport solve(const Eigen::VectorXd& rhs, Eigen::VectorXd& solution) override {
     if (!factor_.valid() || matrix_ == nullptr)
@@ -44,7 +34,7 @@ class CholmodSolver final : public LinearSolver {
     if (!rhs.allFinite()) throw LinearSolverError("cholmod: the right-hand side is not finite");
     factor_.solve(rhs, solution);
     ++counters_.solves;
-    const double residual = checked_relative_residual("cholmod", *matrix_, rhs, solution);
+    const double residual = checked_relative_residual("cholmod", *matrix_, storage_, rhs, solution);
     return {.converged = true, .iterations = 1, .relative_residual = residual};
   }
 
@@ -71,13 +61,39 @@ class CholmodSolver final : public LinearSolver {
   }
 
  private:
+  void prepare(const SparseMatrix& matrix, SymmetricStorage storage) {
+    if (!matrix.isCompressed() || matrix.rows() != matrix.cols())
+      throw std::invalid_argument("cholmod: need a square compressed matrix");
+    matrix_ = &matrix;
+    storage_ = storage;
+    // changed() also records the new pattern, so it is evaluated first.
+    const bool same_pattern = !pattern_.changed(matrix) && !analysis_outdated_;
+    if (pending_change_) {
+      pending_change_ = false;
+      if (modify_factor_for(matrix)) return;
+      ++counters_.full_refactorizations;
+    } else if (same_pattern && factor_.valid() && same_values(matrix)) {
+      ++counters_.unchanged_matrix_reuses;
+      return;
+    }
+    factorize(matrix, same_pattern);
+  }
+
+
   // After a topology change: if `matrix` equals the factorised one outside the changed rows, the
   // factor is modified in place; false if a full factorisation is needed instead.
   bool modify_factor_for(const SparseMatrix& matrix) {
     if (!options_.modify_factor_in_place || change_.all_rows_changed || !factor_.valid()) return false;
     const double tolerance = kUnchangedEntryTolerance * factorised_.diagonal().cwiseAbs().maxCoeff();
     if (!equal_outside_rows(factorised_, matrix, change_.changed_rows, tolerance)) return false;
-    if (factor_.modify(matrix, change_.changed_rows) != FactorModification::modified) return false;
+    // The modification reads whole rows (each changed row's entries right of the diagonal too).
+    const FactorModification done =
+        storage_ == SymmetricStorage::full
+            ? factor_.modify(matrix, change_.changed_rows)
+            : factor_.modify(SparseMatrix(Eigen::SparseMatrix<double, Eigen::ColMajor, int>(
+                                 matrix.selfadjointView<Eigen::Lower>())),
+                             change_.changed_rows);
+    if (done != FactorModification::modified) return false;
     ++counters_.factor_modifications;
     counters_.rows_modified += static_cast<int>(change_.changed_rows.size());
     factorised_ = matrix;
@@ -109,6 +125,7 @@ class CholmodSolver final : public LinearSolver {
   ModifiableCholmodFactor factor_{"cholmod", FactorModificationLimits{.max_cost_ratio = options_.max_modification_cost_ratio}};
   SparseMatrix factorised_;  // the matrix the factor is of (compared with the next ones)
   const SparseMatrix* matrix_ = nullptr;
+  SymmetricStorage storage_ = SymmetricStorage::full;  // of matrix_ and factorised_
   PatternMemory pattern_;
   bool analysis_outdated_ = false;
   bool pending_change_ = false;

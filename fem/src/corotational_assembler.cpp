@@ -23,6 +23,51 @@ constexpr int kMaxAssemblyThreads = 64;
 // 104k); below the threshold, one chunk per thread.
 constexpr int kChunksPerThread = 4;
 constexpr std::size_t kMinTetsPerChunk = 2048;
+
+// The lower-triangle part of local node a's rows of one lane's element matrix (layout in
+// StiffnessPattern): the full 3 x 3 blocks of the tet's nodes with a smaller id than node a's,
+// then the lower half of the diagonal block (6 entries). A node b is below a when its id is;
+// the blocks are visited in the order of the tet's nodes sorted by id (ranks from branch-free
+// comparisons), so that the loop over them has a trip count fixed by a's rank instead of a
+// data-dependent branch per block. Each entry still receives the tets in increasing id order,
+// and the values added are those the full scatter adds to the same entries: the result is
+// bitwise the lower triangle of the full assembly's.
+inline void scatter_lower_triangle(const StiffnessPattern& pattern, double* values, const CorotationalTetBatch& batch,
+                                   int lane, const TetNodes& nodes, int a, bool first_use,
+                                   const std::array<int, 16>& block_columns) {
+  const NodeId node = nodes[a];
+  double* const row0 = values + pattern.lower_node_offset(node);
+  const std::ptrdiff_t width = pattern.lower_block_width(node);
+  double* const row1 = row0 + width + 1;
+  double* const row2 = row1 + width + 2;
+  if (first_use) std::fill(row0, row0 + 3 * width + 6, 0.0);
+  std::array<int, 4> sorted{};  // local nodes in increasing id order
+  int rank_of_a = 0;
+  for (int b = 0; b < 4; ++b) {
+    int rank = 0;
+    for (int c = 0; c < 4; ++c) rank += nodes[c] < nodes[b] ? 1 : 0;
+    sorted[static_cast<std::size_t>(rank)] = b;
+    if (b == a) rank_of_a = rank;
+  }
+  for (int q = 0; q < rank_of_a; ++q) {
+    const int b = sorted[static_cast<std::size_t>(q)];
+    const std::ptrdiff_t column = block_columns[static_cast<std::size_t>(4 * a + b)];
+    for (int l = 0; l < 3; ++l) {
+      const int element_column = 12 * (3 * b + l) + 3 * a;
+      row0[column + l] += batch.stiffness[element_column][lane];
+      row1[column + l] += batch.stiffness[element_column + 1][lane];
+      row2[column + l] += batch.stiffness[element_column + 2][lane];
+    }
+  }
+  // Diagonal block (column 3 s_i = width): entry (k, l) for l <= k.
+  const int diagonal_column = 12 * (3 * a) + 3 * a;  // element entry (3 a, 3 a)
+  row0[width] += batch.stiffness[diagonal_column][lane];
+  row1[width] += batch.stiffness[diagonal_column + 1][lane];
+  row1[width + 1] += batch.stiffness[diagonal_column + 12 + 1][lane];
+  row2[width] += batch.stiffness[diagonal_column + 2][lane];
+  row2[width + 1] += batch.stiffness[diagonal_column + 12 + 2][lane];
+  row2[width + 2] += batch.stiffness[diagonal_column + 24 + 2][lane];
+}
 }  // namespace
 
 struct CorotationalAssembler::AssemblyTeam {
@@ -200,10 +245,20 @@ void CorotationalAssembler::assemble_forces(const Eigen::VectorXd& positions,
 
 void CorotationalAssembler::assemble_tangent(const Eigen::VectorXd& positions, StiffnessMode mode,
                                              ElasticForces& out, SparseMatrix& stiffness) const {
-  if (stiffness.rows() != pattern_.num_dofs() || stiffness.nonZeros() != pattern_.num_entries())
+  assemble_tangent(positions, mode, out, SymmetricStorage::full, stiffness);
+}
+
+void CorotationalAssembler::assemble_tangent(const Eigen::VectorXd& positions, StiffnessMode mode,
+                                             ElasticForces& out, SymmetricStorage storage,
+                                             SparseMatrix& stiffness) const {
+  if (stiffness.rows() != pattern_.num_dofs() || stiffness.nonZeros() != pattern_.num_entries(storage))
     throw std::invalid_argument(
         "CorotationalAssembler::assemble_tangent: stiffness matrix does not have the pattern");
-  assemble<true>(positions, mode, out, TangentOutputs{.values = stiffness.valuePtr()});
+  const TangentOutputs tangent{.values = stiffness.valuePtr()};
+  if (storage == SymmetricStorage::full)
+    assemble<true, SymmetricStorage::full>(positions, mode, out, tangent);
+  else
+    assemble<true, SymmetricStorage::lower_triangle>(positions, mode, out, tangent);
 }
 
 void CorotationalAssembler::assemble_weighted_tangent(const Eigen::VectorXd& positions,
@@ -211,7 +266,17 @@ void CorotationalAssembler::assemble_weighted_tangent(const Eigen::VectorXd& pos
                                                       double weight, ElasticForces& out,
                                                       SparseMatrix& weighted_stiffness,
                                                       Eigen::VectorXd& weighted_stiffness_times_velocity) const {
-  if (weighted_stiffness.rows() != pattern_.num_dofs() || weighted_stiffness.nonZeros() != pattern_.num_entries())
+  assemble_weighted_tangent(positions, velocity, mode, weight, out, SymmetricStorage::full, weighted_stiffness,
+                            weighted_stiffness_times_velocity);
+}
+
+void CorotationalAssembler::assemble_weighted_tangent(const Eigen::VectorXd& positions,
+                                                      const Eigen::VectorXd& velocity, StiffnessMode mode,
+                                                      double weight, ElasticForces& out, SymmetricStorage storage,
+                                                      SparseMatrix& weighted_stiffness,
+                                                      Eigen::VectorXd& weighted_stiffness_times_velocity) const {
+  if (weighted_stiffness.rows() != pattern_.num_dofs() ||
+      weighted_stiffness.nonZeros() != pattern_.num_entries(storage))
     throw std::invalid_argument(
         "CorotationalAssembler::assemble_weighted_tangent: matrix does not have the pattern");
   if (velocity.size() != pattern_.num_dofs())
@@ -219,13 +284,16 @@ void CorotationalAssembler::assemble_weighted_tangent(const Eigen::VectorXd& pos
                                 std::to_string(velocity.size()) + " entries, expected " +
                                 std::to_string(pattern_.num_dofs()));
   weighted_stiffness_times_velocity.resize(pattern_.num_dofs());  // every entry written by assemble
-  assemble<true>(positions, mode, out,
-                 TangentOutputs{.values = weighted_stiffness.valuePtr(), .weight = weight,
-                                .velocity = velocity.data(),
-                                .stiffness_times_velocity = weighted_stiffness_times_velocity.data()});
+  const TangentOutputs tangent{.values = weighted_stiffness.valuePtr(), .weight = weight,
+                               .velocity = velocity.data(),
+                               .stiffness_times_velocity = weighted_stiffness_times_velocity.data()};
+  if (storage == SymmetricStorage::full)
+    assemble<true, SymmetricStorage::full>(positions, mode, out, tangent);
+  else
+    assemble<true, SymmetricStorage::lower_triangle>(positions, mode, out, tangent);
 }
 
-template <bool with_stiffness>
+template <bool with_stiffness, SymmetricStorage storage>
 void CorotationalAssembler::assemble(const Eigen::VectorXd& positions, StiffnessMode mode,
                                      ElasticForces& out, const TangentOutputs& tangent) const {
   const TetMesh& mesh = body_->mesh();
@@ -249,9 +317,12 @@ void CorotationalAssembler::assemble(const Eigen::VectorXd& positions, Stiffness
   for (NodeId node : idle_nodes_) {
     std::fill(forces + 3 * node, forces + 3 * node + 3, 0.0);
     if (with_velocity) std::fill(stiffness_times_velocity + 3 * node, stiffness_times_velocity + 3 * node + 3, 0.0);
-    if constexpr (with_stiffness) {
+    if constexpr (with_stiffness && storage == SymmetricStorage::full) {
       double* rows = stiffness_values + pattern_.node_offset(node);
       std::fill(rows, rows + 3 * pattern_.node_row_width(node), 0.0);
+    } else if constexpr (with_stiffness) {
+      double* rows = stiffness_values + pattern_.lower_node_offset(node);
+      std::fill(rows, rows + 3 * pattern_.lower_block_width(node) + 6, 0.0);
     }
   }
   const std::size_t num_chunks = chunks_.size();
@@ -304,7 +375,10 @@ void CorotationalAssembler::assemble(const Eigen::VectorXd& positions, Stiffness
             if (first_use) std::fill(node_product, node_product + 3, 0.0);
             for (int k3 = 0; k3 < 3; ++k3) node_product[k3] += batch.stiffness_times_velocity[3 * a + k3][lane];
           }
-          if constexpr (with_stiffness) {
+          if constexpr (with_stiffness && storage == SymmetricStorage::lower_triangle) {
+            scatter_lower_triangle(pattern_, stiffness_values, batch, lane, nodes, a, first_use,
+                                   pattern_.tet_block_columns(tet));
+          } else if constexpr (with_stiffness) {
             const auto& block_columns = pattern_.tet_block_columns(tet);
             double* const row0 = stiffness_values + pattern_.node_offset(node);
             const std::ptrdiff_t width = pattern_.node_row_width(node);

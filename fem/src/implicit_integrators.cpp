@@ -24,6 +24,14 @@ void record(const LinearSolveReport& solve, StepReport& report) {
 // eq. 16-18 with Rayleigh damping): with K and f at x_n,
 //   (M + h D + h^2 K) dv = h (f + f_ext - D v_n - h K v_n),  D = alpha M + beta K,
 //   v_{n+1} = v_n + dv,  x_{n+1} = x_n + h v_{n+1}.
+// The system matrix is assembled as its lower triangle alone when the linear solver accepts it
+// (LinearSolver::accepts): CHOLMOD (stype +1 on the CSC view), Eigen's LDL^T and incomplete
+// Cholesky (Eigen::Upper of the CSC view) and PCG's product (SymmetricProduct) all read the CSR
+// lower triangle of a full matrix anyway, so storing just that triangle costs them no copy or
+// transpose, while the assembly scatters 78 instead of 144 entries per tet and the matrix (and
+// CHOLMOD's copy of it) is half as large. Lower, not upper: CHOLMOD's supernodal factorisation
+// reads the CSC upper triangle with one permuted transpose (two from a lower one; see
+// cholmod_factor_update.cpp), and in each CSR row the diagonal then comes last.
 class LinearizedBackwardEuler final : public Integrator {
  public:
   explicit LinearizedBackwardEuler(const IntegratorOptions& options)
@@ -37,17 +45,30 @@ class LinearizedBackwardEuler final : public Integrator {
     velocity_change_.resize(0);
   }
   const LinearSolver* linear_solver() const override { return solver_.get(); }
+  // Stored in full whatever the solver was given: the lower triangle is expanded on the first
+  // call after a step (a copy, kept until the next step).
   const SparseMatrix* last_system_matrix() const override {
-    return solver_->counters().numeric_factorizations > 0 && matrix_.rows() > 0 ? &matrix_ : nullptr;
+    if (solver_->counters().numeric_factorizations == 0 || matrix_.rows() == 0) return nullptr;
+    if (storage_ == SymmetricStorage::full) return &matrix_;
+    if (!full_matrix_valid_) {
+      full_matrix_ = SparseMatrix(Eigen::SparseMatrix<double, Eigen::ColMajor, int>(matrix_.selfadjointView<Eigen::Lower>()));
+      full_matrix_valid_ = true;
+    }
+    return &full_matrix_;
   }
 
   StepReport step(const FemSystem& system, FemState& state, double dt) override {
     check_time_step(name(), dt);
     const auto& pattern = system.assembler().pattern();
-    if (pattern_id_ != pattern.pattern_id()) {
+    const SymmetricStorage storage = solver_->accepts(SymmetricStorage::lower_triangle)
+                                         ? SymmetricStorage::lower_triangle
+                                         : SymmetricStorage::full;
+    if (pattern_id_ != pattern.pattern_id() || storage != storage_ || matrix_.rows() == 0) {
       pattern_id_ = pattern.pattern_id();
-      matrix_ = pattern.make_matrix();
+      storage_ = storage;
+      matrix_ = pattern.make_matrix(storage);
     }
+    full_matrix_valid_ = false;
     StepReport report;
     ElasticForces forces;
     const double h = dt;
@@ -58,8 +79,8 @@ class LinearizedBackwardEuler final : public Integrator {
     // directly (K itself is never stored), then the mass is added (the diagonal, if lumped). The
     // rhs term h (beta + h) K v is W v.
     system.assembler().assemble_weighted_tangent(state.positions, v, system.stiffness_mode(), h * beta + h * h,
-                                                 forces, matrix_, weighted_stiffness_times_v_);
-    add_mass(system, 1.0 + h * alpha, matrix_);
+                                                 forces, storage, matrix_, weighted_stiffness_times_v_);
+    add_mass(system, 1.0 + h * alpha, matrix_, storage);
     report.inverted_tets = forces.inverted_tets;
     Eigen::VectorXd rhs = h * (forces.forces + system.external_forces() - alpha * system.mass().apply(v)) -
                           weighted_stiffness_times_v_;
@@ -73,10 +94,13 @@ class LinearizedBackwardEuler final : public Integrator {
       system.constraints().apply_positions(system.mesh(), state.time + h, target);
       for (int dof : constrained) prescribed(dof) = (target(dof) - state.positions(dof)) / h - v(dof);
     }
-    impose_dirichlet(pattern, constrained, prescribed, matrix_, rhs);
-    pin_isolated_dofs(pattern, matrix_, rhs);
+    impose_dirichlet(pattern, constrained, prescribed, matrix_, rhs, storage);
+    pin_isolated_dofs(pattern, matrix_, rhs, storage);
 
-    solver_->setup(matrix_);
+    if (storage == SymmetricStorage::lower_triangle)
+      solver_->setup_lower_triangle(matrix_);
+    else
+      solver_->setup(matrix_);
     if (velocity_change_.size() != rhs.size()) velocity_change_.setZero(rhs.size());
     record(solver_->solve(rhs, velocity_change_), report);
 
@@ -92,7 +116,10 @@ class LinearizedBackwardEuler final : public Integrator {
  private:
   std::unique_ptr<LinearSolver> solver_;
   TopologyChangeForwarder topology_changes_;
-  SparseMatrix matrix_;
+  SparseMatrix matrix_;                                 // A, stored as storage_
+  SymmetricStorage storage_ = SymmetricStorage::full;
+  mutable SparseMatrix full_matrix_;                    // A in full, made by last_system_matrix()
+  mutable bool full_matrix_valid_ = false;
   std::uint64_t pattern_id_ = 0;     // pattern the matrix was made for
   Eigen::VectorXd velocity_change_;  // warm start of iterative solvers
   Eigen::VectorXd weighted_stiffness_times_v_;  // (h beta + h^2) K v

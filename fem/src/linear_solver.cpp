@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <stdexcept>
 #include <string>
 
 #include "linear_solver_backends.h"
@@ -34,6 +35,13 @@ void LinearSystemChange::merge(const LinearSystemChange& later) {
   num_rows = later.num_rows;
 }
 
+void LinearSolver::setup_lower_triangle(const SparseMatrix& lower) {
+  (void)lower;
+  throw std::logic_error(std::string(name()) +
+                         ": setup_lower_triangle() on a solver that accepts full storage only "
+                         "(ask accepts(SymmetricStorage::lower_triangle) first)");
+}
+
 std::unique_ptr<LinearSolver> make_linear_solver(std::string_view name,
                                                  const LinearSolverOptions& options) {
   const LinearSolverFactory factory = registry().find(name, "make_linear_solver");
@@ -58,12 +66,15 @@ std::vector<std::string> linear_solver_names() { return registry().names(); }
 
 namespace detail {
 
-double checked_relative_residual(const char* solver, const SparseMatrix& matrix,
+double checked_relative_residual(const char* solver, const SparseMatrix& matrix, SymmetricStorage storage,
                                  const Eigen::VectorXd& rhs, const Eigen::VectorXd& solution) {
   if (!solution.allFinite())
     throw LinearSolverError(std::string(solver) + ": the solution is not finite");
   const double rhs_norm = rhs.norm();
-  const double residual = (rhs - matrix * solution).norm();
+  const Eigen::VectorXd product = storage == SymmetricStorage::full
+                                      ? Eigen::VectorXd(matrix * solution)
+                                      : Eigen::VectorXd(matrix.selfadjointView<Eigen::Lower>() * solution);
+  const double residual = (rhs - product).norm();
   return rhs_norm > 0.0 ? residual / rhs_norm : residual;
 }
 

@@ -13,11 +13,15 @@ std::unique_ptr<LinearSolver> make_pcg_jacobi_solver(const LinearSolverOptions& 
 std::unique_ptr<LinearSolver> make_pcg_incomplete_cholesky_solver(const LinearSolverOptions& options);
 std::unique_ptr<LinearSolver> make_pcg_constant_factor_solver(const LinearSolverOptions& options);
 
-// |b - A x| / |b|, or |A x| if b = 0. Throws LinearSolverError naming `solver` on a non-finite x.
-double checked_relative_residual(const char* solver, const SparseMatrix& matrix,
+// |b - A x| / |b|, or |A x| if b = 0, for `matrix` stored as `storage`. Throws LinearSolverError
+// naming `solver` on a non-finite x.
+double checked_relative_residual(const char* solver, const SparseMatrix& matrix, SymmetricStorage storage,
                                  const Eigen::VectorXd& rhs, const Eigen::VectorXd& solution);
 
-// The same CSR arrays read as a column-major matrix: equal to `matrix`, which is symmetric.
+// The same CSR arrays read as a column-major matrix: equal to `matrix`, which is symmetric, if
+// stored in full. Its upper triangle (Eigen::Upper) is the CSR lower triangle, which both storages
+// hold: the direct solvers and pcg-ic read that one, so a full matrix and its lower triangle give
+// them the same values.
 inline Eigen::Map<const Eigen::SparseMatrix<double, Eigen::ColMajor, int>> as_column_major(
     const SparseMatrix& matrix) {
   return {matrix.rows(), matrix.cols(), matrix.nonZeros(), matrix.outerIndexPtr(),

@@ -3,8 +3,9 @@
 //
 // Where the time goes (one backward Euler step of a 20k-dof beam, benchmarks/
 // step_breakdown_benchmark.cpp): the products A p, about 80% of a Jacobi PCG solve. They read
-// the lower triangle of the (symmetric, stored in full) matrix only (SymmetricProduct), on one
-// thread or, for large systems, on row chunks run by a team of threads (PcgSolver).
+// the lower triangle of the symmetric matrix only (SymmetricProduct), on one thread or, for large
+// systems, on row chunks run by a team of threads (PcgSolver). The matrix may be stored in full
+// or as its lower triangle (SymmetricStorage); pcg-jacobi and pcg-ic take both.
 
 #include <Eigen/IterativeLinearSolvers>
 
@@ -21,7 +22,8 @@
 namespace softcut::fem::detail {
 namespace {
 
-// y = A x for a symmetric A stored in full (CSR, sorted columns), from its lower triangle only:
+// y = A x for a symmetric A stored in full or as its lower triangle (CSR, sorted columns), from
+// its lower triangle only:
 // row i adds a_ij x_j to y_i and a_ij x_i to y_j for every j < i, and a_ii x_i to y_i. Half the
 // matrix is read, each entry read serving two multiply-adds. On the 20k-dof beam of the step
 // benchmark (778k entries) a product alone takes 0.40 ms against 0.52 ms for Eigen's product of
@@ -31,12 +33,14 @@ namespace {
 // and a_ji is taken as a_ij: the result equals A x to rounding for a matrix symmetric to
 // rounding (assembled ones are; the solvers' interface requires symmetry, and CHOLMOD reads one
 // triangle alone as well). A matrix that is not compressed or lacks a diagonal entry in some
-// row is multiplied by Eigen's product of the full matrix.
+// row is multiplied by Eigen's product (of the full matrix, or of the lower triangle's
+// selfadjoint view). apply_rows() reads whole rows: full storage only.
 class SymmetricProduct {
  public:
   // Finds the diagonal of every row (again only when the pattern changed).
-  void set_matrix(const SparseMatrix& matrix, bool pattern_changed) {
+  void set_matrix(const SparseMatrix& matrix, SymmetricStorage storage, bool pattern_changed) {
     matrix_ = &matrix;
+    storage_ = storage;
     if (!pattern_changed && analysed_rows_ == matrix.rows()) return;
     analysed_rows_ = matrix.rows();
     has_every_diagonal_ = find_diagonals(matrix);
@@ -135,7 +139,10 @@ class SymmetricProduct {
   void apply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const {
     const SparseMatrix& a = *matrix_;
     if (!has_every_diagonal_) {
-      y.noalias() = a * x;
+      if (storage_ == SymmetricStorage::full)
+        y.noalias() = a * x;
+      else
+        y.noalias() = a.selfadjointView<Eigen::Lower>() * x;
       return;
     }
     const int rows = static_cast<int>(a.rows());
@@ -175,6 +182,7 @@ class SymmetricProduct {
   }
 
   const SparseMatrix* matrix_ = nullptr;
+  SymmetricStorage storage_ = SymmetricStorage::full;
   std::vector<std::pair<int, int>> chunk_rows_;  // of the chunked product: rows [begin, end)
   std::vector<int> spill_begin_;                 // per chunk: the first row its spill covers
   std::vector<int> spill_offset_;                // per chunk: where its spill starts in spill_
@@ -195,6 +203,8 @@ class Preconditioner {
   virtual void apply(const Eigen::VectorXd& residual, Eigen::VectorXd& result) = 0;
   // D^-1 if P is the diagonal D (PCG then applies it inside its own passes), else null.
   virtual const Eigen::VectorXd* inverse_diagonal() const { return nullptr; }
+  // Whether compute() may be given the lower triangle alone (SymmetricStorage::lower_triangle).
+  virtual bool accepts_lower_triangle() const = 0;
   // The system changed (a cut): anything kept across compute() calls is out of date in the
   // rows the change names.
   virtual void invalidate(const LinearSystemChange& change) { (void)change; }
@@ -234,13 +244,14 @@ class JacobiPreconditioner final : public Preconditioner {
     result = inverse_diagonal_.cwiseProduct(residual);
   }
   const Eigen::VectorXd* inverse_diagonal() const override { return &inverse_diagonal_; }
+  bool accepts_lower_triangle() const override { return true; }  // reads the diagonal only
 
  private:
   std::vector<int> diagonal_position_;
   Eigen::VectorXd inverse_diagonal_;
 };
 
-// Eigen's IncompleteCholesky: the pattern of the lower triangle (plus Eigen's fill rule), AMD
+// Eigen's IncompleteCholesky: the pattern of the (CSR) lower triangle (plus Eigen's fill rule), AMD
 // ordering (computed once per pattern), and a diagonal shift that Eigen raises until the
 // factorisation succeeds. Building it costs far more than the PCG iterations it saves in one
 // solve (about 80 ms of CPU time against 2 ms per iteration on the 20k-dof beam of the step
@@ -277,6 +288,7 @@ class IncompleteCholeskyPreconditioner final : public Preconditioner {
   void apply(const Eigen::VectorXd& residual, Eigen::VectorXd& result) override {
     result = factor_.solve(residual);
   }
+  bool accepts_lower_triangle() const override { return true; }
   void invalidate(const LinearSystemChange& change) override {
     stale_ = true;
     if (change.pattern_changed) analysed_ = false;
@@ -292,7 +304,8 @@ class IncompleteCholeskyPreconditioner final : public Preconditioner {
 
  private:
   double refresh_growth_;
-  Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::AMDOrdering<int>> factor_;
+  // Eigen::Upper of the column-major view is the CSR lower triangle, which both storages hold.
+  Eigen::IncompleteCholesky<double, Eigen::Upper, Eigen::AMDOrdering<int>> factor_;
   bool analysed_ = false;   // the ordering is that of the current pattern
   bool built_ = false;      // factor_ holds a successful factorisation
   bool stale_ = false;      // rebuild at the next compute()
@@ -323,6 +336,8 @@ class ConstantFactorPreconditioner final : public Preconditioner {
   void apply(const Eigen::VectorXd& residual, Eigen::VectorXd& result) override {
     factor_.solve(residual, result);
   }
+  // Full storage only: the in-place modification of the factor reads whole rows of C.
+  bool accepts_lower_triangle() const override { return false; }
   void invalidate(const LinearSystemChange& change) override {
     if (!pending_change_) {
       change_ = change;
@@ -422,13 +437,13 @@ class PcgSolver final : public LinearSolver {
 
   std::string_view name() const override { return name_; }
 
-  void setup(const SparseMatrix& matrix) override {
-    if (matrix.rows() != matrix.cols()) throw std::invalid_argument(name_ + ": matrix is not square");
-    matrix_ = &matrix;
-    const bool pattern_changed = pattern_.changed(matrix);
-    if (pattern_changed) ++counters_.symbolic_analyses;
-    product_.set_matrix(matrix, pattern_changed);
-    preconditioner_->compute(matrix, pattern_changed, counters_);
+  bool accepts(SymmetricStorage storage) const override {
+    return storage == SymmetricStorage::full || preconditioner_->accepts_lower_triangle();
+  }
+  void setup(const SparseMatrix& matrix) override { prepare(matrix, SymmetricStorage::full); }
+  void setup_lower_triangle(const SparseMatrix& lower) override {
+    if (!accepts(SymmetricStorage::lower_triangle)) LinearSolver::setup_lower_triangle(lower);  // throws
+    prepare(lower, SymmetricStorage::lower_triangle);
   }
 
   void notify_topology_change(bool pattern_changed) override {
@@ -480,8 +495,7 @@ class PcgSolver final : public LinearSolver {
     const double* d = inverse_diagonal != nullptr ? inverse_diagonal->data() : nullptr;
 
     // r = b - A x0.
-    run_passes([&](int chunk, int begin, int end) {
-      multiply(solution, a_direction_, chunk);
+    multiply_then(solution, [&](int chunk, int begin, int end) {
       double rr = 0.0;
       for (int i = begin; i < end; ++i) {
         r[i] = b[i] - q[i];
@@ -557,6 +571,16 @@ class PcgSolver final : public LinearSolver {
   // that starts late (descheduled) leaves little to wait for.
   static constexpr int kParallelChunks = 16;
 
+  void prepare(const SparseMatrix& matrix, SymmetricStorage storage) {
+    if (matrix.rows() != matrix.cols()) throw std::invalid_argument(name_ + ": matrix is not square");
+    matrix_ = &matrix;
+    storage_ = storage;
+    const bool pattern_changed = pattern_.changed(matrix);
+    if (pattern_changed) ++counters_.symbolic_analyses;
+    product_.set_matrix(matrix, storage, pattern_changed);
+    preconditioner_->compute(matrix, pattern_changed, counters_);
+  }
+
   void prepare_team(int rows) {
     const int wanted = options_.num_threads > 0 ? options_.num_threads : default_num_threads_;
     const int threads = rows >= options_.parallel_min_rows && product_.splits_rows() ? wanted : 1;
@@ -588,13 +612,28 @@ class PcgSolver final : public LinearSolver {
     return {first, second};
   }
 
-  // out = A in, over the chunk's rows (all rows, from the lower triangle, for a lone chunk).
-  void multiply(const Eigen::VectorXd& in, Eigen::VectorXd& out, int chunk) const {
+  // a_direction_ = A in, then after(chunk, begin, end) on every chunk once its rows of A in are
+  // final. A lone chunk: the lower-triangle product of all rows. Several, full storage: each
+  // chunk's rows from their whole rows, in the same pass as `after`. Several, lower triangle:
+  // the chunked lower-triangle product, then its spills added in the pass of `after`.
+  template <class After>
+  void multiply_then(const Eigen::VectorXd& in, After&& after) {
     if (chunk_rows_.size() == 1) {
-      product_.apply(in, out);
+      run_passes([&](int chunk, int begin, int end) {
+        product_.apply(in, a_direction_);
+        after(chunk, begin, end);
+      });
+    } else if (storage_ == SymmetricStorage::full) {
+      run_passes([&](int chunk, int begin, int end) {
+        product_.apply_rows(in, a_direction_, begin, end);
+        after(chunk, begin, end);
+      });
     } else {
-      const auto [begin, end] = chunk_rows_[static_cast<std::size_t>(chunk)];
-      product_.apply_rows(in, out, begin, end);
+      run_passes([&](int chunk, int, int) { product_.apply_chunk(in, a_direction_, chunk); });
+      run_passes([&](int chunk, int begin, int end) {
+        product_.finish_chunk(a_direction_, chunk);
+        after(chunk, begin, end);
+      });
     }
   }
 
@@ -652,8 +691,7 @@ class PcgSolver final : public LinearSolver {
     if (!solution.allFinite()) throw LinearSolverError(name_ + ": the solution is not finite");
     const double* b = rhs.data();
     const double* ax = a_direction_.data();
-    run_passes([&](int chunk, int begin, int end) {
-      multiply(solution, a_direction_, chunk);
+    multiply_then(solution, [&](int chunk, int begin, int end) {
       double squared = 0.0;
       for (int i = begin; i < end; ++i) squared += (b[i] - ax[i]) * (b[i] - ax[i]);
       partials_[static_cast<std::size_t>(chunk)] = {squared, 0.0};
@@ -666,6 +704,7 @@ class PcgSolver final : public LinearSolver {
   LinearSolverOptions options_;
   int default_num_threads_ = 1;
   const SparseMatrix* matrix_ = nullptr;
+  SymmetricStorage storage_ = SymmetricStorage::full;  // of matrix_
   PatternMemory pattern_;
   SymmetricProduct product_;
   Eigen::VectorXd residual_, preconditioned_, direction_, a_direction_;

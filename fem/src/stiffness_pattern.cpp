@@ -91,6 +91,17 @@ StiffnessPattern::StiffnessPattern(const TetMesh& mesh) : pattern_id_(next_patte
   grow_with_headroom(tet_nodes_, mesh.tet_slot_count(), kNoNodes);
   grow_with_headroom(slot_indexed_, mesh.tet_slot_count(), char{0});
   mesh.for_each_tet([&](TetId tet, const TetNodes& nodes) { index_tet(tet, nodes); });
+  update_lower_row_offsets();
+}
+
+void StiffnessPattern::update_lower_row_offsets() {
+  lower_row_offsets_.resize(static_cast<std::size_t>(num_dofs_) + 1);
+  int offset = 0;
+  for (int row = 0; row < num_dofs_; ++row) {
+    lower_row_offsets_[static_cast<std::size_t>(row)] = offset;
+    offset += diagonal_entry(row) - row_offsets_[static_cast<std::size_t>(row)] + 1;
+  }
+  lower_row_offsets_.back() = offset;
 }
 
 int StiffnessPattern::local_entry(NodeId i, NodeId j, int k, int l) const {
@@ -255,6 +266,7 @@ PatternPatch StiffnessPattern::patch(const TetMesh& mesh, std::span<const TetId>
   reindexed.erase(std::unique(reindexed.begin(), reindexed.end()), reindexed.end());
   for (TetId tet : reindexed) index_tet(tet, mesh.tet(tet));
   result.tets_reindexed = reindexed.size();
+  update_lower_row_offsets();
   pattern_id_ = next_pattern_id();
   return result;
 }
@@ -282,6 +294,35 @@ SparseMatrix StiffnessPattern::make_matrix() const {
   std::copy(column_indices_.begin(), column_indices_.end(), matrix.innerIndexPtr());
   std::fill(matrix.valuePtr(), matrix.valuePtr() + num_entries(), 0.0);
   return matrix;
+}
+
+SparseMatrix StiffnessPattern::make_matrix(SymmetricStorage storage) const {
+  if (storage == SymmetricStorage::full) return make_matrix();
+  const int entries = num_entries(storage);
+  SparseMatrix matrix(num_dofs_, num_dofs_);
+  matrix.resizeNonZeros(entries);
+  std::copy(lower_row_offsets_.begin(), lower_row_offsets_.end(), matrix.outerIndexPtr());
+  int* columns = matrix.innerIndexPtr();
+  for (int row = 0; row < num_dofs_; ++row)
+    std::copy(column_indices_.begin() + row_offsets_[static_cast<std::size_t>(row)],
+              column_indices_.begin() + diagonal_entry(row) + 1,
+              columns + lower_row_offsets_[static_cast<std::size_t>(row)]);
+  std::fill(matrix.valuePtr(), matrix.valuePtr() + entries, 0.0);
+  return matrix;
+}
+
+void StiffnessPattern::expand_lower_triangle(const SparseMatrix& lower, SparseMatrix& full) const {
+  if (lower.nonZeros() != num_entries(SymmetricStorage::lower_triangle) || lower.rows() != num_dofs_ ||
+      full.nonZeros() != num_entries() || full.rows() != num_dofs_)
+    throw std::invalid_argument("StiffnessPattern::expand_lower_triangle: the matrices do not have the pattern");
+  const double* from = lower.valuePtr();
+  double* to = full.valuePtr();
+  for (int row = 0; row < num_dofs_; ++row) {
+    const int diagonal = diagonal_entry(row);
+    for (int e = row_offsets_[static_cast<std::size_t>(row)]; e <= diagonal; ++e) to[e] = from[lower_triangle_entry(row, e)];
+    for (int e = diagonal + 1; e < row_offsets_[static_cast<std::size_t>(row) + 1]; ++e)
+      to[e] = from[lower_triangle_entry(column_indices_[static_cast<std::size_t>(e)], transposed_entry(e))];
+  }
 }
 
 }  // namespace softcut::fem

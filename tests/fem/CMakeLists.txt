@@ -5,7 +5,7 @@ softcut_add_test(fem_mesh_tests
 # ---- physics ----
 softcut_add_test(fem_physics_tests
   SOURCES corotational_tet_test.cpp corotational_assembly_test.cpp linear_solver_test.cpp
-    integrator_test.cpp factor_modification_test.cpp linear_model_test.cpp
+    integrator_test.cpp factor_modification_test.cpp linear_model_test.cpp symmetric_storage_test.cpp
   LIBS softcut::fem)
 # Validation against theory (beams), and on the real meshes of ../shared/data (read through
 # softcut::scenes, hence a separate executable).

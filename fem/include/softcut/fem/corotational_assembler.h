@@ -85,6 +85,11 @@ class CorotationalAssembler {
   // pattern().make_matrix()); its values are overwritten.
   void assemble_tangent(const Eigen::VectorXd& positions, StiffnessMode mode, ElasticForces& out,
                         SparseMatrix& stiffness) const;
+  // The same into a matrix of pattern().make_matrix(storage): with lower_triangle only the
+  // entries at or below the diagonal are written (78 of a tet's 144), bitwise those of the full
+  // assembly.
+  void assemble_tangent(const Eigen::VectorXd& positions, StiffnessMode mode, ElasticForces& out,
+                        SymmetricStorage storage, SparseMatrix& stiffness) const;
 
   // What the linearised implicit step needs of K, made in the same pass: writes W = weight K
   // (not K) into `weighted_stiffness` (of pattern().make_matrix()) and W velocity into
@@ -97,6 +102,12 @@ class CorotationalAssembler {
                                  StiffnessMode mode, double weight, ElasticForces& out,
                                  SparseMatrix& weighted_stiffness,
                                  Eigen::VectorXd& weighted_stiffness_times_velocity) const;
+  // The same into a matrix of pattern().make_matrix(storage) (see assemble_tangent); W v is the
+  // product with the whole W whatever the storage (it comes from the element matrices).
+  void assemble_weighted_tangent(const Eigen::VectorXd& positions, const Eigen::VectorXd& velocity,
+                                 StiffnessMode mode, double weight, ElasticForces& out, SymmetricStorage storage,
+                                 SparseMatrix& weighted_stiffness,
+                                 Eigen::VectorXd& weighted_stiffness_times_velocity) const;
 
  private:
   // The matrix outputs of one call: `values` of the pattern's entries get W = weight K; with
@@ -107,7 +118,7 @@ class CorotationalAssembler {
     const double* velocity = nullptr;
     double* stiffness_times_velocity = nullptr;
   };
-  template <bool with_stiffness>
+  template <bool with_stiffness, SymmetricStorage storage = SymmetricStorage::full>
   void assemble(const Eigen::VectorXd& positions, StiffnessMode mode, ElasticForces& out,
                 const TangentOutputs& tangent) const;
 

@@ -134,6 +134,20 @@ class LinearSolver {
   // throw LinearSolverError if the matrix is not positive definite. The solver keeps a reference:
   // `matrix` must stay alive and unchanged until the last solve() of this setup.
   virtual void setup(const SparseMatrix& matrix) = 0;
+
+  // Whether setup_lower_triangle() may be called: the solver reads a symmetric matrix from its
+  // lower triangle alone (SymmetricStorage::lower_triangle). Every solver takes full storage;
+  // the default answer for the lower triangle is no, so a solver that reads whole rows (a user's
+  // own, registered with register_linear_solver) is always given the whole matrix. The built-in
+  // cholmod, eigen-ldlt, pcg-jacobi and pcg-ic say yes; pcg-factor says no (the in-place
+  // modification of its constant factor reads whole rows). The linearised backward Euler step
+  // asks, and assembles only the lower triangle (half the memory, 78 of 144 entries per tet
+  // scattered) for a solver that says yes.
+  virtual bool accepts(SymmetricStorage storage) const { return storage == SymmetricStorage::full; }
+  // setup() for a symmetric matrix of which `lower` stores the lower triangle (rows hold their
+  // columns <= row, sorted, the diagonal last). Same contract as setup(); the default throws
+  // std::logic_error (accepts(lower_triangle) is false).
+  virtual void setup_lower_triangle(const SparseMatrix& lower);
   // Solves A x = b for the matrix of the last setup(). `solution` is the initial guess of an
   // iterative solver (reset to zero if its size is wrong).
   virtual LinearSolveReport solve(const Eigen::VectorXd& rhs, Eigen::VectorXd& solution) = 0;

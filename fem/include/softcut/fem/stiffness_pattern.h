@@ -6,7 +6,8 @@
 // Layout: node-block CSR. Row 3 i + k holds, for each node j adjacent to node i (sharing a live
 // tet, or j = i) in increasing id order, the columns 3 j, 3 j + 1, 3 j + 2. Every node has its
 // diagonal block, even one no tet uses, so M + h^2 K has a full diagonal. The pattern is
-// symmetric and stored in full.
+// symmetric and stored in full; its lower triangle (SymmetricStorage::lower_triangle) is a layout
+// of its own, derived from it (lower_triangle_entry).
 
 #include <array>
 #include <cstdint>
@@ -63,6 +64,12 @@ class StiffnessPattern {
   // A matrix of this pattern with all values zero. Matrices made here share the pattern exactly
   // (same index arrays), so their value arrays can be combined entry by entry.
   SparseMatrix make_matrix() const;
+  // The same in the given storage: with lower_triangle, row r holds the prefix of full row r up
+  // to and including its diagonal (lower_triangle_entry), lower_triangle_entries() entries.
+  SparseMatrix make_matrix(SymmetricStorage storage) const;
+  int num_entries(SymmetricStorage storage) const {
+    return storage == SymmetricStorage::full ? num_entries() : lower_row_offsets_.back();
+  }
 
   // For tet slot `tet`: entry (c * 12 + r) is the value-array index of element entry (r, c),
   // i.e. of global entry (dof of local row r, dof of local column c). Only for tets live when the
@@ -88,6 +95,31 @@ class StiffnessPattern {
   int diagonal_entry(int dof) const {
     return row_offsets_[static_cast<std::size_t>(dof)] + 3 * self_ranks_[static_cast<std::size_t>(dof / 3)] + dof % 3;
   }
+  // The lower-triangle layout (SymmetricStorage::lower_triangle). As N(i) is sorted, the
+  // neighbours below i come first in it, so row 3 i + k of the lower triangle is the prefix of
+  // the full row: the 3 s_i columns of the nodes below i (s_i = rank of i in N(i)), then the
+  // k + 1 columns 3 i .. 3 i + k of the diagonal block. The position of node b's columns within
+  // the rows of node a (tet_block_columns) is therefore the same in both layouts for every
+  // block at or below the diagonal. Node i's 3 rows (widths 3 s_i + 1, + 2, + 3) are contiguous.
+  // Value-array index, in the lower-triangle layout, of the entry at `full_entry` (an index of
+  // the full layout in row `row`, at or left of the diagonal).
+  int lower_triangle_entry(int row, int full_entry) const {
+    return lower_row_offsets_[static_cast<std::size_t>(row)] + full_entry - row_offsets_[static_cast<std::size_t>(row)];
+  }
+  // First entry of node `node`'s 3 rows in the lower-triangle layout.
+  int lower_node_offset(NodeId node) const { return lower_row_offsets_[3 * static_cast<std::size_t>(node)]; }
+  // 3 s_i: the entries of row 3 i + k left of the diagonal block (row widths 3 s_i + k + 1).
+  int lower_block_width(NodeId node) const { return 3 * self_ranks_[static_cast<std::size_t>(node)]; }
+  // The diagonal entry of `dof` in the lower-triangle layout (its row's last).
+  int lower_diagonal_entry(int dof) const { return lower_row_offsets_[static_cast<std::size_t>(dof) + 1] - 1; }
+  int diagonal_entry(int dof, SymmetricStorage storage) const {
+    return storage == SymmetricStorage::full ? diagonal_entry(dof) : lower_diagonal_entry(dof);
+  }
+  const std::vector<int>& lower_row_offsets() const { return lower_row_offsets_; }
+  // Writes the full matrix `full` (of make_matrix()) from its lower triangle `lower` (of
+  // make_matrix(SymmetricStorage::lower_triangle)): A_ij = A_ji for j > i.
+  void expand_lower_triangle(const SparseMatrix& lower, SparseMatrix& full) const;
+
   // Value-array index of entry (c, r) given that of entry (r, c).
   int transposed_entry(int entry) const {
     return node_offset(column_indices_[static_cast<std::size_t>(entry)] / 3) +
@@ -106,9 +138,11 @@ class StiffnessPattern {
   // local_transposed_ of the entries of block i that pair it with node j.
   void set_local_transposes(NodeId i, NodeId j);
   static std::uint64_t next_pattern_id();
+  void update_lower_row_offsets();
 
   int num_dofs_ = 0;
   std::vector<int> row_offsets_;     // num_dofs + 1
+  std::vector<int> lower_row_offsets_;  // num_dofs + 1: row offsets of the lower-triangle layout
   std::vector<int> column_indices_;  // sorted within each row
   std::vector<int> local_transposed_;  // per entry: index of its transpose within its column node's block
   std::vector<int> self_ranks_;        // per node: rank of i in N(i)

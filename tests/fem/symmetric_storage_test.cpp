@@ -1,0 +1,322 @@
+// The system matrix stored as its lower triangle (SymmetricStorage::lower_triangle): the pattern's
+// lower-triangle layout, the assembly into it, and the linearised backward Euler step that uses
+// it with every solver that accepts it, against the full-storage path.
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <random>
+#include <string>
+
+#include "softcut/fem/corotational_assembler.h"
+#include "softcut/fem/dirichlet_constraints.h"
+#include "softcut/fem/fem_state.h"
+#include "softcut/fem/fem_system.h"
+#include "softcut/fem/integrator.h"
+#include "softcut/fem/linear_solver.h"
+#include "softcut/fem/mesh_generators.h"
+
+namespace softcut::fem {
+namespace {
+
+const Material kMaterial{.youngs_modulus = 1e4, .poisson_ratio = 0.45, .density = 1000};
+
+Eigen::VectorXd randomly_deformed(const TetMesh& mesh, unsigned seed, double noise) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  const Eigen::Matrix3d rotation = Eigen::AngleAxisd(0.6, Vec3(1, -2, 3).normalized()).toRotationMatrix();
+  Eigen::VectorXd x = make_rest_state(mesh).positions;
+  for (Eigen::Index node = 0; node < x.size() / 3; ++node) {
+    const Vec3 p = x.segment<3>(3 * node);
+    x.segment<3>(3 * node) = rotation * Vec3(1.1 * p.x(), p.y() + 0.2 * p.x() * p.x(), 0.95 * p.z()) +
+                             noise * Vec3(uniform(rng), uniform(rng), uniform(rng));
+  }
+  return x;
+}
+
+// Row r of the lower triangle is the prefix of full row r up to its diagonal, which comes last;
+// the entry count is (full + diagonal) / 2 as the pattern is symmetric; expand_lower_triangle
+// gives back a symmetric matrix equal to the full one in its lower triangle.
+TEST(SymmetricStorage, LowerTriangleLayoutIsThePrefixOfEveryFullRow) {
+  TetMesh mesh = make_box_mesh(BoxMeshSpec{.min_corner = Vec3(0, 0, 0), .max_corner = Vec3(1.0, 0.7, 0.5),
+                                           .cells = {4, 3, 3}});
+  mesh.add_node(Vec3(2.0, 0.0, 0.0));  // no tet: a row with its diagonal only
+  const StiffnessPattern pattern(mesh);
+  const SparseMatrix full = pattern.make_matrix();
+  const SparseMatrix lower = pattern.make_matrix(SymmetricStorage::lower_triangle);
+  ASSERT_EQ(lower.rows(), full.rows());
+  EXPECT_EQ(2 * lower.nonZeros(), full.nonZeros() + full.rows());
+  EXPECT_EQ(lower.nonZeros(), pattern.num_entries(SymmetricStorage::lower_triangle));
+  for (int row = 0; row < pattern.num_dofs(); ++row) {
+    const int begin = full.outerIndexPtr()[row];
+    const int lower_begin = lower.outerIndexPtr()[row];
+    const int lower_end = lower.outerIndexPtr()[row + 1];
+    ASSERT_EQ(lower_end - lower_begin, pattern.diagonal_entry(row) - begin + 1) << "row " << row;
+    for (int k = 0; k < lower_end - lower_begin; ++k)
+      ASSERT_EQ(lower.innerIndexPtr()[lower_begin + k], full.innerIndexPtr()[begin + k]) << "row " << row;
+    EXPECT_EQ(lower.innerIndexPtr()[lower_end - 1], row);
+    EXPECT_EQ(pattern.lower_diagonal_entry(row), lower_end - 1);
+    EXPECT_EQ(pattern.lower_triangle_entry(row, pattern.diagonal_entry(row)), lower_end - 1);
+  }
+  SparseMatrix values = lower;
+  for (int e = 0; e < values.nonZeros(); ++e) values.valuePtr()[e] = 1.0 + e;
+  SparseMatrix expanded = pattern.make_matrix();
+  pattern.expand_lower_triangle(values, expanded);
+  const Eigen::MatrixXd dense = Eigen::MatrixXd(expanded);
+  EXPECT_EQ(dense, dense.transpose());
+  EXPECT_EQ(Eigen::MatrixXd(dense.triangularView<Eigen::Lower>()), Eigen::MatrixXd(values));
+  SparseMatrix wrong(3, 3);
+  EXPECT_THROW(pattern.expand_lower_triangle(wrong, expanded), std::invalid_argument);
+}
+
+class LowerTriangleAssembly : public ::testing::TestWithParam<StiffnessMode> {};
+
+// The lower triangle assembled directly is bitwise the lower triangle of the full assembly (each
+// entry sums the same element values in the same tet order), for the plain and the weighted
+// tangent, with W v and the forces bitwise those of the full call, on 1, 2 (8 chunks) and 3
+// threads; the matrix starts as NaN and a node no tet uses has its rows set to zero.
+TEST_P(LowerTriangleAssembly, IsBitwiseTheLowerTriangleOfTheFullOneOnAnyThreadCount) {
+  TetMesh mesh = make_box_mesh(BoxMeshSpec{.min_corner = Vec3(0, 0, 0), .max_corner = Vec3(2.0, 1.0, 0.7),
+                                           .cells = {16, 16, 11}});
+  const NodeId idle = mesh.add_node(Vec3(3.0, 0.0, 0.0));
+  const ElasticBody body(mesh, kMaterial);
+  CorotationalAssembler assembler(body);
+  const StiffnessPattern& pattern = assembler.pattern();
+  const Eigen::VectorXd x = randomly_deformed(mesh, 11, 0.01);
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  Eigen::VectorXd v(x.size());
+  for (Eigen::Index i = 0; i < v.size(); ++i) v(i) = uniform(rng);
+  const double weight = 0.01 * 0.1 + 0.01 * 0.01;
+
+  ElasticForces full_forces;
+  SparseMatrix full = pattern.make_matrix();
+  Eigen::VectorXd full_product;
+  assembler.assemble_weighted_tangent(x, v, GetParam(), weight, full_forces, full, full_product);
+  SparseMatrix full_tangent = pattern.make_matrix();
+  ElasticForces tangent_forces;
+  assembler.assemble_tangent(x, GetParam(), tangent_forces, full_tangent);
+
+  const auto expect_lower_triangle_of = [&](const SparseMatrix& whole, const SparseMatrix& lower, int threads) {
+    for (int row = 0; row < pattern.num_dofs(); ++row)
+      for (int e = pattern.row_offsets()[static_cast<std::size_t>(row)]; e <= pattern.diagonal_entry(row); ++e)
+        ASSERT_EQ(lower.valuePtr()[pattern.lower_triangle_entry(row, e)], whole.valuePtr()[e])
+            << threads << " threads, row " << row << ", column " << pattern.column_indices()[static_cast<std::size_t>(e)];
+  };
+  for (int threads : {1, 2, 3}) {
+    assembler.set_num_threads(threads);
+    if (threads == 2) {
+      EXPECT_EQ(assembler.num_chunks(), 8);
+    }
+    SparseMatrix lower = pattern.make_matrix(SymmetricStorage::lower_triangle);
+    std::fill(lower.valuePtr(), lower.valuePtr() + lower.nonZeros(), std::numeric_limits<double>::quiet_NaN());
+    ElasticForces forces;
+    Eigen::VectorXd product;
+    assembler.assemble_weighted_tangent(x, v, GetParam(), weight, forces, SymmetricStorage::lower_triangle, lower,
+                                        product);
+    expect_lower_triangle_of(full, lower, threads);
+    EXPECT_EQ(product, full_product) << threads << " threads";
+    EXPECT_EQ(forces.forces, full_forces.forces) << threads << " threads";
+    EXPECT_EQ(forces.elastic_energy, full_forces.elastic_energy) << threads << " threads";
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(lower.valuePtr()[pattern.lower_diagonal_entry(3 * idle + k)], 0.0);
+
+    SparseMatrix lower_tangent = pattern.make_matrix(SymmetricStorage::lower_triangle);
+    std::fill(lower_tangent.valuePtr(), lower_tangent.valuePtr() + lower_tangent.nonZeros(),
+              std::numeric_limits<double>::quiet_NaN());
+    assembler.assemble_tangent(x, GetParam(), forces, SymmetricStorage::lower_triangle, lower_tangent);
+    expect_lower_triangle_of(full_tangent, lower_tangent, threads);
+  }
+  // A full-sized matrix is not a lower triangle.
+  ElasticForces forces;
+  Eigen::VectorXd product;
+  EXPECT_THROW(assembler.assemble_weighted_tangent(x, v, GetParam(), weight, forces, SymmetricStorage::lower_triangle,
+                                                   full, product),
+               std::invalid_argument);
+  EXPECT_THROW(assembler.assemble_tangent(x, GetParam(), forces, SymmetricStorage::lower_triangle, full_tangent),
+               std::invalid_argument);
+}
+
+INSTANTIATE_TEST_SUITE_P(BothModes, LowerTriangleAssembly,
+                         ::testing::Values(StiffnessMode::warped, StiffnessMode::exact_tangent));
+
+// Wrappers of a built-in solver that record the first matrix they are set up with (and keep the
+// inner solver's counters, which last_system_matrix() reads).
+// A user's solver that reads whole rows: it does not override accepts(), so it must be given the
+// full matrix; it calls the built-in solver's full-storage setup().
+class FullRowsSolver final : public LinearSolver {
+ public:
+  explicit FullRowsSolver(const std::string& inner, const LinearSolverOptions& options)
+      : inner_(make_linear_solver(inner, options)) {}
+  std::string_view name() const override { return "full-rows"; }
+  void setup(const SparseMatrix& matrix) override {
+    if (first_setup.rows() == 0) first_setup = matrix;
+    inner_->setup(matrix);
+    counters_ = inner_->counters();
+  }
+  LinearSolveReport solve(const Eigen::VectorXd& rhs, Eigen::VectorXd& solution) override {
+    return inner_->solve(rhs, solution);
+  }
+  void set_default_num_threads(int num_threads) override { inner_->set_default_num_threads(num_threads); }
+  static inline SparseMatrix first_setup;  // since last cleared
+
+ private:
+  std::unique_ptr<LinearSolver> inner_;
+};
+
+// One that says it takes the lower triangle, and passes it on (setup() must not be called).
+class LowerTriangleSolver final : public LinearSolver {
+ public:
+  explicit LowerTriangleSolver(const std::string& inner, const LinearSolverOptions& options)
+      : inner_(make_linear_solver(inner, options)) {}
+  std::string_view name() const override { return "lower-triangle"; }
+  bool accepts(SymmetricStorage) const override { return true; }
+  void setup(const SparseMatrix&) override { ADD_FAILURE() << "given full storage"; }
+  void setup_lower_triangle(const SparseMatrix& lower) override {
+    if (first_setup.rows() == 0) first_setup = lower;
+    inner_->setup_lower_triangle(lower);
+    counters_ = inner_->counters();
+  }
+  LinearSolveReport solve(const Eigen::VectorXd& rhs, Eigen::VectorXd& solution) override {
+    return inner_->solve(rhs, solution);
+  }
+  void set_default_num_threads(int num_threads) override { inner_->set_default_num_threads(num_threads); }
+  static inline SparseMatrix first_setup;  // since last cleared
+
+ private:
+  std::unique_ptr<LinearSolver> inner_;
+};
+
+TEST(SymmetricStorage, OnlySolversThatSayYesTakeTheLowerTriangle) {
+  for (const char* name : {"cholmod", "eigen-ldlt", "pcg-jacobi", "pcg-ic"}) {
+    EXPECT_TRUE(make_linear_solver(name)->accepts(SymmetricStorage::lower_triangle)) << name;
+    EXPECT_TRUE(make_linear_solver(name)->accepts(SymmetricStorage::full)) << name;
+  }
+  const auto pcg_factor = make_linear_solver("pcg-factor");
+  EXPECT_FALSE(pcg_factor->accepts(SymmetricStorage::lower_triangle));
+  FullRowsSolver user("cholmod", {});
+  EXPECT_FALSE(user.accepts(SymmetricStorage::lower_triangle));
+  EXPECT_TRUE(user.accepts(SymmetricStorage::full));
+  const SparseMatrix lower = StiffnessPattern(make_beam_mesh(1)).make_matrix(SymmetricStorage::lower_triangle);
+  EXPECT_THROW(user.setup_lower_triangle(lower), std::logic_error);
+  EXPECT_THROW(pcg_factor->setup_lower_triangle(lower), std::logic_error);
+}
+
+// A system built to exercise every part of the step matrix: a beam clamped at x = 0, its x = 1
+// end moved (prescribed motion: the Dirichlet columns go to the rhs), a node no tet uses
+// (pinned), consistent mass (off-diagonal mass entries) and Rayleigh damping, exact tangent.
+std::unique_ptr<FemSystem> make_constrained_beam(TetMesh& mesh, int threads) {
+  FemSystemOptions options;
+  options.material = kMaterial;
+  options.mass_model = MassModel::consistent;
+  options.stiffness_mode = StiffnessMode::exact_tangent;
+  options.damping = RayleighDamping{.mass_coefficient = 0.3, .stiffness_coefficient = 0.02};
+  options.loads.gravity = Vec3(0, 0, -9.81);
+  options.num_threads = threads;
+  auto system = std::make_unique<FemSystem>(mesh, options);
+  system->constraints().fix(mesh, nodes_in_box(mesh, Vec3(-1e30, -1e30, -1e30), Vec3(1e-9, 1e30, 1e30)));
+  system->constraints().prescribe(mesh, nodes_in_box(mesh, Vec3(1.0 - 1e-9, -1e30, -1e30), Vec3(1e30, 1e30, 1e30)),
+                                  [](const Vec3& rest, double time) { return Vec3(rest + time * Vec3(0.05, 0.02, 0.1)); });
+  return system;
+}
+
+struct StepRun {
+  FemState state;
+  SparseMatrix first_matrix;  // last_system_matrix() after the first step
+};
+
+StepRun run_steps(const std::string& solver, int threads, int steps) {
+  TetMesh mesh = make_box_mesh(BoxMeshSpec{.min_corner = Vec3(0, 0, 0), .max_corner = Vec3(1.0, 0.25, 0.25),
+                                           .cells = {12, 3, 3}});
+  mesh.add_node(Vec3(0.5, 2.0, 0.0));  // neither clamped nor moved: pinned
+  const auto system = make_constrained_beam(mesh, threads);
+  IntegratorOptions options;
+  options.linear_solver = solver;
+  // PCG: tight, so that both storages reach the same solution to far below the compared
+  // tolerance; parallel_min_rows 0 runs the chunked products on this small system too.
+  options.linear_solver_options = LinearSolverOptions{.relative_tolerance = 1e-12, .parallel_min_rows = 0};
+  const auto integrator = make_integrator("backward-euler", options);
+  FemState state = make_rest_state(mesh);
+  SparseMatrix first_matrix;
+  for (int step = 0; step < steps; ++step) {
+    const StepReport report = integrator->step(*system, state, 0.01);
+    EXPECT_TRUE(report.converged) << solver << ", step " << step;
+      if (step == 0) first_matrix = *integrator->last_system_matrix();
+  }
+  return {state, first_matrix};
+}
+
+// One linearised backward Euler step (and two more from the moving state) with each solver that
+// takes the lower triangle gives the velocities of the same solver given the full matrix (through
+// FullRowsSolver, which the integrator must give full rows). The first steps' system matrices
+// (same state) agree bitwise in the lower triangle (same assembly, mass and Dirichlet operations on the same entries), and
+// last_system_matrix() is the full symmetric matrix in the full pattern. The direct solvers
+// factorise the same lower triangle, so the velocities differ only by what the rhs reads (A_rc
+// for the prescribed columns below the diagonal, where the full path reads A_cr: equal to
+// rounding); PCG's iterations read the lower triangle in both, but on two threads the products of
+// the initial and final residuals sum in another order. Tolerances 1e-12 (direct) and 1e-10
+// (PCG, to a 1e-12 residual) relative; measured: bitwise equal on one thread and for the direct
+// solvers (the assembled matrix is symmetric bitwise here), 5e-16 and 8e-16 for pcg-jacobi and
+// pcg-ic on two threads.
+TEST(SymmetricStorage, BackwardEulerWithEverySolverGivesTheFullStorageVelocities) {
+  for (const std::string solver : {"cholmod", "eigen-ldlt", "pcg-jacobi", "pcg-ic"}) {
+    for (int threads : {1, 2}) {
+      SCOPED_TRACE(solver + ", " + std::to_string(threads) + " threads");
+      const std::string full_name = "full-rows-" + solver, lower_name = "lower-triangle-" + solver;
+      register_linear_solver(full_name, [solver](const LinearSolverOptions& options) {
+        return std::make_unique<FullRowsSolver>(solver, options);
+      });
+      register_linear_solver(lower_name, [solver](const LinearSolverOptions& options) {
+        return std::make_unique<LowerTriangleSolver>(solver, options);
+      });
+      LowerTriangleSolver::first_setup = SparseMatrix();
+      FullRowsSolver::first_setup = SparseMatrix();
+      const StepRun lower = run_steps(lower_name, threads, 3);
+      const StepRun full = run_steps(full_name, threads, 3);
+      // The built-in solver itself takes the lower triangle and gives the same steps, bitwise.
+      const StepRun built_in = run_steps(solver, threads, 3);
+      EXPECT_EQ(built_in.state.velocities, lower.state.velocities);
+      // The lower-triangle solver was given the lower triangle (the first step's).
+      ASSERT_EQ(2 * LowerTriangleSolver::first_setup.nonZeros(),
+                FullRowsSolver::first_setup.nonZeros() + FullRowsSolver::first_setup.rows());
+      EXPECT_EQ(Eigen::VectorXd(SparseMatrix(lower.first_matrix.triangularView<Eigen::Lower>()).coeffs()),
+                Eigen::VectorXd(LowerTriangleSolver::first_setup.coeffs()));
+
+      // The user's solver got whole rows: every entry of the pattern, symmetric to rounding.
+      const SparseMatrix& given = FullRowsSolver::first_setup;
+      ASSERT_EQ(given.rows(), lower.state.positions.size());
+      const double largest = given.coeffs().cwiseAbs().maxCoeff();
+      EXPECT_LT(SparseMatrix(SparseMatrix(given.transpose()) - given).coeffs().cwiseAbs().maxCoeff(), 1e-14 * largest);
+      EXPECT_GT(SparseMatrix(given.triangularView<Eigen::StrictlyUpper>()).coeffs().cwiseAbs().maxCoeff(),
+                1e-3 * largest);
+
+      // The lower-triangle path's matrix, expanded, in the same pattern: the lower triangle
+      // bitwise, the upper one to rounding (there the full path has its own sums).
+      const SparseMatrix& expanded = lower.first_matrix;
+      ASSERT_EQ(expanded.rows(), given.rows());  // (empty if last_system_matrix() gave null)
+      ASSERT_EQ(expanded.nonZeros(), given.nonZeros());
+      ASSERT_TRUE(std::equal(given.outerIndexPtr(), given.outerIndexPtr() + given.rows() + 1, expanded.outerIndexPtr()));
+      ASSERT_TRUE(std::equal(given.innerIndexPtr(), given.innerIndexPtr() + given.nonZeros(), expanded.innerIndexPtr()));
+      for (int row = 0; row < given.rows(); ++row)
+        for (int e = given.outerIndexPtr()[row]; e < given.outerIndexPtr()[row + 1]; ++e) {
+          if (given.innerIndexPtr()[e] <= row)
+            ASSERT_EQ(expanded.valuePtr()[e], given.valuePtr()[e]) << "row " << row;
+          else
+            ASSERT_NEAR(expanded.valuePtr()[e], given.valuePtr()[e], 1e-14 * largest) << "row " << row;
+        }
+
+      const double tolerance = solver.rfind("pcg", 0) == 0 ? 1e-10 : 1e-12;
+      const Eigen::VectorXd& v = full.state.velocities;
+      EXPECT_GT(v.norm(), 0.1);  // the prescribed end moves at 0.11 m/s: not a comparison of zeros
+      EXPECT_LT((lower.state.velocities - v).norm(), tolerance * v.norm());
+      EXPECT_LT((lower.state.positions - full.state.positions).norm(), tolerance * full.state.positions.norm());
+      EXPECT_EQ(lower.state.velocities.tail<3>(), Vec3::Zero());  // the pinned node
+    }
+  }
+}
+
+}  // namespace
+}  // namespace softcut::fem
