@@ -149,6 +149,52 @@ BENCHMARK(BM_AssembleWeightedTangentAndKv)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+// The same two assemblies into the lower triangle alone (SymmetricStorage::lower_triangle: 78 of
+// 144 entries per tet, half the matrix), as the backward Euler step does for the solvers that
+// accept it; args: cells across, threads.
+void BM_AssembleForcesAndExactTangentLowerTriangle(benchmark::State& state) {
+  const TetMesh mesh = make_beam_mesh(static_cast<int>(state.range(0)));
+  const ElasticBody body(mesh, kMaterial);
+  CorotationalAssembler assembler(body);
+  assembler.set_num_threads(static_cast<int>(state.range(1)));
+  const Eigen::VectorXd x = deformed_positions(mesh);
+  SparseMatrix stiffness = assembler.pattern().make_matrix(SymmetricStorage::lower_triangle);
+  ElasticForces forces;
+  for (auto _ : state) {
+    assembler.assemble_tangent(x, StiffnessMode::exact_tangent, forces, SymmetricStorage::lower_triangle, stiffness);
+    benchmark::DoNotOptimize(stiffness.valuePtr());
+  }
+  set_per_tet_counter(state, mesh.num_tets());
+}
+BENCHMARK(BM_AssembleForcesAndExactTangentLowerTriangle)
+    ->ArgsProduct({{4, 8, 12}, {1, 2}})
+    ->ArgNames({"n", "threads"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+void BM_AssembleWeightedTangentAndKvLowerTriangle(benchmark::State& state) {
+  const TetMesh mesh = make_beam_mesh(static_cast<int>(state.range(0)));
+  const ElasticBody body(mesh, kMaterial);
+  CorotationalAssembler assembler(body);
+  assembler.set_num_threads(static_cast<int>(state.range(1)));
+  const Eigen::VectorXd x = deformed_positions(mesh);
+  const Eigen::VectorXd v = Eigen::VectorXd::Constant(x.size(), 0.01);
+  SparseMatrix matrix = assembler.pattern().make_matrix(SymmetricStorage::lower_triangle);
+  Eigen::VectorXd stiffness_times_velocity;
+  ElasticForces forces;
+  for (auto _ : state) {
+    assembler.assemble_weighted_tangent(x, v, StiffnessMode::exact_tangent, 1e-4, forces,
+                                        SymmetricStorage::lower_triangle, matrix, stiffness_times_velocity);
+    benchmark::DoNotOptimize(matrix.valuePtr());
+  }
+  set_per_tet_counter(state, mesh.num_tets());
+}
+BENCHMARK(BM_AssembleWeightedTangentAndKvLowerTriangle)
+    ->ArgsProduct({{4, 8, 12}, {1, 2}})
+    ->ArgNames({"n", "threads"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 // One linearised backward Euler step (assembly on 2 threads + one solve) per linear solver.
 void backward_euler_step(benchmark::State& state, const std::string& solver) {
   const TetMesh mesh = make_beam_mesh(static_cast<int>(state.range(0)));

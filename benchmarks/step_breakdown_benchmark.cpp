@@ -14,6 +14,9 @@
 // setup and solve are timed inside the real step by a wrapper solver registered under
 // "timed-<name>", which forwards to the named solver and adds up its wall times.
 //
+// Both give the solver the system matrix stored as the step does: its lower triangle for a solver
+// that accepts it (LinearSolver::accepts), else in full.
+//
 // linear_solve/<solver>/n:N/threads:T: setup() + solve() alone, from zero, alternating the
 // matrices of two consecutive steps (so that cholmod refactorises every time and pcg-ic keeps its
 // factor as in a run), with LinearSolverOptions::num_threads = T and no row threshold (threads at
@@ -61,9 +64,15 @@ class TimedLinearSolver final : public LinearSolver {
       : inner_(std::move(inner)), times_(times) {}
 
   std::string_view name() const override { return inner_->name(); }
+  bool accepts(SymmetricStorage storage) const override { return inner_->accepts(storage); }
   void setup(const SparseMatrix& matrix) override {
     const Clock::time_point start = Clock::now();
     inner_->setup(matrix);
+    times_.setup_seconds += seconds_since(start);
+  }
+  void setup_lower_triangle(const SparseMatrix& lower) override {
+    const Clock::time_point start = Clock::now();
+    inner_->setup_lower_triangle(lower);
     times_.setup_seconds += seconds_since(start);
   }
   LinearSolveReport solve(const Eigen::VectorXd& rhs, Eigen::VectorXd& solution) override {
@@ -98,7 +107,11 @@ void step_breakdown(benchmark::State& state, const std::string& solver) {
   FemState fem_state = make_rest_state(mesh);
   integrator->step(system, fem_state, 0.01);  // symbolic analysis, first preconditioner
 
-  SparseMatrix stiffness = system.assembler().pattern().make_matrix();
+  // Stored as the step stores it: the lower triangle for a solver that accepts it.
+  const SymmetricStorage storage = make_linear_solver(solver)->accepts(SymmetricStorage::lower_triangle)
+                                       ? SymmetricStorage::lower_triangle
+                                       : SymmetricStorage::full;
+  SparseMatrix stiffness = system.assembler().pattern().make_matrix(storage);
   Eigen::VectorXd stiffness_times_velocity;
   ElasticForces forces;
   const double h = 0.01;
@@ -115,7 +128,8 @@ void step_breakdown(benchmark::State& state, const std::string& solver) {
     // The assembly the next step will do (same positions), outside the timed region.
     const Clock::time_point assembly_start = Clock::now();
     system.assembler().assemble_weighted_tangent(fem_state.positions, fem_state.velocities, system.stiffness_mode(),
-                                                 stiffness_weight, forces, stiffness, stiffness_times_velocity);
+                                                 stiffness_weight, forces, storage, stiffness,
+                                                 stiffness_times_velocity);
     assembly_seconds += seconds_since(assembly_start);
     benchmark::DoNotOptimize(stiffness.valuePtr());
   }
@@ -157,11 +171,21 @@ void linear_solve(benchmark::State& state, const std::string& solver_name) {
   options.num_threads = static_cast<int>(state.range(1));
   options.parallel_min_rows = 0;  // threads at every size: where do they start to pay?
   auto solver = make_linear_solver(solver_name, options);
-  solver->setup(matrices[1]);  // symbolic analysis, first preconditioner
+  // Stored as the step gives it: the lower triangle for a solver that accepts it.
+  const bool lower = solver->accepts(SymmetricStorage::lower_triangle);
+  if (lower)
+    for (SparseMatrix& matrix : matrices) matrix = SparseMatrix(matrix.triangularView<Eigen::Lower>());
+  const auto set_up = [&](const SparseMatrix& matrix) {
+    if (lower)
+      solver->setup_lower_triangle(matrix);
+    else
+      solver->setup(matrix);
+  };
+  set_up(matrices[1]);  // symbolic analysis, first preconditioner
   Eigen::VectorXd x;
   int iterations = 0, k = 0;
   for (auto _ : state) {
-    solver->setup(matrices[k++ % 2]);
+    set_up(matrices[k++ % 2]);
     x.setZero(b.size());
     iterations += solver->solve(b, x).iterations;
   }

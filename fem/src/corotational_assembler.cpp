@@ -24,49 +24,57 @@ constexpr int kMaxAssemblyThreads = 64;
 constexpr int kChunksPerThread = 4;
 constexpr std::size_t kMinTetsPerChunk = 2048;
 
-// The lower-triangle part of local node a's rows of one lane's element matrix (layout in
-// StiffnessPattern): the full 3 x 3 blocks of the tet's nodes with a smaller id than node a's,
-// then the lower half of the diagonal block (6 entries). A node b is below a when its id is;
-// the blocks are visited in the order of the tet's nodes sorted by id (ranks from branch-free
-// comparisons), so that the loop over them has a trip count fixed by a's rank instead of a
-// data-dependent branch per block. Each entry still receives the tets in increasing id order,
-// and the values added are those the full scatter adds to the same entries: the result is
+// The lower-triangle part of one lane's element matrix (layout in StiffnessPattern), for the
+// local nodes in `owned` (bit a: node a's rows are this chunk's): the full 3 x 3 blocks of the
+// pairs of distinct nodes, in the rows of the node with the larger id, and the lower halves of
+// the 4 diagonal blocks: 78 of the 144 entries. The nodes are visited in increasing id order
+// (ranks from branch-free comparisons), so that the node at rank p has exactly the nodes of
+// ranks 0 .. p - 1 below it: the loops have fixed trip counts instead of a data-dependent branch
+// per block, and each block's entries sit at constant offsets from one address. Rows of the
+// nodes in `first_use` are cleared first. Each entry still receives the tets in increasing id
+// order, and the values added are those the full scatter adds to the same entries: the result is
 // bitwise the lower triangle of the full assembly's.
 inline void scatter_lower_triangle(const StiffnessPattern& pattern, double* values, const CorotationalTetBatch& batch,
-                                   int lane, const TetNodes& nodes, int a, bool first_use,
+                                   int lane, const TetNodes& nodes, unsigned owned, unsigned first_use,
                                    const std::array<int, 16>& block_columns) {
-  const NodeId node = nodes[a];
-  double* const row0 = values + pattern.lower_node_offset(node);
-  const std::ptrdiff_t width = pattern.lower_block_width(node);
-  double* const row1 = row0 + width + 1;
-  double* const row2 = row1 + width + 2;
-  if (first_use) std::fill(row0, row0 + 3 * width + 6, 0.0);
   std::array<int, 4> sorted{};  // local nodes in increasing id order
-  int rank_of_a = 0;
   for (int b = 0; b < 4; ++b) {
     int rank = 0;
     for (int c = 0; c < 4; ++c) rank += nodes[c] < nodes[b] ? 1 : 0;
     sorted[static_cast<std::size_t>(rank)] = b;
-    if (b == a) rank_of_a = rank;
   }
-  for (int q = 0; q < rank_of_a; ++q) {
-    const int b = sorted[static_cast<std::size_t>(q)];
-    const std::ptrdiff_t column = block_columns[static_cast<std::size_t>(4 * a + b)];
-    for (int l = 0; l < 3; ++l) {
-      const int element_column = 12 * (3 * b + l) + 3 * a;
-      row0[column + l] += batch.stiffness[element_column][lane];
-      row1[column + l] += batch.stiffness[element_column + 1][lane];
-      row2[column + l] += batch.stiffness[element_column + 2][lane];
+  const double* const lane_entries = &batch.stiffness[0][lane];
+  for (int p = 0; p < 4; ++p) {
+    const int a = sorted[static_cast<std::size_t>(p)];
+    if ((owned & (1u << a)) == 0) continue;
+    const NodeId node = nodes[a];
+    double* const row0 = values + pattern.lower_node_offset(node);
+    const std::ptrdiff_t width = pattern.lower_block_width(node);
+    double* const row1 = row0 + width + 1;
+    double* const row2 = row1 + width + 2;
+    if ((first_use & (1u << a)) != 0) std::fill(row0, row0 + 3 * width + 6, 0.0);
+    // Element entry (3 a + k, 3 b + l) of the lane is at lane_entries[(12 (3 b + l) + 3 a + k) W]
+    // (W = kTetBatchWidth): one address per block, then constant offsets.
+    constexpr std::ptrdiff_t kW = kTetBatchWidth;
+    for (int q = 0; q < p; ++q) {
+      const int b = sorted[static_cast<std::size_t>(q)];
+      const std::ptrdiff_t column = block_columns[static_cast<std::size_t>(4 * a + b)];
+      const double* const block = lane_entries + (36 * b + 3 * a) * kW;
+      for (int l = 0; l < 3; ++l) {
+        row0[column + l] += block[(12 * l) * kW];
+        row1[column + l] += block[(12 * l + 1) * kW];
+        row2[column + l] += block[(12 * l + 2) * kW];
+      }
     }
+    // Diagonal block (column 3 s_i = width): entry (k, l) for l <= k.
+    const double* const diagonal = lane_entries + (39 * a) * kW;  // element entry (3 a, 3 a)
+    row0[width] += diagonal[0];
+    row1[width] += diagonal[kW];
+    row1[width + 1] += diagonal[13 * kW];
+    row2[width] += diagonal[2 * kW];
+    row2[width + 1] += diagonal[14 * kW];
+    row2[width + 2] += diagonal[26 * kW];
   }
-  // Diagonal block (column 3 s_i = width): entry (k, l) for l <= k.
-  const int diagonal_column = 12 * (3 * a) + 3 * a;  // element entry (3 a, 3 a)
-  row0[width] += batch.stiffness[diagonal_column][lane];
-  row1[width] += batch.stiffness[diagonal_column + 1][lane];
-  row1[width + 1] += batch.stiffness[diagonal_column + 12 + 1][lane];
-  row2[width] += batch.stiffness[diagonal_column + 2][lane];
-  row2[width + 1] += batch.stiffness[diagonal_column + 12 + 2][lane];
-  row2[width + 2] += batch.stiffness[diagonal_column + 24 + 2][lane];
 }
 }  // namespace
 
@@ -363,6 +371,7 @@ void CorotationalAssembler::assemble(const Eigen::VectorXd& positions, Stiffness
         const TetId tet = chunk.tets[k];
         const unsigned owned = chunk.owned_nodes[k];
         const TetNodes& nodes = pattern_.tet_nodes(tet);  // = mesh.tet(tet), without its check
+        [[maybe_unused]] unsigned first_uses = 0;  // lower triangle: nodes whose rows this tet clears
         for (int a = 0; a < 4; ++a) {
           if ((owned & (1u << a)) == 0) continue;
           const NodeId node = nodes[a];
@@ -376,8 +385,7 @@ void CorotationalAssembler::assemble(const Eigen::VectorXd& positions, Stiffness
             for (int k3 = 0; k3 < 3; ++k3) node_product[k3] += batch.stiffness_times_velocity[3 * a + k3][lane];
           }
           if constexpr (with_stiffness && storage == SymmetricStorage::lower_triangle) {
-            scatter_lower_triangle(pattern_, stiffness_values, batch, lane, nodes, a, first_use,
-                                   pattern_.tet_block_columns(tet));
+            if (first_use) first_uses |= 1u << a;  // rows cleared by scatter_lower_triangle below
           } else if constexpr (with_stiffness) {
             const auto& block_columns = pattern_.tet_block_columns(tet);
             double* const row0 = stiffness_values + pattern_.node_offset(node);
@@ -396,6 +404,9 @@ void CorotationalAssembler::assemble(const Eigen::VectorXd& positions, Stiffness
             }
           }
         }
+        if constexpr (with_stiffness && storage == SymmetricStorage::lower_triangle)
+          scatter_lower_triangle(pattern_, stiffness_values, batch, lane, nodes, owned, first_uses,
+                                 pattern_.tet_block_columns(tet));
         if ((owned & 1u) != 0) {  // the owner of local node 0 records the per-tet results
           energies[static_cast<std::size_t>(tet)] = batch.elastic_energy[lane];
           chunk_inverted += batch.deformation_determinant[lane] <= 0.0 ? 1 : 0;
