@@ -57,13 +57,15 @@ class ModifiableCholmodFactor {
   // new nodes), enough for several cut steps.
   static int default_spare_rows(int rows);
 
-  // Factorises `matrix` (symmetric, stored in full, compressed CSR) from scratch with room for
+  // Factorises `matrix` (symmetric, compressed CSR, stored in full or as its lower triangle: the
+  // CSC upper triangle that CHOLMOD reads is the CSR lower one, which both hold) from scratch with room for
   // `spare_rows` appended rows. `same_pattern` (the pattern equals that of the last call) reuses
   // the symbolic analysis unless a modification has changed the factor since. Throws
   // LinearSolverError "<owner>: matrix is not positive definite (...)" naming the failed pivot.
   void factorize(const SparseMatrix& matrix, int spare_rows, bool same_pattern);
 
-  // Makes the factor that of `matrix`, which differs from the last factorised or modified matrix
+  // Makes the factor that of `matrix` (stored in full: each changed row is read whole), which
+  // differs from the last factorised or modified matrix
   // only in the rows and columns `changed_rows` (sorted, unique; every row beyond the old size
   // must be listed). Refuses (needs_full_factorization, factor untouched) when there is no
   // factor, the new size exceeds capacity(), or a limit is passed. Throws LinearSolverError if

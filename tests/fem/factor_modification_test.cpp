@@ -100,15 +100,17 @@ class FollowedSystem {
  public:
   // On this small box a full factorisation is cheaper than most modifications, so the cost
   // model is switched off (a huge ratio) unless a test sets `max_cost_ratio`.
-  FollowedSystem(const std::string& solver, bool modify_in_place = true, double max_cost_ratio = 1e9)
-      : mesh_(test_box()), system_(std::make_unique<FemSystem>(mesh_, tissue())) {
+  // `storage`: the solver is given the matrices in full or as their lower triangles.
+  FollowedSystem(const std::string& solver, bool modify_in_place = true, double max_cost_ratio = 1e9,
+                 SymmetricStorage storage = SymmetricStorage::full)
+      : mesh_(test_box()), system_(std::make_unique<FemSystem>(mesh_, tissue())), storage_(storage) {
     LinearSolverOptions options;
     options.relative_tolerance = 1e-12;
     options.modify_factor_in_place = modify_in_place;
     options.max_modification_cost_ratio = max_cost_ratio;
     solver_ = make_linear_solver(solver, options);
     matrix_ = rest_system_matrix(*system_);
-    solver_->setup(matrix_);
+    set_up();
   }
 
   // Applies `change` (already made on mesh()) and passes it to the solver with its rows, then
@@ -124,7 +126,7 @@ class FollowedSystem {
     solver_->notify_topology_change(system_change);
     matrix_ = rest_system_matrix(*system_);
     if (spoil) spoil(matrix_, system_change);
-    solver_->setup(matrix_);
+    set_up();
     return system_change;
   }
 
@@ -134,10 +136,21 @@ class FollowedSystem {
   const SparseMatrix& matrix() const { return matrix_; }
 
  private:
+  void set_up() {
+    if (storage_ == SymmetricStorage::full) {
+      solver_->setup(matrix_);
+      return;
+    }
+    lower_triangle_ = SparseMatrix(matrix_.triangularView<Eigen::Lower>());
+    solver_->setup_lower_triangle(lower_triangle_);
+  }
+
   TetMesh mesh_;
   std::unique_ptr<FemSystem> system_;
+  SymmetricStorage storage_;
   std::unique_ptr<LinearSolver> solver_;
   SparseMatrix matrix_;
+  SparseMatrix lower_triangle_;  // of matrix_, what the solver was given if storage_ says so
 };
 
 // A sequence of small cuts near the middle of the box: bisections, a moved node, a small
@@ -148,33 +161,39 @@ TopologyChange random_small_edit(TetMesh& mesh, std::mt19937& rng, int index) {
   return bisect_edge_near(mesh, rng, centre, 0.3);
 }
 
+// Also with the matrices given as their lower triangles (SymmetricStorage::lower_triangle, as the
+// linearised backward Euler step gives them): the modification then reads the changed rows from
+// the expanded matrix, with the same result.
 TEST(FactorModification, CholmodFactorFollowsRandomCutsWithoutRefactorising) {
-  FollowedSystem followed("cholmod");
-  std::mt19937 rng(4);
-  for (int edit = 0; edit < 12; ++edit) {
-    SCOPED_TRACE("edit " + std::to_string(edit));
-    const LinearSystemChange change = followed.apply(random_small_edit(followed.mesh(), rng, edit));
-    const Eigen::VectorXd b = test_rhs(followed.matrix().rows());
-    Eigen::VectorXd x;
-    const LinearSolveReport report = followed.solver().solve(b, x);
-    EXPECT_LT(relative_residual(followed.matrix(), b, x), kResidualTolerance);
-    EXPECT_NEAR(report.relative_residual, relative_residual(followed.matrix(), b, x), 1e-14);
-    // Equal to a fresh factorisation: both solve the same system to rounding, so the solutions
-    // differ by about cond(A) times the residuals (~1e-13).
-    auto fresh = make_linear_solver("cholmod");
-    fresh->setup(followed.matrix());
-    Eigen::VectorXd x_fresh;
-    fresh->solve(b, x_fresh);
-    EXPECT_LT((x - x_fresh).norm(), kResidualTolerance * x_fresh.norm());
-    EXPECT_FALSE(change.changed_rows.empty());
-    EXPECT_LT(change.changed_rows.size(), followed.matrix().rows() / 10);
+  for (const SymmetricStorage storage : {SymmetricStorage::full, SymmetricStorage::lower_triangle}) {
+    SCOPED_TRACE(storage == SymmetricStorage::full ? "full storage" : "lower triangle");
+    FollowedSystem followed("cholmod", true, 1e9, storage);
+    std::mt19937 rng(4);
+    for (int edit = 0; edit < 12; ++edit) {
+      SCOPED_TRACE("edit " + std::to_string(edit));
+      const LinearSystemChange change = followed.apply(random_small_edit(followed.mesh(), rng, edit));
+      const Eigen::VectorXd b = test_rhs(followed.matrix().rows());
+      Eigen::VectorXd x;
+      const LinearSolveReport report = followed.solver().solve(b, x);
+      EXPECT_LT(relative_residual(followed.matrix(), b, x), kResidualTolerance);
+      EXPECT_NEAR(report.relative_residual, relative_residual(followed.matrix(), b, x), 1e-14);
+      // Equal to a fresh factorisation: both solve the same system to rounding, so the solutions
+      // differ by about cond(A) times the residuals (~1e-13).
+      auto fresh = make_linear_solver("cholmod");
+      fresh->setup(followed.matrix());
+      Eigen::VectorXd x_fresh;
+      fresh->solve(b, x_fresh);
+      EXPECT_LT((x - x_fresh).norm(), kResidualTolerance * x_fresh.norm());
+      EXPECT_FALSE(change.changed_rows.empty());
+      EXPECT_LT(change.changed_rows.size(), followed.matrix().rows() / 10);
+    }
+    const LinearSolverCounters& counters = followed.solver().counters();
+    EXPECT_EQ(counters.factor_modifications, 12);
+    EXPECT_EQ(counters.full_refactorizations, 0);
+    EXPECT_EQ(counters.numeric_factorizations, 1);  // the first setup only
+    EXPECT_EQ(counters.symbolic_analyses, 1);       // new nodes went into spare rows
+    EXPECT_GT(counters.rows_modified, 12 * 3);
   }
-  const LinearSolverCounters& counters = followed.solver().counters();
-  EXPECT_EQ(counters.factor_modifications, 12);
-  EXPECT_EQ(counters.full_refactorizations, 0);
-  EXPECT_EQ(counters.numeric_factorizations, 1);  // the first setup only
-  EXPECT_EQ(counters.symbolic_analyses, 1);       // new nodes went into spare rows
-  EXPECT_GT(counters.rows_modified, 12 * 3);
 }
 
 // pcg-factor's constant matrix after the cuts is exactly the new rest matrix (its unchanged
