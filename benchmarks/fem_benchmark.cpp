@@ -209,6 +209,35 @@ void backward_euler_step(benchmark::State& state, const std::string& solver) {
   state.counters["linear_iterations"] =
       benchmark::Counter(linear_iterations, benchmark::Counter::kAvgIterations);
 }
+// The same step with the solver given the full matrix: a wrapper that, like a user's solver,
+// does not say it accepts the lower triangle (LinearSolver::accepts), so the step assembles and
+// passes both triangles, as before the lower-triangle storage. In the same binary as
+// backward_euler_step, for an A/B of the storage on a busy machine (alternate the two).
+class FullStorageSolver final : public LinearSolver {
+ public:
+  FullStorageSolver(const std::string& inner, const LinearSolverOptions& options)
+      : inner_(make_linear_solver(inner, options)) {}
+  std::string_view name() const override { return "full-storage"; }
+  void setup(const SparseMatrix& matrix) override { inner_->setup(matrix); }
+  LinearSolveReport solve(const Eigen::VectorXd& rhs, Eigen::VectorXd& solution) override {
+    return inner_->solve(rhs, solution);
+  }
+  void set_default_num_threads(int num_threads) override { inner_->set_default_num_threads(num_threads); }
+
+ private:
+  std::unique_ptr<LinearSolver> inner_;
+};
+
+void backward_euler_step_full_storage(benchmark::State& state, const std::string& solver) {
+  register_linear_solver("full-storage-" + solver, [solver](const LinearSolverOptions& options) {
+    return std::make_unique<FullStorageSolver>(solver, options);
+  });
+  backward_euler_step(state, "full-storage-" + solver);
+}
+BENCHMARK_CAPTURE(backward_euler_step_full_storage, pcg_jacobi, std::string("pcg-jacobi"))
+    ->Arg(4)->Arg(8)->Arg(12)->ArgName("n")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(backward_euler_step_full_storage, cholmod, std::string("cholmod"))
+    ->Arg(4)->Arg(8)->Arg(12)->ArgName("n")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(backward_euler_step, cholmod, std::string("cholmod"))
     ->Arg(4)->Arg(8)->Arg(12)->ArgName("n")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(backward_euler_step, eigen_ldlt, std::string("eigen-ldlt"))
