@@ -5,7 +5,7 @@
 // step_breakdown_benchmark.cpp): the products A p, about 80% of a Jacobi PCG solve. They read
 // the lower triangle of the symmetric matrix only (SymmetricProduct), on one thread or, for large
 // systems, on row chunks run by a team of threads (PcgSolver). The matrix may be stored in full
-// or as its lower triangle (SymmetricStorage); pcg-jacobi and pcg-ic take both.
+// or as its lower triangle (SymmetricStorage); all three preconditioners take both.
 
 #include <Eigen/IterativeLinearSolvers>
 
@@ -196,10 +196,12 @@ class SymmetricProduct {
 class Preconditioner {
  public:
   virtual ~Preconditioner() = default;
-  // Prepares P for `matrix` (whose pattern differs from the last one's if `pattern_changed`) and
-  // records the work in `counters` (numeric_factorizations counts the builds; a preconditioner
-  // kept across setups adds its modifications or its reuses).
-  virtual void compute(const SparseMatrix& matrix, bool pattern_changed, LinearSolverCounters& counters) = 0;
+  // Prepares P for `matrix`, stored as `storage` (lower_triangle only if accepts_lower_triangle()),
+  // whose pattern differs from the last one's if `pattern_changed`, and records the work in
+  // `counters` (numeric_factorizations counts the builds; a preconditioner kept across setups adds
+  // its modifications or its reuses).
+  virtual void compute(const SparseMatrix& matrix, SymmetricStorage storage, bool pattern_changed,
+                       LinearSolverCounters& counters) = 0;
   virtual void apply(const Eigen::VectorXd& residual, Eigen::VectorXd& result) = 0;
   // D^-1 if P is the diagonal D (PCG then applies it inside its own passes), else null.
   virtual const Eigen::VectorXd* inverse_diagonal() const { return nullptr; }
@@ -214,7 +216,8 @@ class Preconditioner {
 
 class JacobiPreconditioner final : public Preconditioner {
  public:
-  void compute(const SparseMatrix& matrix, bool pattern_changed, LinearSolverCounters& counters) override {
+  void compute(const SparseMatrix& matrix, SymmetricStorage, bool pattern_changed,
+               LinearSolverCounters& counters) override {
     // Where each row's diagonal entry is (-1: not stored) is found once per pattern.
     const int rows = static_cast<int>(matrix.rows());
     if (pattern_changed || diagonal_position_.size() != static_cast<std::size_t>(rows)) {
@@ -265,7 +268,8 @@ class IncompleteCholeskyPreconditioner final : public Preconditioner {
  public:
   explicit IncompleteCholeskyPreconditioner(double refresh_growth) : refresh_growth_(refresh_growth) {}
 
-  void compute(const SparseMatrix& matrix, bool pattern_changed, LinearSolverCounters& counters) override {
+  void compute(const SparseMatrix& matrix, SymmetricStorage, bool pattern_changed,
+               LinearSolverCounters& counters) override {
     const bool reuse = built_ && !pattern_changed && !stale_ && refresh_growth_ > 0.0;
     if (reuse) {
       ++counters.preconditioner_reuses;
@@ -323,7 +327,10 @@ class ConstantFactorPreconditioner final : public Preconditioner {
  public:
   explicit ConstantFactorPreconditioner(const LinearSolverOptions& options) : options_(options) {}
 
-  void compute(const SparseMatrix& matrix, bool pattern_changed, LinearSolverCounters& counters) override {
+  void compute(const SparseMatrix& matrix, SymmetricStorage storage, bool pattern_changed,
+               LinearSolverCounters& counters) override {
+    if (storage != storage_) pattern_changed = true;  // C is kept in the storage of the matrices
+    storage_ = storage;
     if (pending_change_) {
       pending_change_ = false;
       update_after_change(matrix, counters);
@@ -336,8 +343,9 @@ class ConstantFactorPreconditioner final : public Preconditioner {
   void apply(const Eigen::VectorXd& residual, Eigen::VectorXd& result) override {
     factor_.solve(residual, result);
   }
-  // Full storage only: the in-place modification of the factor reads whole rows of C.
-  bool accepts_lower_triangle() const override { return false; }
+  // The factor is CHOLMOD's (which reads the CSR lower triangle of either storage); its in-place
+  // modification reads whole rows of C, which a lower-triangle C gives by expansion (at a cut only).
+  bool accepts_lower_triangle() const override { return true; }
   void invalidate(const LinearSystemChange& change) override {
     if (!pending_change_) {
       change_ = change;
@@ -357,7 +365,13 @@ class ConstantFactorPreconditioner final : public Preconditioner {
     }
     if (options_.modify_factor_in_place) {
       try {
-        if (factor_.modify(constant_, change_.changed_rows) == FactorModification::modified) {
+        const FactorModification done =
+            storage_ == SymmetricStorage::full
+                ? factor_.modify(constant_, change_.changed_rows)
+                : factor_.modify(SparseMatrix(Eigen::SparseMatrix<double, Eigen::ColMajor, int>(
+                                     constant_.selfadjointView<Eigen::Lower>())),
+                                 change_.changed_rows);
+        if (done == FactorModification::modified) {
           ++counters.factor_modifications;
           counters.rows_modified += static_cast<int>(change_.changed_rows.size());
           return;
@@ -414,7 +428,8 @@ class ConstantFactorPreconditioner final : public Preconditioner {
 
   LinearSolverOptions options_;
   ModifiableCholmodFactor factor_{"pcg-factor", FactorModificationLimits{.max_cost_ratio = options_.max_modification_cost_ratio}};
-  SparseMatrix constant_;  // C, the matrix the factor is of
+  SparseMatrix constant_;  // C, the matrix the factor is of, stored as storage_
+  SymmetricStorage storage_ = SymmetricStorage::full;
   bool pending_change_ = false;
   LinearSystemChange change_;  // the changes since the last compute(), if pending_change_
 };
@@ -578,7 +593,7 @@ class PcgSolver final : public LinearSolver {
     const bool pattern_changed = pattern_.changed(matrix);
     if (pattern_changed) ++counters_.symbolic_analyses;
     product_.set_matrix(matrix, storage, pattern_changed);
-    preconditioner_->compute(matrix, pattern_changed, counters_);
+    preconditioner_->compute(matrix, storage, pattern_changed, counters_);
   }
 
   void prepare_team(int rows) {

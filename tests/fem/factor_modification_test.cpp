@@ -200,22 +200,25 @@ TEST(FactorModification, CholmodFactorFollowsRandomCutsWithoutRefactorising) {
 // entries equal the new ones), so the modified factor is an exact inverse: PCG converges in one
 // iteration (two when rounding leaves the first residual just above 1e-12).
 TEST(FactorModification, PcgConstantFactorFollowsRandomCutsWithoutRefactorising) {
-  FollowedSystem followed("pcg-factor");
-  std::mt19937 rng(5);
-  for (int edit = 0; edit < 12; ++edit) {
-    SCOPED_TRACE("edit " + std::to_string(edit));
-    followed.apply(random_small_edit(followed.mesh(), rng, edit));
-    const Eigen::VectorXd b = test_rhs(followed.matrix().rows());
-    Eigen::VectorXd x;
-    const LinearSolveReport report = followed.solver().solve(b, x);
-    EXPECT_TRUE(report.converged);
-    EXPECT_LE(report.iterations, 2);
-    EXPECT_LT(relative_residual(followed.matrix(), b, x), kResidualTolerance);
+  for (const SymmetricStorage storage : {SymmetricStorage::full, SymmetricStorage::lower_triangle}) {
+    SCOPED_TRACE(storage == SymmetricStorage::full ? "full storage" : "lower triangle");
+    FollowedSystem followed("pcg-factor", true, 1e9, storage);
+    std::mt19937 rng(5);
+    for (int edit = 0; edit < 12; ++edit) {
+      SCOPED_TRACE("edit " + std::to_string(edit));
+      followed.apply(random_small_edit(followed.mesh(), rng, edit));
+      const Eigen::VectorXd b = test_rhs(followed.matrix().rows());
+      Eigen::VectorXd x;
+      const LinearSolveReport report = followed.solver().solve(b, x);
+      EXPECT_TRUE(report.converged);
+      EXPECT_LE(report.iterations, 2);
+      EXPECT_LT(relative_residual(followed.matrix(), b, x), kResidualTolerance);
+    }
+    const LinearSolverCounters& counters = followed.solver().counters();
+    EXPECT_EQ(counters.factor_modifications, 12);
+    EXPECT_EQ(counters.full_refactorizations, 0);
+    EXPECT_EQ(counters.numeric_factorizations, 1);
   }
-  const LinearSolverCounters& counters = followed.solver().counters();
-  EXPECT_EQ(counters.factor_modifications, 12);
-  EXPECT_EQ(counters.full_refactorizations, 0);
-  EXPECT_EQ(counters.numeric_factorizations, 1);
 }
 
 // The same cuts with in-place modification switched off: every change is a full factorisation,
@@ -421,11 +424,18 @@ TEST(FactorModification, PcgFactorInASimulationModifiesItsConstantFactorAtACut) 
   TetMesh mesh = test_box(), reference_mesh = test_box();
   // Count through a registered wrapper that keeps the counters of its pcg-factor solver.
   static LinearSolverCounters pcg_factor_counters;
+  static int lower_triangle_setups = 0;
   class CountedPcgFactor final : public LinearSolver {
    public:
     ~CountedPcgFactor() override { pcg_factor_counters = inner_->counters(); }
     std::string_view name() const override { return "counted-pcg-factor"; }
+    // The step gives pcg-factor the lower triangle: so does it through this wrapper.
+    bool accepts(SymmetricStorage storage) const override { return inner_->accepts(storage); }
     void setup(const SparseMatrix& matrix) override { inner_->setup(matrix); }
+    void setup_lower_triangle(const SparseMatrix& lower) override {
+      ++lower_triangle_setups;
+      inner_->setup_lower_triangle(lower);
+    }
     LinearSolveReport solve(const Eigen::VectorXd& rhs, Eigen::VectorXd& solution) override {
       return inner_->solve(rhs, solution);
     }
@@ -441,6 +451,7 @@ TEST(FactorModification, PcgFactorInASimulationModifiesItsConstantFactorAtACut) 
   EXPECT_EQ(pcg_factor_counters.numeric_factorizations, 1);
   EXPECT_EQ(pcg_factor_counters.full_refactorizations, 0);
   EXPECT_EQ(pcg_factor_counters.solves, 4);
+  EXPECT_EQ(lower_triangle_setups, 4);
   // The motion equals the direct solver's to the PCG tolerance (1e-12 relative residual; the
   // positions differ by far less than 1e-9 of their size).
   const FemState with_cholmod = run_with_a_cut("backward-euler", "cholmod", reference_mesh);

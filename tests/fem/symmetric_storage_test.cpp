@@ -190,19 +190,18 @@ class LowerTriangleSolver final : public LinearSolver {
   std::unique_ptr<LinearSolver> inner_;
 };
 
+// Every built-in solver takes both storages; a user's solver that does not override accepts()
+// takes full storage only, and its setup_lower_triangle() throws.
 TEST(SymmetricStorage, OnlySolversThatSayYesTakeTheLowerTriangle) {
-  for (const char* name : {"cholmod", "eigen-ldlt", "pcg-jacobi", "pcg-ic"}) {
+  for (const char* name : {"cholmod", "eigen-ldlt", "pcg-jacobi", "pcg-ic", "pcg-factor"}) {
     EXPECT_TRUE(make_linear_solver(name)->accepts(SymmetricStorage::lower_triangle)) << name;
     EXPECT_TRUE(make_linear_solver(name)->accepts(SymmetricStorage::full)) << name;
   }
-  const auto pcg_factor = make_linear_solver("pcg-factor");
-  EXPECT_FALSE(pcg_factor->accepts(SymmetricStorage::lower_triangle));
   FullRowsSolver user("cholmod", {});
   EXPECT_FALSE(user.accepts(SymmetricStorage::lower_triangle));
   EXPECT_TRUE(user.accepts(SymmetricStorage::full));
   const SparseMatrix lower = StiffnessPattern(make_beam_mesh(1)).make_matrix(SymmetricStorage::lower_triangle);
   EXPECT_THROW(user.setup_lower_triangle(lower), std::logic_error);
-  EXPECT_THROW(pcg_factor->setup_lower_triangle(lower), std::logic_error);
 }
 
 // A system built to exercise every part of the step matrix: a beam clamped at x = 0, its x = 1
@@ -262,7 +261,7 @@ StepRun run_steps(const std::string& solver, int threads, int steps) {
 // solvers (the assembled matrix is symmetric bitwise here), 5e-16 and 8e-16 for pcg-jacobi and
 // pcg-ic on two threads.
 TEST(SymmetricStorage, BackwardEulerWithEverySolverGivesTheFullStorageVelocities) {
-  for (const std::string solver : {"cholmod", "eigen-ldlt", "pcg-jacobi", "pcg-ic"}) {
+  for (const std::string solver : {"cholmod", "eigen-ldlt", "pcg-jacobi", "pcg-ic", "pcg-factor"}) {
     for (int threads : {1, 2}) {
       SCOPED_TRACE(solver + ", " + std::to_string(threads) + " threads");
       const std::string full_name = "full-rows-" + solver, lower_name = "lower-triangle-" + solver;

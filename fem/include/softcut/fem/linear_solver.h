@@ -138,9 +138,9 @@ class LinearSolver {
   // Whether setup_lower_triangle() may be called: the solver reads a symmetric matrix from its
   // lower triangle alone (SymmetricStorage::lower_triangle). Every solver takes full storage;
   // the default answer for the lower triangle is no, so a solver that reads whole rows (a user's
-  // own, registered with register_linear_solver) is always given the whole matrix. The built-in
-  // cholmod, eigen-ldlt, pcg-jacobi and pcg-ic say yes; pcg-factor says no (the in-place
-  // modification of its constant factor reads whole rows). The linearised backward Euler step
+  // own, registered with register_linear_solver) is always given the whole matrix. Every
+  // built-in solver says yes (cholmod and pcg-factor expand the matrix for the in-place
+  // modification of their factor at a cut, which reads whole rows). The linearised backward Euler step
   // asks, and assembles only the lower triangle (half the memory, 78 of 144 entries per tet
   // scattered) for a solver that says yes.
   virtual bool accepts(SymmetricStorage storage) const { return storage == SymmetricStorage::full; }
