@@ -149,6 +149,52 @@ BENCHMARK(BM_AssembleWeightedTangentAndKv)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+// The same two assemblies into the lower triangle alone (SymmetricStorage::lower_triangle: 78 of
+// 144 entries per tet, half the matrix), as the backward Euler step does for the solvers that
+// accept it; args: cells across, threads.
+void BM_AssembleForcesAndExactTangentLowerTriangle(benchmark::State& state) {
+  const TetMesh mesh = make_beam_mesh(static_cast<int>(state.range(0)));
+  const ElasticBody body(mesh, kMaterial);
+  CorotationalAssembler assembler(body);
+  assembler.set_num_threads(static_cast<int>(state.range(1)));
+  const Eigen::VectorXd x = deformed_positions(mesh);
+  SparseMatrix stiffness = assembler.pattern().make_matrix(SymmetricStorage::lower_triangle);
+  ElasticForces forces;
+  for (auto _ : state) {
+    assembler.assemble_tangent(x, StiffnessMode::exact_tangent, forces, SymmetricStorage::lower_triangle, stiffness);
+    benchmark::DoNotOptimize(stiffness.valuePtr());
+  }
+  set_per_tet_counter(state, mesh.num_tets());
+}
+BENCHMARK(BM_AssembleForcesAndExactTangentLowerTriangle)
+    ->ArgsProduct({{4, 8, 12}, {1, 2}})
+    ->ArgNames({"n", "threads"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+void BM_AssembleWeightedTangentAndKvLowerTriangle(benchmark::State& state) {
+  const TetMesh mesh = make_beam_mesh(static_cast<int>(state.range(0)));
+  const ElasticBody body(mesh, kMaterial);
+  CorotationalAssembler assembler(body);
+  assembler.set_num_threads(static_cast<int>(state.range(1)));
+  const Eigen::VectorXd x = deformed_positions(mesh);
+  const Eigen::VectorXd v = Eigen::VectorXd::Constant(x.size(), 0.01);
+  SparseMatrix matrix = assembler.pattern().make_matrix(SymmetricStorage::lower_triangle);
+  Eigen::VectorXd stiffness_times_velocity;
+  ElasticForces forces;
+  for (auto _ : state) {
+    assembler.assemble_weighted_tangent(x, v, StiffnessMode::exact_tangent, 1e-4, forces,
+                                        SymmetricStorage::lower_triangle, matrix, stiffness_times_velocity);
+    benchmark::DoNotOptimize(matrix.valuePtr());
+  }
+  set_per_tet_counter(state, mesh.num_tets());
+}
+BENCHMARK(BM_AssembleWeightedTangentAndKvLowerTriangle)
+    ->ArgsProduct({{4, 8, 12}, {1, 2}})
+    ->ArgNames({"n", "threads"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 // One linearised backward Euler step (assembly on 2 threads + one solve) per linear solver.
 void backward_euler_step(benchmark::State& state, const std::string& solver) {
   const TetMesh mesh = make_beam_mesh(static_cast<int>(state.range(0)));
@@ -163,6 +209,35 @@ void backward_euler_step(benchmark::State& state, const std::string& solver) {
   state.counters["linear_iterations"] =
       benchmark::Counter(linear_iterations, benchmark::Counter::kAvgIterations);
 }
+// The same step with the solver given the full matrix: a wrapper that, like a user's solver,
+// does not say it accepts the lower triangle (LinearSolver::accepts), so the step assembles and
+// passes both triangles, as before the lower-triangle storage. In the same binary as
+// backward_euler_step, for an A/B of the storage on a busy machine (alternate the two).
+class FullStorageSolver final : public LinearSolver {
+ public:
+  FullStorageSolver(const std::string& inner, const LinearSolverOptions& options)
+      : inner_(make_linear_solver(inner, options)) {}
+  std::string_view name() const override { return "full-storage"; }
+  void setup(const SparseMatrix& matrix) override { inner_->setup(matrix); }
+  LinearSolveReport solve(const Eigen::VectorXd& rhs, Eigen::VectorXd& solution) override {
+    return inner_->solve(rhs, solution);
+  }
+  void set_default_num_threads(int num_threads) override { inner_->set_default_num_threads(num_threads); }
+
+ private:
+  std::unique_ptr<LinearSolver> inner_;
+};
+
+void backward_euler_step_full_storage(benchmark::State& state, const std::string& solver) {
+  register_linear_solver("full-storage-" + solver, [solver](const LinearSolverOptions& options) {
+    return std::make_unique<FullStorageSolver>(solver, options);
+  });
+  backward_euler_step(state, "full-storage-" + solver);
+}
+BENCHMARK_CAPTURE(backward_euler_step_full_storage, pcg_jacobi, std::string("pcg-jacobi"))
+    ->Arg(4)->Arg(8)->Arg(12)->ArgName("n")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(backward_euler_step_full_storage, cholmod, std::string("cholmod"))
+    ->Arg(4)->Arg(8)->Arg(12)->ArgName("n")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(backward_euler_step, cholmod, std::string("cholmod"))
     ->Arg(4)->Arg(8)->Arg(12)->ArgName("n")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(backward_euler_step, eigen_ldlt, std::string("eigen-ldlt"))

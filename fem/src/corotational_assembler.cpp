@@ -23,6 +23,59 @@ constexpr int kMaxAssemblyThreads = 64;
 // 104k); below the threshold, one chunk per thread.
 constexpr int kChunksPerThread = 4;
 constexpr std::size_t kMinTetsPerChunk = 2048;
+
+// The lower-triangle part of one lane's element matrix (layout in StiffnessPattern), for the
+// local nodes in `owned` (bit a: node a's rows are this chunk's): the full 3 x 3 blocks of the
+// pairs of distinct nodes, in the rows of the node with the larger id, and the lower halves of
+// the 4 diagonal blocks: 78 of the 144 entries. The nodes are visited in increasing id order
+// (ranks from branch-free comparisons), so that the node at rank p has exactly the nodes of
+// ranks 0 .. p - 1 below it: the loops have fixed trip counts instead of a data-dependent branch
+// per block, and each block's entries sit at constant offsets from one address. Rows of the
+// nodes in `first_use` are cleared first. Each entry still receives the tets in increasing id
+// order, and the values added are those the full scatter adds to the same entries: the result is
+// bitwise the lower triangle of the full assembly's.
+inline void scatter_lower_triangle(const StiffnessPattern& pattern, double* values, const CorotationalTetBatch& batch,
+                                   int lane, const TetNodes& nodes, unsigned owned, unsigned first_use,
+                                   const std::array<int, 16>& block_columns) {
+  std::array<int, 4> sorted{};  // local nodes in increasing id order
+  for (int b = 0; b < 4; ++b) {
+    int rank = 0;
+    for (int c = 0; c < 4; ++c) rank += nodes[c] < nodes[b] ? 1 : 0;
+    sorted[static_cast<std::size_t>(rank)] = b;
+  }
+  const double* const lane_entries = &batch.stiffness[0][lane];
+  for (int p = 0; p < 4; ++p) {
+    const int a = sorted[static_cast<std::size_t>(p)];
+    if ((owned & (1u << a)) == 0) continue;
+    const NodeId node = nodes[a];
+    double* const row0 = values + pattern.lower_node_offset(node);
+    const std::ptrdiff_t width = pattern.lower_block_width(node);
+    double* const row1 = row0 + width + 1;
+    double* const row2 = row1 + width + 2;
+    if ((first_use & (1u << a)) != 0) std::fill(row0, row0 + 3 * width + 6, 0.0);
+    // Element entry (3 a + k, 3 b + l) of the lane is at lane_entries[(12 (3 b + l) + 3 a + k) W]
+    // (W = kTetBatchWidth): one address per block, then constant offsets.
+    constexpr std::ptrdiff_t kW = kTetBatchWidth;
+    for (int q = 0; q < p; ++q) {
+      const int b = sorted[static_cast<std::size_t>(q)];
+      const std::ptrdiff_t column = block_columns[static_cast<std::size_t>(4 * a + b)];
+      const double* const block = lane_entries + (36 * b + 3 * a) * kW;
+      for (int l = 0; l < 3; ++l) {
+        row0[column + l] += block[(12 * l) * kW];
+        row1[column + l] += block[(12 * l + 1) * kW];
+        row2[column + l] += block[(12 * l + 2) * kW];
+      }
+    }
+    // Diagonal block (column 3 s_i = width): entry (k, l) for l <= k.
+    const double* const diagonal = lane_entries + (39 * a) * kW;  // element entry (3 a, 3 a)
+    row0[width] += diagonal[0];
+    row1[width] += diagonal[kW];
+    row1[width + 1] += diagonal[13 * kW];
+    row2[width] += diagonal[2 * kW];
+    row2[width + 1] += diagonal[14 * kW];
+    row2[width + 2] += diagonal[26 * kW];
+  }
+}
 }  // namespace
 
 struct CorotationalAssembler::AssemblyTeam {
@@ -200,10 +253,20 @@ void CorotationalAssembler::assemble_forces(const Eigen::VectorXd& positions,
 
 void CorotationalAssembler::assemble_tangent(const Eigen::VectorXd& positions, StiffnessMode mode,
                                              ElasticForces& out, SparseMatrix& stiffness) const {
-  if (stiffness.rows() != pattern_.num_dofs() || stiffness.nonZeros() != pattern_.num_entries())
+  assemble_tangent(positions, mode, out, SymmetricStorage::full, stiffness);
+}
+
+void CorotationalAssembler::assemble_tangent(const Eigen::VectorXd& positions, StiffnessMode mode,
+                                             ElasticForces& out, SymmetricStorage storage,
+                                             SparseMatrix& stiffness) const {
+  if (stiffness.rows() != pattern_.num_dofs() || stiffness.nonZeros() != pattern_.num_entries(storage))
     throw std::invalid_argument(
         "CorotationalAssembler::assemble_tangent: stiffness matrix does not have the pattern");
-  assemble<true>(positions, mode, out, TangentOutputs{.values = stiffness.valuePtr()});
+  const TangentOutputs tangent{.values = stiffness.valuePtr()};
+  if (storage == SymmetricStorage::full)
+    assemble<true, SymmetricStorage::full>(positions, mode, out, tangent);
+  else
+    assemble<true, SymmetricStorage::lower_triangle>(positions, mode, out, tangent);
 }
 
 void CorotationalAssembler::assemble_weighted_tangent(const Eigen::VectorXd& positions,
@@ -211,7 +274,17 @@ void CorotationalAssembler::assemble_weighted_tangent(const Eigen::VectorXd& pos
                                                       double weight, ElasticForces& out,
                                                       SparseMatrix& weighted_stiffness,
                                                       Eigen::VectorXd& weighted_stiffness_times_velocity) const {
-  if (weighted_stiffness.rows() != pattern_.num_dofs() || weighted_stiffness.nonZeros() != pattern_.num_entries())
+  assemble_weighted_tangent(positions, velocity, mode, weight, out, SymmetricStorage::full, weighted_stiffness,
+                            weighted_stiffness_times_velocity);
+}
+
+void CorotationalAssembler::assemble_weighted_tangent(const Eigen::VectorXd& positions,
+                                                      const Eigen::VectorXd& velocity, StiffnessMode mode,
+                                                      double weight, ElasticForces& out, SymmetricStorage storage,
+                                                      SparseMatrix& weighted_stiffness,
+                                                      Eigen::VectorXd& weighted_stiffness_times_velocity) const {
+  if (weighted_stiffness.rows() != pattern_.num_dofs() ||
+      weighted_stiffness.nonZeros() != pattern_.num_entries(storage))
     throw std::invalid_argument(
         "CorotationalAssembler::assemble_weighted_tangent: matrix does not have the pattern");
   if (velocity.size() != pattern_.num_dofs())
@@ -219,13 +292,16 @@ void CorotationalAssembler::assemble_weighted_tangent(const Eigen::VectorXd& pos
                                 std::to_string(velocity.size()) + " entries, expected " +
                                 std::to_string(pattern_.num_dofs()));
   weighted_stiffness_times_velocity.resize(pattern_.num_dofs());  // every entry written by assemble
-  assemble<true>(positions, mode, out,
-                 TangentOutputs{.values = weighted_stiffness.valuePtr(), .weight = weight,
-                                .velocity = velocity.data(),
-                                .stiffness_times_velocity = weighted_stiffness_times_velocity.data()});
+  const TangentOutputs tangent{.values = weighted_stiffness.valuePtr(), .weight = weight,
+                               .velocity = velocity.data(),
+                               .stiffness_times_velocity = weighted_stiffness_times_velocity.data()};
+  if (storage == SymmetricStorage::full)
+    assemble<true, SymmetricStorage::full>(positions, mode, out, tangent);
+  else
+    assemble<true, SymmetricStorage::lower_triangle>(positions, mode, out, tangent);
 }
 
-template <bool with_stiffness>
+template <bool with_stiffness, SymmetricStorage storage>
 void CorotationalAssembler::assemble(const Eigen::VectorXd& positions, StiffnessMode mode,
                                      ElasticForces& out, const TangentOutputs& tangent) const {
   const TetMesh& mesh = body_->mesh();
@@ -249,9 +325,12 @@ void CorotationalAssembler::assemble(const Eigen::VectorXd& positions, Stiffness
   for (NodeId node : idle_nodes_) {
     std::fill(forces + 3 * node, forces + 3 * node + 3, 0.0);
     if (with_velocity) std::fill(stiffness_times_velocity + 3 * node, stiffness_times_velocity + 3 * node + 3, 0.0);
-    if constexpr (with_stiffness) {
+    if constexpr (with_stiffness && storage == SymmetricStorage::full) {
       double* rows = stiffness_values + pattern_.node_offset(node);
       std::fill(rows, rows + 3 * pattern_.node_row_width(node), 0.0);
+    } else if constexpr (with_stiffness) {
+      double* rows = stiffness_values + pattern_.lower_node_offset(node);
+      std::fill(rows, rows + 3 * pattern_.lower_block_width(node) + 6, 0.0);
     }
   }
   const std::size_t num_chunks = chunks_.size();
@@ -292,6 +371,7 @@ void CorotationalAssembler::assemble(const Eigen::VectorXd& positions, Stiffness
         const TetId tet = chunk.tets[k];
         const unsigned owned = chunk.owned_nodes[k];
         const TetNodes& nodes = pattern_.tet_nodes(tet);  // = mesh.tet(tet), without its check
+        [[maybe_unused]] unsigned first_uses = 0;  // lower triangle: nodes whose rows this tet clears
         for (int a = 0; a < 4; ++a) {
           if ((owned & (1u << a)) == 0) continue;
           const NodeId node = nodes[a];
@@ -304,7 +384,9 @@ void CorotationalAssembler::assemble(const Eigen::VectorXd& positions, Stiffness
             if (first_use) std::fill(node_product, node_product + 3, 0.0);
             for (int k3 = 0; k3 < 3; ++k3) node_product[k3] += batch.stiffness_times_velocity[3 * a + k3][lane];
           }
-          if constexpr (with_stiffness) {
+          if constexpr (with_stiffness && storage == SymmetricStorage::lower_triangle) {
+            if (first_use) first_uses |= 1u << a;  // rows cleared by scatter_lower_triangle below
+          } else if constexpr (with_stiffness) {
             const auto& block_columns = pattern_.tet_block_columns(tet);
             double* const row0 = stiffness_values + pattern_.node_offset(node);
             const std::ptrdiff_t width = pattern_.node_row_width(node);
@@ -322,6 +404,9 @@ void CorotationalAssembler::assemble(const Eigen::VectorXd& positions, Stiffness
             }
           }
         }
+        if constexpr (with_stiffness && storage == SymmetricStorage::lower_triangle)
+          scatter_lower_triangle(pattern_, stiffness_values, batch, lane, nodes, owned, first_uses,
+                                 pattern_.tet_block_columns(tet));
         if ((owned & 1u) != 0) {  // the owner of local node 0 records the per-tet results
           energies[static_cast<std::size_t>(tet)] = batch.elastic_energy[lane];
           chunk_inverted += batch.deformation_determinant[lane] <= 0.0 ? 1 : 0;
