@@ -62,8 +62,11 @@ CutStepReport NonProgressiveCutter::step(const BladePose& from, const BladePose&
   detail::follow_current_positions(mesh_, grid_, grid_at_rest_, current_positions,
                                    "NonProgressiveCutter::step");
   // The back of the blade cuts nothing (blade.h, CuttingDirection).
-  if (!detail::sweep_in_cutting_direction(cutting_direction_, from, to, surface))
+  detail::CuttingDirectionRollback direction_rollback(cutting_direction_);
+  if (!detail::sweep_in_cutting_direction(cutting_direction_, from, to, surface)) {
+    direction_rollback.commit();
     return detail::retraction_report(start_time, totals_);
+  }
 
   retire_finished_snaps();
   std::vector<detail::TrackedTet> tracked;
@@ -121,6 +124,7 @@ CutStepReport NonProgressiveCutter::step(const BladePose& from, const BladePose&
   for (const auto& [face, point] : observation.fronts) last_fronts_[face] = point.weights;
   apply(plans, report, start_time, &observation.fronts);
   trail_.add(observation.trail_crossings, surface.moved);
+  direction_rollback.commit();
   return report;
 }
 

@@ -88,8 +88,11 @@ CutStepReport ProgressiveCutter::step(const BladePose& from, const BladePose& to
   detail::follow_current_positions(mesh_, grid_, grid_at_rest_, current_positions,
                                    "ProgressiveCutter::step");
   // The back of the blade cuts nothing (blade.h, CuttingDirection).
-  if (!detail::sweep_in_cutting_direction(cutting_direction_, from, to, surface))
+  detail::CuttingDirectionRollback direction_rollback(cutting_direction_);
+  if (!detail::sweep_in_cutting_direction(cutting_direction_, from, to, surface)) {
+    direction_rollback.commit();
     return detail::retraction_report(start_time, totals_);
+  }
 
   // 1-2. The penetrated tets and those near the strip, with the cut each now holds.
   std::vector<detail::TrackedTet> tracked;
@@ -166,6 +169,7 @@ CutStepReport ProgressiveCutter::step(const BladePose& from, const BladePose& to
   front_nodes_.swap(front_nodes);
   apply(effective, report, start_time);
   trail_.add(observation.trail_crossings, surface.moved);
+  direction_rollback.commit();
   return report;
 }
 

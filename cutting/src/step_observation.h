@@ -13,6 +13,7 @@
 #include <set>
 #include <span>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "cut_geometry.h"
@@ -121,9 +122,29 @@ std::string tet_text(const fem::TetNodes& nodes);
 // `surface` is sweep(from, to), made first because it checks the poses, and is swept again from
 // the pose the blade retracted from when this step passes that pose. False for a retraction,
 // which sweeps nothing; the cutter then returns retraction_report. Call it after every other
-// check of the step's input, since it moves the direction on.
+// check of the step's input, since it moves the direction on (a CuttingDirectionRollback made
+// before it puts the direction back if the step is refused later).
 bool sweep_in_cutting_direction(CuttingDirection& direction, const BladePose& from,
                                 const BladePose& to, SweptSurface& surface);
+
+// Puts the cutting direction back as it was unless the step is committed: a refused step (one
+// that throws after sweep_in_cutting_direction) changes nothing, not even the direction the blade
+// is known to cut in or the pose it retracted from.
+class CuttingDirectionRollback {
+ public:
+  explicit CuttingDirectionRollback(CuttingDirection& direction) : direction_(direction), saved_(direction) {}
+  ~CuttingDirectionRollback() {
+    if (!committed_) direction_ = std::move(saved_);
+  }
+  CuttingDirectionRollback(const CuttingDirectionRollback&) = delete;
+  CuttingDirectionRollback& operator=(const CuttingDirectionRollback&) = delete;
+  void commit() { committed_ = true; }
+
+ private:
+  CuttingDirection& direction_;
+  CuttingDirection saved_;
+  bool committed_ = false;
+};
 
 // A retraction's report: no change, one retraction and the time since `start_time`, also added
 // to `totals`.
