@@ -73,8 +73,10 @@ CutStepReport NonProgressiveCutter::step(const BladePose& from, const BladePose&
   for (const auto& [key, tet] : waiting_) tracked.push_back({key, tet.nodes, tet.state});
   detail::StepObservation observation = detail::observe_step(
       grid_, surface, tracked, waiting_of_piece_, mesh_, edge_parameter_, catalog, trail_);
+  detail::add_deferred_crossings(observation, deferred_edges_, mesh_, waiting_of_piece_, edge_parameter_, catalog);
   detail::reconcile_crossings(observation, machine_, mesh_, waiting_of_piece_, edge_parameter_,
                               grid_.positions(), surface, original_surface_.size());
+  detail::defer_excursions(observation, machine_, mesh_, waiting_of_piece_, edge_parameter_);
 
   // New states, all checked before any edit.
   std::vector<Plan> plans;
@@ -104,6 +106,7 @@ CutStepReport NonProgressiveCutter::step(const BladePose& from, const BladePose&
 
   CutStepReport report;
   report.counters.crossings_reconciled = observation.crossings_reconciled;
+  report.counters.excursions_deferred = static_cast<int>(observation.deferred.size());
   for (const auto& [edge, t] : observation.new_edges) {
     edge_parameter_.emplace(edge, t);
     const auto [a, b] = edge.nodes;
@@ -124,6 +127,7 @@ CutStepReport NonProgressiveCutter::step(const BladePose& from, const BladePose&
   for (const auto& [face, point] : observation.fronts) last_fronts_[face] = point.weights;
   apply(plans, report, start_time, &observation.fronts);
   trail_.add(observation.trail_crossings, surface.moved);
+  deferred_edges_ = std::move(observation.deferred);
   direction_rollback.commit();
   return report;
 }
@@ -132,6 +136,7 @@ CutStepReport NonProgressiveCutter::withdraw() {
   const auto start_time = std::chrono::steady_clock::now();
   cutting_direction_.reset();
   trail_.reset();
+  deferred_edges_.clear();
   const StateCatalog& catalog = machine_.catalog();
   std::vector<Plan> plans;
   CutStepReport report;

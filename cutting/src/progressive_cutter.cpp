@@ -34,6 +34,7 @@ CutterCounters& CutterCounters::operator+=(const CutterCounters& other) {
   snaps_refused += other.snaps_refused;
   points_moved_inside += other.points_moved_inside;
   crossings_reconciled += other.crossings_reconciled;
+  excursions_deferred += other.excursions_deferred;
   retractions += other.retractions;
   seconds += other.seconds;
   return *this;
@@ -99,8 +100,10 @@ CutStepReport ProgressiveCutter::step(const BladePose& from, const BladePose& to
   for (const auto& [key, record] : records_) tracked.push_back({key, record.nodes, record.state});
   detail::StepObservation observation = detail::observe_step(
       grid_, surface, tracked, record_of_piece_, mesh_, edge_parameter_, catalog, trail_);
+  detail::add_deferred_crossings(observation, deferred_edges_, mesh_, record_of_piece_, edge_parameter_, catalog);
   detail::reconcile_crossings(observation, machine_, mesh_, record_of_piece_, edge_parameter_,
                               grid_.positions(), surface, original_surface_.size());
+  detail::defer_excursions(observation, machine_, mesh_, record_of_piece_, edge_parameter_);
   const auto& new_edges = observation.new_edges;
   const auto& fronts = observation.fronts;
   std::vector<Change> changes;
@@ -131,6 +134,7 @@ CutStepReport ProgressiveCutter::step(const BladePose& from, const BladePose& to
   // 4. Edit: commit the cut data, move or create the temporary front nodes, re-subdivide.
   CutStepReport report;
   report.counters.crossings_reconciled = observation.crossings_reconciled;
+  report.counters.excursions_deferred = static_cast<int>(observation.deferred.size());
   for (const auto& [edge, t] : new_edges) edge_parameter_.emplace(edge, t);
   // Faces held by a hull tet (one with a vertex on the original surface, or a node a cut made):
   // their front nodes always follow the blade.
@@ -169,6 +173,7 @@ CutStepReport ProgressiveCutter::step(const BladePose& from, const BladePose& to
   front_nodes_.swap(front_nodes);
   apply(effective, report, start_time);
   trail_.add(observation.trail_crossings, surface.moved);
+  deferred_edges_ = std::move(observation.deferred);
   direction_rollback.commit();
   return report;
 }
@@ -177,6 +182,7 @@ CutStepReport ProgressiveCutter::withdraw() {
   const auto start_time = std::chrono::steady_clock::now();
   cutting_direction_.reset();
   trail_.reset();
+  deferred_edges_.clear();
   const StateCatalog& catalog = machine_.catalog();
   std::vector<Change> changes;
   for (const auto& [key, record] : records_) {

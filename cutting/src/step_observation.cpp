@@ -23,6 +23,7 @@ CutState held_cut(const fem::TetNodes& nodes, const std::map<fem::EdgeKey, doubl
   }
   for (int f = 0; f < 4; ++f) {
     const fem::FaceKey face = fem::face_key_of(nodes, f);
+    if (observation.masked.count(face)) continue;
     if (observation.fronts.count(face)) cut.front_points[static_cast<std::size_t>(f)] = 1;
     if (observation.notches.count(face)) cut.front_points[static_cast<std::size_t>(f)] = 2;
   }
@@ -329,6 +330,128 @@ void reconcile_crossings(StepObservation& observation, const CutStateMachine& ma
   observation.new_edges = std::move(trial.new_edges);
   for (ObservedTet& tet : tets)
     tet.cut = held_cut(tet.nodes, cut_edges, observation.new_edges, observation);
+}
+
+namespace {
+
+// Ordinary tets around `edge` that `observation` does not hold yet, added to it.
+void observe_tets_around(StepObservation& observation, const fem::EdgeKey& edge, const fem::TetMesh& mesh,
+                         const std::unordered_map<fem::TetId, int>& record_of_piece, const StateCatalog& catalog) {
+  const auto [a, b] = edge.nodes;
+  for (fem::TetId t : mesh.tets_of_node(a)) {
+    const fem::TetNodes& nodes = mesh.tet(t);
+    if (std::find(nodes.begin(), nodes.end(), b) == nodes.end() || record_of_piece.count(t)) continue;
+    const bool seen = std::any_of(observation.tets.begin(), observation.tets.end(),
+                                  [&](const ObservedTet& tet) { return tet.record < 0 && tet.ordinary == t; });
+    if (!seen) observation.tets.push_back({-1, t, nodes, catalog.start(), {}});
+  }
+}
+
+bool has_edge(const fem::TetNodes& nodes, const fem::EdgeKey& edge) {
+  return std::find(nodes.begin(), nodes.end(), edge.nodes[0]) != nodes.end() &&
+         std::find(nodes.begin(), nodes.end(), edge.nodes[1]) != nodes.end();
+}
+
+bool face_has_edge(const fem::FaceKey& face, const fem::EdgeKey& edge) {
+  const auto& n = face.nodes;
+  return std::find(n.begin(), n.end(), edge.nodes[0]) != n.end() &&
+         std::find(n.begin(), n.end(), edge.nodes[1]) != n.end();
+}
+
+}  // namespace
+
+void add_deferred_crossings(StepObservation& observation, const std::map<fem::EdgeKey, double>& deferred,
+                            const fem::TetMesh& mesh,
+                            const std::unordered_map<fem::TetId, int>& record_of_piece,
+                            const std::map<fem::EdgeKey, double>& cut_edges, const StateCatalog& catalog) {
+  if (deferred.empty()) return;
+  for (const auto& [edge, t] : deferred) {
+    if (cut_edges.count(edge)) continue;
+    observation.new_edges.emplace(edge, t);
+    observe_tets_around(observation, edge, mesh, record_of_piece, catalog);
+  }
+  for (ObservedTet& tet : observation.tets)
+    tet.cut = held_cut(tet.nodes, cut_edges, observation.new_edges, observation);
+}
+
+void defer_excursions(StepObservation& observation, const CutStateMachine& machine, const fem::TetMesh& mesh,
+                      const std::unordered_map<fem::TetId, int>& record_of_piece,
+                      const std::map<fem::EdgeKey, double>& cut_edges) {
+  const StateCatalog& catalog = machine.catalog();
+  const auto reachable = [&](const ObservedTet& tet) {
+    if (tet.record >= 0 && tet.cut.front_point_count() == 0 &&
+        tet.cut.cut_edges == catalog.at(tet.from).state.cut_edges)
+      return true;
+    const auto id = catalog.observe(tet.cut);
+    return id && machine.plan_step(tet.from, *id).kind != StepKind::unreachable;
+  };
+  // The edges E to hold back: a new crossing of an unsettled tet with four front points whose
+  // two faces around E both hold one.
+  std::map<fem::EdgeKey, double> held;
+  for (const ObservedTet& tet : observation.tets) {
+    if (tet.cut.front_point_count() != 4 || reachable(tet)) continue;
+    for (int e = 0; e < 6; ++e) {
+      const fem::EdgeKey edge = fem::edge_key_of(tet.nodes, e);
+      const auto crossing = observation.new_edges.find(edge);
+      if (crossing == observation.new_edges.end()) continue;
+      int fronted = 0;
+      for (int f = 0; f < 4; ++f)
+        if (face_has_edge(fem::face_key_of(tet.nodes, f), edge) &&
+            tet.cut.front_points[static_cast<std::size_t>(f)] == 1)
+          ++fronted;
+      if (fronted == 2) held.emplace(*crossing);
+    }
+  }
+  if (held.empty()) return;
+  // Which of the candidates the excursion goes around (each face of such a tet holds one of its
+  // two opposite cut edges, so both qualify): each alone first, then as many as lower the count
+  // of tets left without a reachable state.
+  const auto unsettled_count = [&](const StepObservation& candidate) {
+    return std::count_if(candidate.tets.begin(), candidate.tets.end(),
+                         [&](const ObservedTet& tet) { return !reachable(tet); });
+  };
+  const auto held_back = [&](StepObservation candidate, const fem::EdgeKey& edge) {
+    candidate.new_edges.erase(edge);
+    observe_tets_around(candidate, edge, mesh, record_of_piece, catalog);
+    for (const ObservedTet& tet : candidate.tets) {
+      if (!has_edge(tet.nodes, edge)) continue;
+      for (int f = 0; f < 4; ++f)
+        if (const fem::FaceKey face = fem::face_key_of(tet.nodes, f); face_has_edge(face, edge))
+          candidate.masked.insert(face);
+    }
+    for (ObservedTet& tet : candidate.tets) tet.cut = held_cut(tet.nodes, cut_edges, candidate.new_edges, candidate);
+    return candidate;
+  };
+  std::optional<StepObservation> settled;
+  std::map<fem::EdgeKey, double> kept;
+  for (const auto& [edge, t] : held) {
+    StepObservation alone = held_back(observation, edge);
+    if (unsettled_count(alone) > 0) continue;
+    settled = std::move(alone);
+    kept = {{edge, t}};
+    break;
+  }
+  if (!settled) {
+    StepObservation trial = observation;
+    auto unsettled = unsettled_count(trial);
+    for (const auto& [edge, t] : held) {
+      StepObservation next = held_back(trial, edge);
+      const auto left = unsettled_count(next);
+      if (left >= unsettled) continue;
+      trial = std::move(next);
+      unsettled = left;
+      kept.emplace(edge, t);
+    }
+    if (unsettled > 0) return;  // refused as observed
+    settled = std::move(trial);
+  }
+  StepObservation& trial = *settled;
+  for (const fem::FaceKey& face : trial.masked) {
+    trial.fronts.erase(face);
+    trial.notches.erase(face);
+  }
+  trial.deferred.insert(kept.begin(), kept.end());
+  observation = std::move(trial);
 }
 
 StateId checked_next_state(const CutStateMachine& machine, const ObservedTet& tet,

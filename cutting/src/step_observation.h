@@ -54,6 +54,10 @@ struct StepObservation {
   // face, whose pattern leaves the face whole; the tet on this side drops the pair and keeps one
   // front arc (the tip's path joined to the blade), so it never holds two.
   std::set<fem::FaceKey> notches;
+  // Faces whose front points this step's states leave out, and the edges it holds back, when a
+  // short blade's tip goes around an edge (defer_excursions); `deferred` are applied next step.
+  std::set<fem::FaceKey> masked;
+  std::map<fem::EdgeKey, double> deferred;
   // Faces this step's end paths (and, on a cut's first step, its first pose) pierce: the step's
   // addition to the cut's trail (cut_trail.h), for CutTrail::add once the step is taken.
   std::map<fem::FaceKey, TrailCrossing> trail_crossings;
@@ -96,6 +100,26 @@ void reconcile_crossings(StepObservation& observation, const CutStateMachine& ma
                          const std::map<fem::EdgeKey, double>& cut_edges,
                          std::span<const fem::Vec3> positions, const SweptSurface& surface,
                          std::size_t first_cut_node);
+
+// Edges a cutter held back in its last step (defer_excursions) join this step's new crossings,
+// with the ordinary tets around them the grid did not bring, before the states are read.
+void add_deferred_crossings(StepObservation& observation, const std::map<fem::EdgeKey, double>& deferred,
+                            const fem::TetMesh& mesh,
+                            const std::unordered_map<fem::TetId, int>& record_of_piece,
+                            const std::map<fem::EdgeKey, double>& cut_edges, const StateCatalog& catalog);
+
+// A short blade whose tip passes close to an edge E leaves its path and its cutting edge as two
+// separate front arcs in a tet of the ring around E: they meet in another tet of the ring, which
+// shares only E with it (four front points, one per face; no state has two arcs). The step's
+// excursion around E is then held back: E's new crossing waits (`observation.deferred`, applied
+// the next step) and the front points on the faces around E are left out of this step's states
+// (`observation.masked`; the trail still records where the tip's path pierced them). The crack
+// lags by the ring around E for a step; once the tip has moved on, the path through the ring is a
+// single arc in every tet. Only if every tet then holds a state reachable from its last one;
+// otherwise nothing changes (the cutter refuses the step, naming a tet).
+void defer_excursions(StepObservation& observation, const CutStateMachine& machine, const fem::TetMesh& mesh,
+                      const std::unordered_map<fem::TetId, int>& record_of_piece,
+                      const std::map<fem::EdgeKey, double>& cut_edges);
 
 // The state `tet` moves to: `observed` (the cutter's reading of tet.cut, after its own rule for
 // a tet the tissue moved off the blade). Throws std::runtime_error, naming `where` and the tet,

@@ -455,6 +455,28 @@ TEST(RealMeshCutSweeps, ShortBladesCutWithTheirTipInsideTheTissue) {
   RecordProperty("steps_checked", totals.steps_checked);
 }
 
+// A short blade whose tip goes around an edge (liver2, BendingBladeSweep seed 99 with a short
+// blade, straight, progressive-ss-shortcut): one tet of the ring around that edge held the tip's
+// path and the blade as two front arcs meeting beyond the edge, and the step was refused.
+// defer_excursions (step_observation.h) holds the edge's crossing back a step instead: the sweep
+// runs to the end, valid after every step, and is withdrawn valid.
+TEST(RealMeshCutSweeps, AShortBladesTipGoingAroundAnEdgeIsHeldBackAStep) {
+  const std::filesystem::path path = ::softcut::testing::external_mesh("sofa/liver2.msh");
+  if (path.empty()) GTEST_SKIP() << "SOFTCUT_EXTERNAL_DATA is not set";
+  fem::TetMesh mesh = scenes::read_mesh(path).mesh;
+  const BendingBladeSweep sweep(bounds_of(mesh), 99, false, false, true, false, true);
+  const std::vector<BladePose> poses = sweep.poses();
+  Cutter cutter(CutterVariant::progressive_ss_shortcut, mesh, {}, 0.0);
+  for (std::size_t k = 0; k + 1 < poses.size(); ++k) {
+    ASSERT_NO_THROW(cutter.step(poses[k], poses[k + 1])) << "step " << k;
+    const auto violations = mesh.validate();
+    ASSERT_TRUE(violations.empty()) << "step " << k << ": " << violations.front().message;
+  }
+  EXPECT_GT(cutter.totals().excursions_deferred, 0);
+  cutter.withdraw();
+  EXPECT_TRUE(mesh.validate().empty());
+}
+
 INSTANTIATE_TEST_SUITE_P(SharedData, RealMeshCut,
                          ::testing::Values("sofa/liver.msh", "sofa/liver2.msh", "ipc/bunny.msh",
                                            "ipc/bar-2523.msh"),

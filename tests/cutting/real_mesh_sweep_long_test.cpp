@@ -128,11 +128,11 @@ TEST(RealMeshCutSweepsLong, BendingBladeSweepsCensusOfRefusals) {
 
 // Blades shorter than the tissue, 200 seeds x {straight, bowed and turning} x {liver2, bar-2523},
 // with pauses, every variant at 0 / 5 / 15 / 30 % snapping: no step may leave the mesh invalid;
-// refused steps are counted (kMeasuredRefusals, measured 2026-12-13: the tip's path and the
-// blade as two front arcs of one tet that meet beyond an edge of it rather than a face, which no
-// state holds). Fails if the count grows.
+// refused steps are counted. Measured 2026-12-13: none (4 before defer_excursions, where the tip's
+// path and the blade were two front arcs of one tet meeting beyond an edge of it; every such
+// sweep whose tip met the tissue before the trail of cut_trail.h). Fails if any is refused.
 TEST(RealMeshCutSweepsLong, ShortBladeSweepsCensusOfRefusals) {
-  constexpr int kMeasuredRefusals = 4;
+  constexpr int kMeasuredRefusals = 0;
   const CutterVariant variants[] = {CutterVariant::mes, CutterVariant::hybrid, CutterVariant::progressive_ss,
                                     CutterVariant::progressive_ss_shortcut};
   const double thresholds[] = {0.0, 0.05, 0.15, 0.3};

@@ -215,6 +215,7 @@ class NonProgressiveCutter {
   CutterCounters totals_;
   CuttingDirection cutting_direction_;  // a step back along the cut sweeps nothing
   CutTrail trail_;                      // the crack front the blade left behind (cut_trail.h)
+  std::map<fem::EdgeKey, double> deferred_edges_;  // crossings held back a step (step_observation.h)
 };
 
 }  // namespace softcut::cutting

@@ -68,6 +68,8 @@ struct CutterCounters {
                                 // CuttingDirection): nothing swept
   int crossings_reconciled = 0;  // edge decisions changed so that a tet a bending or twisting
                                  // blade crossed twice keeps a state (step_observation.h)
+  int excursions_deferred = 0;  // crossings held back a step because a short blade's tip went
+                                // around that edge (step_observation.h, defer_excursions)
   double seconds = 0.0;         // wall time spent in step() / withdraw()
 
   CutterCounters& operator+=(const CutterCounters& other);
@@ -156,6 +158,7 @@ class ProgressiveCutter {
   CutterCounters totals_;
   CuttingDirection cutting_direction_;  // a step back along the cut sweeps nothing
   CutTrail trail_;                      // the crack front the blade left behind (cut_trail.h)
+  std::map<fem::EdgeKey, double> deferred_edges_;  // crossings held back a step (step_observation.h)
 };
 
 }  // namespace softcut::cutting
