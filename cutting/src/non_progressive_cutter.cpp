@@ -73,10 +73,8 @@ CutStepReport NonProgressiveCutter::step(const BladePose& from, const BladePose&
   for (const auto& [key, tet] : waiting_) tracked.push_back({key, tet.nodes, tet.state});
   detail::StepObservation observation = detail::observe_step(
       grid_, surface, tracked, waiting_of_piece_, mesh_, edge_parameter_, catalog, trail_);
-  detail::add_deferred_crossings(observation, deferred_edges_, mesh_, waiting_of_piece_, edge_parameter_, catalog);
-  detail::reconcile_crossings(observation, machine_, mesh_, waiting_of_piece_, edge_parameter_,
-                              grid_.positions(), surface, original_surface_.size());
-  detail::defer_excursions(observation, machine_, mesh_, waiting_of_piece_, edge_parameter_);
+  detail::settle_observation(observation, deferred_edges_, machine_, mesh_, waiting_of_piece_, edge_parameter_,
+                             grid_.positions(), surface, original_surface_.size());
 
   // New states, all checked before any edit.
   std::vector<Plan> plans;

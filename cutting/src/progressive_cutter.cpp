@@ -100,10 +100,8 @@ CutStepReport ProgressiveCutter::step(const BladePose& from, const BladePose& to
   for (const auto& [key, record] : records_) tracked.push_back({key, record.nodes, record.state});
   detail::StepObservation observation = detail::observe_step(
       grid_, surface, tracked, record_of_piece_, mesh_, edge_parameter_, catalog, trail_);
-  detail::add_deferred_crossings(observation, deferred_edges_, mesh_, record_of_piece_, edge_parameter_, catalog);
-  detail::reconcile_crossings(observation, machine_, mesh_, record_of_piece_, edge_parameter_,
-                              grid_.positions(), surface, original_surface_.size());
-  detail::defer_excursions(observation, machine_, mesh_, record_of_piece_, edge_parameter_);
+  detail::settle_observation(observation, deferred_edges_, machine_, mesh_, record_of_piece_, edge_parameter_,
+                             grid_.positions(), surface, original_surface_.size());
   const auto& new_edges = observation.new_edges;
   const auto& fronts = observation.fronts;
   std::vector<Change> changes;

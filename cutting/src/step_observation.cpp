@@ -454,6 +454,16 @@ void defer_excursions(StepObservation& observation, const CutStateMachine& machi
   observation = std::move(trial);
 }
 
+void settle_observation(StepObservation& observation, const std::map<fem::EdgeKey, double>& deferred,
+                        const CutStateMachine& machine, const fem::TetMesh& mesh,
+                        const std::unordered_map<fem::TetId, int>& record_of_piece,
+                        const std::map<fem::EdgeKey, double>& cut_edges, std::span<const fem::Vec3> positions,
+                        const SweptSurface& surface, std::size_t first_cut_node) {
+  add_deferred_crossings(observation, deferred, mesh, record_of_piece, cut_edges, machine.catalog());
+  reconcile_crossings(observation, machine, mesh, record_of_piece, cut_edges, positions, surface, first_cut_node);
+  defer_excursions(observation, machine, mesh, record_of_piece, cut_edges);
+}
+
 StateId checked_next_state(const CutStateMachine& machine, const ObservedTet& tet,
                            std::optional<StateId> observed, const char* where) {
   const StateCatalog& catalog = machine.catalog();

@@ -121,6 +121,15 @@ void defer_excursions(StepObservation& observation, const CutStateMachine& machi
                       const std::unordered_map<fem::TetId, int>& record_of_piece,
                       const std::map<fem::EdgeKey, double>& cut_edges);
 
+// What both stateful cutters do with observe_step's observation before reading the states: the
+// crossings held back last step join it (add_deferred_crossings), then reconcile_crossings and
+// defer_excursions mend what they can.
+void settle_observation(StepObservation& observation, const std::map<fem::EdgeKey, double>& deferred,
+                        const CutStateMachine& machine, const fem::TetMesh& mesh,
+                        const std::unordered_map<fem::TetId, int>& record_of_piece,
+                        const std::map<fem::EdgeKey, double>& cut_edges, std::span<const fem::Vec3> positions,
+                        const SweptSurface& surface, std::size_t first_cut_node);
+
 // The state `tet` moves to: `observed` (the cutter's reading of tet.cut, after its own rule for
 // a tet the tissue moved off the blade). Throws std::runtime_error, naming `where` and the tet,
 // when the cut has no state (no pattern) or the state is unreachable from the tet's last one.
