@@ -69,7 +69,7 @@ TopologyChange cut_through(fem::TetMesh& mesh, SpatialGrid& grid, const SweptSur
     for (int f = 0; f < 4; ++f)
       state.front_points[static_cast<std::size_t>(f)] =
           static_cast<std::uint8_t>(front.at(fem::face_key_of(mesh.tet(t), f)).crossings);
-    if (state.front_point_count() > 2)
+    if (state.front_point_count() > 2 || state.cut_edges != 0)  // as held_cut (step_observation.cpp)
       for (std::uint8_t& points : state.front_points)
         if (points == 2) points = 0;
     // Nothing cut, or only a notch, which lies in one face (the frozen notch normalises to start).

@@ -28,8 +28,11 @@ CutState held_cut(const fem::TetNodes& nodes, const std::map<fem::EdgeKey, doubl
     if (observation.notches.count(face)) cut.front_points[static_cast<std::size_t>(f)] = 2;
   }
   // The tip's path and the blade as two arcs through this tet, both through the notch face
-  // into the tet beyond, where they meet: without that excursion they are one arc.
-  if (cut.front_point_count() > 2)
+  // into the tet beyond, where they meet: without that excursion they are one arc. The only
+  // states with two front points on a face are the notches alone (0x01, no cut edge), whose
+  // pattern leaves the face whole, so a notch face's points are never a pattern's nodes and
+  // dropping them beside other fronts or cut edges keeps neighbours conforming.
+  if (cut.front_point_count() > 2 || cut.cut_edges != 0)
     for (std::uint8_t& points : cut.front_points)
       if (points == 2) points = 0;
   cut.tool_inside = cut.front_point_count() > 0;

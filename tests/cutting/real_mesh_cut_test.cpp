@@ -477,6 +477,27 @@ TEST(RealMeshCutSweeps, AShortBladesTipGoingAroundAnEdgeIsHeldBackAStep) {
   EXPECT_TRUE(mesh.validate().empty());
 }
 
+// A bowed and turning blade whose cutting edge dips through a face of a tet it has cut through
+// and back (bar-2523, BendingBladeSweep seed 16, mes without snapping): the face is a notch
+// beside three cut edges, and the step was refused ("a face holds more than 2 boundary points").
+// A notch face's two points are never a pattern's nodes (the notch alone keeps the tet whole), so
+// the tet drops them and is cut through: the sweep runs to the end, valid after every step.
+TEST(RealMeshCutSweeps, ACuttingEdgeDippingThroughTheFaceOfACutTetIsANotch) {
+  const std::filesystem::path path = ::softcut::testing::external_mesh("ipc/bar-2523.msh");
+  if (path.empty()) GTEST_SKIP() << "SOFTCUT_EXTERNAL_DATA is not set";
+  fem::TetMesh mesh = scenes::read_mesh(path).mesh;
+  const BendingBladeSweep sweep(bounds_of(mesh), 16, true, true, true);
+  const std::vector<BladePose> poses = sweep.poses();
+  Cutter cutter(CutterVariant::mes, mesh, {}, 0.0);
+  for (std::size_t k = 0; k + 1 < poses.size(); ++k) {
+    ASSERT_NO_THROW(cutter.step(poses[k], poses[k + 1])) << "step " << k;
+    const auto violations = mesh.validate();
+    ASSERT_TRUE(violations.empty()) << "step " << k << ": " << violations.front().message;
+  }
+  cutter.withdraw();
+  EXPECT_TRUE(mesh.validate().empty());
+}
+
 INSTANTIATE_TEST_SUITE_P(SharedData, RealMeshCut,
                          ::testing::Values("sofa/liver.msh", "sofa/liver2.msh", "ipc/bunny.msh",
                                            "ipc/bar-2523.msh"),
