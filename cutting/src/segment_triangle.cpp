@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <utility>
+#include <vector>
 
 #include "softcut/cutting/exact_predicates.h"
 
@@ -144,8 +145,11 @@ StripCrossing strip_crossing(const SymbolicPoint& p, const SymbolicPoint& q, con
   const Vec3& x0 = p.position();
   const Vec3& x1 = q.position();
   const Eigen::AlignedBox3d segment_box(x0.cwiseMin(x1), x0.cwiseMax(x1));
-  std::array<std::size_t, 2> crossed{};
-  StripCrossing result;
+  struct Crossing {
+    std::size_t triangle;
+    double parameter;
+  };
+  std::vector<Crossing> crossings;
   for (std::size_t i = 0; i < strip.triangles.size(); ++i) {
     const auto& triangle = strip.triangles[i];
     Eigen::AlignedBox3d box;
@@ -156,17 +160,29 @@ StripCrossing strip_crossing(const SymbolicPoint& p, const SymbolicPoint& q, con
         p, q,
         {SymbolicPoint::blade_point(triangle[0]), SymbolicPoint::blade_point(triangle[1]),
          SymbolicPoint::blade_point(triangle[2])});
-    if (!t) continue;
-    if (result.crossings < 2) crossed[static_cast<std::size_t>(result.crossings)] = i;
-    if (result.crossings == 0) result.parameter = *t;
-    ++result.crossings;
+    if (t) crossings.push_back({i, *t});
   }
-  if (result.crossings == 2) {
+  // Crossings of two triangles that share an edge cancel, pair by pair (a fold between them);
+  // what is left is the strip's real crossings.
+  const auto share_an_edge = [&](std::size_t i, std::size_t j) {
     int shared = 0;
-    for (const Vec3& a : strip.triangles[crossed[0]])
-      for (const Vec3& b : strip.triangles[crossed[1]]) shared += a == b;
-    if (shared >= 2) return {};
+    for (const Vec3& a : strip.triangles[i])
+      for (const Vec3& b : strip.triangles[j]) shared += a == b;
+    return shared >= 2;
+  };
+  for (bool cancelled = true; cancelled && crossings.size() >= 2;) {
+    cancelled = false;
+    for (std::size_t i = 0; i < crossings.size() && !cancelled; ++i)
+      for (std::size_t j = i + 1; j < crossings.size() && !cancelled; ++j)
+        if (share_an_edge(crossings[i].triangle, crossings[j].triangle)) {
+          crossings.erase(crossings.begin() + static_cast<std::ptrdiff_t>(j));
+          crossings.erase(crossings.begin() + static_cast<std::ptrdiff_t>(i));
+          cancelled = true;
+        }
   }
+  StripCrossing result;
+  result.crossings = static_cast<int>(crossings.size());
+  if (!crossings.empty()) result.parameter = crossings.front().parameter;
   return result;
 }
 

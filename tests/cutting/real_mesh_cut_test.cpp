@@ -498,6 +498,27 @@ TEST(RealMeshCutSweeps, ACuttingEdgeDippingThroughTheFaceOfACutTetIsANotch) {
   EXPECT_TRUE(mesh.validate().empty());
 }
 
+// A blade turning about its direction of travel (liver2, BendingBladeSweep seed 59, twisted,
+// progressive-ss-shortcut at 15 %): its strip, in pieces, crosses a mesh edge three times, two of
+// them in pieces that share an edge (a fold between them). The step was refused; the folded pair
+// cancels (strip_crossing, segment_triangle.h) and the edge is crossed once, so the sweep runs to
+// the end, valid after every step.
+TEST(RealMeshCutSweeps, AnEdgeThatATwistedStripCrossesThreeTimesIsCrossedOnce) {
+  const std::filesystem::path path = ::softcut::testing::external_mesh("sofa/liver2.msh");
+  if (path.empty()) GTEST_SKIP() << "SOFTCUT_EXTERNAL_DATA is not set";
+  fem::TetMesh mesh = scenes::read_mesh(path).mesh;
+  const BendingBladeSweep sweep(bounds_of(mesh), 59, false, true, true);
+  const std::vector<BladePose> poses = sweep.poses();
+  Cutter cutter(CutterVariant::progressive_ss_shortcut, mesh, {}, 0.15);
+  for (std::size_t k = 0; k + 1 < poses.size(); ++k) {
+    ASSERT_NO_THROW(cutter.step(poses[k], poses[k + 1])) << "step " << k;
+    const auto violations = mesh.validate();
+    ASSERT_TRUE(violations.empty()) << "step " << k << ": " << violations.front().message;
+  }
+  cutter.withdraw();
+  EXPECT_TRUE(mesh.validate().empty());
+}
+
 INSTANTIATE_TEST_SUITE_P(SharedData, RealMeshCut,
                          ::testing::Values("sofa/liver.msh", "sofa/liver2.msh", "ipc/bunny.msh",
                                            "ipc/bar-2523.msh"),

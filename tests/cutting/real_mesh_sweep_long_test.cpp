@@ -73,14 +73,14 @@ TEST(RealMeshCutSweepsLong, FacePlaneSweepsCensusOfNearCoplanarFailures) {
 // A census of bending and twisting blades (real_mesh_sweeps.h, BendingBladeSweep, with pauses):
 // 200 seeds per mesh (liver2, bar-2523) for each of bowed, twisted and both, every variant in
 // turn at 0 / 5 / 15 / 30 % snapping. No step may leave the mesh invalid; refused steps are
-// counted. Measured 2026-12-13 (session 8) on the 1200 sweeps: 1 refused (the strip crosses an
-// edge three times). A cutting edge that bends through a face into the next tet and back,
-// refused before, is now a notch there (step_observation.h, StepObservation::notches), also
-// beside a tet it has cut through: 4 before that, 6 without the reconciliation of bent
-// crossings, 171 with two long triangles per twisted step (before blade.h cut them into pieces),
-// 129 with the reconciliation alone. Fails if the count grows.
+// counted. Measured 2026-12-13 (session 8) on the 1200 sweeps: none refused. Before: 1 (a
+// twisted strip crossing an edge three times, two of them in pieces sharing an edge: the folded
+// pair now cancels, segment_triangle.h), and before that 4 (a cutting edge bending through a
+// face into the next tet and back, now a notch there: step_observation.h), 6 without the
+// reconciliation of bent crossings, 171 with two long triangles per twisted step (before blade.h
+// cut them into pieces), 129 with the reconciliation alone. Fails if any is refused.
 TEST(RealMeshCutSweepsLong, BendingBladeSweepsCensusOfRefusals) {
-  constexpr int kMeasuredRefusals = 1;
+  constexpr int kMeasuredRefusals = 0;
   const CutterVariant variants[] = {CutterVariant::mes, CutterVariant::hybrid, CutterVariant::progressive_ss,
                                     CutterVariant::progressive_ss_shortcut};
   const double thresholds[] = {0.0, 0.05, 0.15, 0.3};

@@ -57,7 +57,8 @@ struct StripCrossing {
   int crossings = 0;       // 0 (a miss, or two that cancel), 1, or more (not representable)
   double parameter = 0.0;  // of the single crossing
 };
-// Two crossings of triangles that share an edge (two corners with equal coordinates) cancel:
+// Crossings of triangles that share an edge (two corners with equal coordinates) cancel, pair by
+// pair (so three crossings of which two share an edge are one):
 // across that edge the strip is folded, by the rounding of its corners or truly, and passes the
 // segment twice, which leaves its ends on one side. A segment lying in a strip's plane up to
 // rounding meets this wherever it crosses a shared edge; without the cancellation the step
