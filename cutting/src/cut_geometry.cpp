@@ -60,14 +60,18 @@ FaceFront front_crossings(std::span<const fem::Vec3> positions, const fem::FaceK
   return front;
 }
 
-// Where the final cutting edge pierces `face` (at most once), or nullopt.
-std::optional<FrontPoint> front_point_of(std::span<const fem::Vec3> positions,
-                                         const fem::FaceKey& face, const SweptSurface& surface) {
-  const FaceFront front = front_crossings(positions, face, surface.front);
-  if (front.crossings > 1)
-    throw std::runtime_error("cutting: the cutting edge pierces " + face_text(face) + " twice");
-  if (front.crossings == 0) return std::nullopt;
-  return front.point;
+std::vector<std::array<Vec3, 2>> side_front(const SweptSurface& surface, bool first_pose) {
+  std::vector<std::array<Vec3, 2>> sides(surface.end_paths.begin(), surface.end_paths.end());
+  if (first_pose && surface.moved) sides.insert(sides.end(), surface.start.begin(), surface.start.end());
+  // A resting end draws nothing.
+  std::erase_if(sides, [](const std::array<Vec3, 2>& segment) { return segment[0] == segment[1]; });
+  return sides;
+}
+
+void drop_notches_beside_other_cuts(CutState& cut) {
+  if (cut.front_point_count() <= 2 && cut.cut_edges == 0) return;
+  for (std::uint8_t& points : cut.front_points)
+    if (points == 2) points = 0;
 }
 
 fem::Vec3 interpolate(std::span<const fem::Vec3> positions, std::span<const fem::NodeId> nodes,

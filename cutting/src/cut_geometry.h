@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "softcut/cutting/blade.h"
+#include "softcut/cutting/cut_state.h"
 #include "softcut/fem/tet_mesh.h"
 
 namespace softcut::cutting::detail {
@@ -34,11 +35,6 @@ struct FrontPoint {
   fem::Vec3 position;
   std::array<double, 3> weights;
 };
-// The final cutting edge's piercing of `face`, or nullopt, decided like crossing_of. Throws
-// std::runtime_error for a second piercing.
-std::optional<FrontPoint> front_point_of(std::span<const fem::Vec3> positions,
-                                         const fem::FaceKey& face, const SweptSurface& surface);
-
 // How often the crack front's `segments` pierce `face` (each decided like crossing_of, with the
 // segments' ends as blade points), and where the first piercing is.
 struct FaceFront {
@@ -47,6 +43,18 @@ struct FaceFront {
 };
 FaceFront front_crossings(std::span<const fem::Vec3> positions, const fem::FaceKey& face,
                           std::span<const std::array<Vec3, 2>> segments);
+
+// The strip's boundary besides its cutting edge that is crack front where it runs inside the
+// tissue (cut_trail.h): the paths of the blade's ends that moved, and with `first_pose` the first
+// pose's segments of a step that moved.
+std::vector<std::array<Vec3, 2>> side_front(const SweptSurface& surface, bool first_pose);
+
+// Drops the front points of notch faces (two on one face) from a cut that also holds other front
+// points or cut edges. The only states with two front points on a face are the notches alone
+// (0x01), whose pattern leaves the face whole, so a notch face's points are never a pattern's
+// nodes and dropping them keeps the tets on both sides conforming: the tip's path and the blade
+// as two arcs through a tet, both through the notch face into the tet beyond, become one arc.
+void drop_notches_beside_other_cuts(CutState& cut);
 
 // sum_k weights[k] * positions[nodes[k]] over the first `count` nodes.
 fem::Vec3 interpolate(std::span<const fem::Vec3> positions, std::span<const fem::NodeId> nodes,

@@ -41,9 +41,7 @@ TopologyChange cut_through(fem::TetMesh& mesh, SpatialGrid& grid, const SweptSur
   // end of the blade or its first pose, pierces the face inside the tissue (cut_trail.h). A
   // face pierced twice is a notch: the tip went through into the tet beyond and the cutting edge
   // came back; the tet beyond keeps the face whole, the tet on this side drops both points.
-  std::vector<std::array<Vec3, 2>> sides(surface.end_paths.begin(), surface.end_paths.end());
-  if (surface.moved) sides.insert(sides.end(), surface.start.begin(), surface.start.end());
-  std::erase_if(sides, [](const std::array<Vec3, 2>& segment) { return segment[0] == segment[1]; });
+  const std::vector<std::array<Vec3, 2>> sides = detail::side_front(surface, /*first_pose=*/true);
   std::map<fem::FaceKey, detail::FaceFront> front;
   for (fem::TetId t : candidates)
     for (int f = 0; f < 4; ++f) {
@@ -69,9 +67,7 @@ TopologyChange cut_through(fem::TetMesh& mesh, SpatialGrid& grid, const SweptSur
     for (int f = 0; f < 4; ++f)
       state.front_points[static_cast<std::size_t>(f)] =
           static_cast<std::uint8_t>(front.at(fem::face_key_of(mesh.tet(t), f)).crossings);
-    if (state.front_point_count() > 2 || state.cut_edges != 0)  // as held_cut (step_observation.cpp)
-      for (std::uint8_t& points : state.front_points)
-        if (points == 2) points = 0;
+    detail::drop_notches_beside_other_cuts(state);
     // Nothing cut, or only a notch, which lies in one face (the frozen notch normalises to start).
     const bool notch_only = state.front_point_count() == 2 && std::ranges::count(state.front_points, 2) == 1;
     if (state.cut_edges == 0 && (state.front_point_count() == 0 || notch_only)) continue;

@@ -27,14 +27,7 @@ CutState held_cut(const fem::TetNodes& nodes, const std::map<fem::EdgeKey, doubl
     if (observation.fronts.count(face)) cut.front_points[static_cast<std::size_t>(f)] = 1;
     if (observation.notches.count(face)) cut.front_points[static_cast<std::size_t>(f)] = 2;
   }
-  // The tip's path and the blade as two arcs through this tet, both through the notch face
-  // into the tet beyond, where they meet: without that excursion they are one arc. The only
-  // states with two front points on a face are the notches alone (0x01, no cut edge), whose
-  // pattern leaves the face whole, so a notch face's points are never a pattern's nodes and
-  // dropping them beside other fronts or cut edges keeps neighbours conforming.
-  if (cut.front_point_count() > 2 || cut.cut_edges != 0)
-    for (std::uint8_t& points : cut.front_points)
-      if (points == 2) points = 0;
+  drop_notches_beside_other_cuts(cut);
   cut.tool_inside = cut.front_point_count() > 0;
   return cut;
 }
@@ -88,6 +81,29 @@ ImpliedCrossing implied_crossing(std::span<const fem::Vec3> positions, const fem
   constexpr double kImpliedEndMargin = 0.15;
   const double t = d0 + d1 > 0.0 ? d0 / (d0 + d1) : 0.5;
   return {std::clamp(t, kImpliedEndMargin, 1.0 - kImpliedEndMargin), std::min(d0, d1)};
+}
+
+// Ordinary tets around `edge` that `observation` does not hold yet, added to it.
+void observe_tets_around(StepObservation& observation, const fem::EdgeKey& edge, const fem::TetMesh& mesh,
+                         const std::unordered_map<fem::TetId, int>& record_of_piece, const StateCatalog& catalog) {
+  const auto [a, b] = edge.nodes;
+  for (fem::TetId t : mesh.tets_of_node(a)) {
+    const fem::TetNodes& nodes = mesh.tet(t);
+    if (std::find(nodes.begin(), nodes.end(), b) == nodes.end() || record_of_piece.count(t)) continue;
+    const bool seen = std::any_of(observation.tets.begin(), observation.tets.end(),
+                                  [&](const ObservedTet& tet) { return tet.record < 0 && tet.ordinary == t; });
+    if (!seen) observation.tets.push_back({-1, t, nodes, catalog.start(), {}});
+  }
+}
+
+// The cutters' reading of a tet's cut: a state reachable from its last one; a tracked tet with no
+// front and no new edge keeps its state (the tissue moved it off the blade).
+bool reachable_from_last(const CutStateMachine& machine, const ObservedTet& tet, const CutState& cut) {
+  const StateCatalog& catalog = machine.catalog();
+  if (tet.record >= 0 && cut.front_point_count() == 0 && cut.cut_edges == catalog.at(tet.from).state.cut_edges)
+    return true;
+  const auto id = catalog.observe(cut);
+  return id && machine.plan_step(tet.from, *id).kind != StepKind::unreachable;
 }
 
 }  // namespace
@@ -153,15 +169,10 @@ StepObservation observe_step(const TrackingGrid& grid, const SweptSurface& surfa
   near.setEmpty();
   for (const ObservedTet& tet : observation.tets)
     for (fem::NodeId n : tet.nodes) near.extend(current[static_cast<std::size_t>(n)]);
-  std::vector<std::array<Vec3, 2>> sides;
-  const auto add_side = [&](const std::array<Vec3, 2>& segment) {
-    if (segment[0] != segment[1] &&
-        Eigen::AlignedBox3d(segment[0].cwiseMin(segment[1]), segment[0].cwiseMax(segment[1])).intersects(near))
-      sides.push_back(segment);
-  };
-  for (const auto& path : surface.end_paths) add_side(path);
-  if (!trail.started && surface.moved)
-    for (const auto& segment : surface.start) add_side(segment);
+  std::vector<std::array<Vec3, 2>> sides = side_front(surface, /*first_pose=*/!trail.started);
+  std::erase_if(sides, [&](const std::array<Vec3, 2>& segment) {
+    return !Eigen::AlignedBox3d(segment[0].cwiseMin(segment[1]), segment[0].cwiseMax(segment[1])).intersects(near);
+  });
   std::set<fem::EdgeKey> edges_seen;
   std::set<fem::FaceKey> faces_seen;
   for (const ObservedTet& tet : observation.tets) {
@@ -210,14 +221,8 @@ void reconcile_crossings(StepObservation& observation, const CutStateMachine& ma
     std::map<fem::EdgeKey, double> new_edges;
     std::set<fem::EdgeKey> fixed;
   };
-  // The cutters' reading of a tet's cut: a state reachable from its last one; a tracked tet
-  // with no front and no new edge keeps its state (the tissue moved it off the blade).
   const auto reachable = [&](const ObservedTet& tet, const CutState& cut) {
-    if (tet.record >= 0 && cut.front_point_count() == 0 &&
-        cut.cut_edges == catalog.at(tet.from).state.cut_edges)
-      return true;
-    const auto id = catalog.observe(cut);
-    return id && machine.plan_step(tet.from, *id).kind != StepKind::unreachable;
+    return reachable_from_last(machine, tet, cut);
   };
   const auto acceptable = [&](const ObservedTet& tet, const Trial& trial) {
     return reachable(tet, held_cut(tet.nodes, cut_edges, trial.new_edges, observation));
@@ -229,22 +234,15 @@ void reconcile_crossings(StepObservation& observation, const CutStateMachine& ma
   if (unsettled.empty()) return;
 
   std::map<fem::EdgeKey, std::vector<int>> tets_of_edge;
-  std::set<fem::TetId> ordinary_seen;
   const auto index = [&](std::size_t i) {
     for (int e = 0; e < 6; ++e) tets_of_edge[fem::edge_key_of(tets[i].nodes, e)].push_back(static_cast<int>(i));
-    if (tets[i].record < 0) ordinary_seen.insert(tets[i].ordinary);
   };
   for (std::size_t i = 0; i < tets.size(); ++i) index(i);
   // Ordinary tets around `edge` the grid did not bring (a toggled edge may lie off the strip).
   const auto bring_tets_around = [&](const fem::EdgeKey& edge) {
-    const auto [a, b] = edge.nodes;
-    for (fem::TetId t : mesh.tets_of_node(a)) {
-      const fem::TetNodes& nodes = mesh.tet(t);
-      if (std::find(nodes.begin(), nodes.end(), b) == nodes.end()) continue;
-      if (record_of_piece.count(t) || ordinary_seen.count(t)) continue;
-      tets.push_back({-1, t, nodes, catalog.start(), {}});
-      index(tets.size() - 1);
-    }
+    const std::size_t before = tets.size();
+    observe_tets_around(observation, edge, mesh, record_of_piece, catalog);
+    for (std::size_t i = before; i < tets.size(); ++i) index(i);
   };
   // Where an uncut edge would be cut, and what it costs (memoised: the search asks again).
   std::map<fem::EdgeKey, ImpliedCrossing> implied;
@@ -337,19 +335,6 @@ void reconcile_crossings(StepObservation& observation, const CutStateMachine& ma
 
 namespace {
 
-// Ordinary tets around `edge` that `observation` does not hold yet, added to it.
-void observe_tets_around(StepObservation& observation, const fem::EdgeKey& edge, const fem::TetMesh& mesh,
-                         const std::unordered_map<fem::TetId, int>& record_of_piece, const StateCatalog& catalog) {
-  const auto [a, b] = edge.nodes;
-  for (fem::TetId t : mesh.tets_of_node(a)) {
-    const fem::TetNodes& nodes = mesh.tet(t);
-    if (std::find(nodes.begin(), nodes.end(), b) == nodes.end() || record_of_piece.count(t)) continue;
-    const bool seen = std::any_of(observation.tets.begin(), observation.tets.end(),
-                                  [&](const ObservedTet& tet) { return tet.record < 0 && tet.ordinary == t; });
-    if (!seen) observation.tets.push_back({-1, t, nodes, catalog.start(), {}});
-  }
-}
-
 bool has_edge(const fem::TetNodes& nodes, const fem::EdgeKey& edge) {
   return std::find(nodes.begin(), nodes.end(), edge.nodes[0]) != nodes.end() &&
          std::find(nodes.begin(), nodes.end(), edge.nodes[1]) != nodes.end();
@@ -381,13 +366,7 @@ void defer_excursions(StepObservation& observation, const CutStateMachine& machi
                       const std::unordered_map<fem::TetId, int>& record_of_piece,
                       const std::map<fem::EdgeKey, double>& cut_edges) {
   const StateCatalog& catalog = machine.catalog();
-  const auto reachable = [&](const ObservedTet& tet) {
-    if (tet.record >= 0 && tet.cut.front_point_count() == 0 &&
-        tet.cut.cut_edges == catalog.at(tet.from).state.cut_edges)
-      return true;
-    const auto id = catalog.observe(tet.cut);
-    return id && machine.plan_step(tet.from, *id).kind != StepKind::unreachable;
-  };
+  const auto reachable = [&](const ObservedTet& tet) { return reachable_from_last(machine, tet, tet.cut); };
   // The edges E to hold back: a new crossing of an unsettled tet with four front points whose
   // two faces around E both hold one.
   std::map<fem::EdgeKey, double> held;

@@ -257,6 +257,13 @@ void ModifiableCholmodFactor::throw_not_positive_definite(int column, double piv
   throw LinearSolverError(message.str());
 }
 
+FactorModification ModifiableCholmodFactor::modify(const SparseMatrix& matrix, SymmetricStorage storage,
+                                                   std::span<const int> changed_rows) {
+  if (storage == SymmetricStorage::full) return modify(matrix, changed_rows);
+  return modify(SparseMatrix(Eigen::SparseMatrix<double, Eigen::ColMajor, int>(matrix.selfadjointView<Eigen::Lower>())),
+                changed_rows);
+}
+
 FactorModification ModifiableCholmodFactor::modify(const SparseMatrix& matrix, std::span<const int> changed_rows) {
   if (!matrix.isCompressed() || matrix.rows() != matrix.cols())
     throw std::invalid_argument(owner_ + ": need a square compressed matrix");

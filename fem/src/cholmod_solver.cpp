@@ -86,13 +86,7 @@ class CholmodSolver final : public LinearSolver {
     if (!options_.modify_factor_in_place || change_.all_rows_changed || !factor_.valid()) return false;
     const double tolerance = kUnchangedEntryTolerance * factorised_.diagonal().cwiseAbs().maxCoeff();
     if (!equal_outside_rows(factorised_, matrix, change_.changed_rows, tolerance)) return false;
-    // The modification reads whole rows (each changed row's entries right of the diagonal too).
-    const FactorModification done =
-        storage_ == SymmetricStorage::full
-            ? factor_.modify(matrix, change_.changed_rows)
-            : factor_.modify(SparseMatrix(Eigen::SparseMatrix<double, Eigen::ColMajor, int>(
-                                 matrix.selfadjointView<Eigen::Lower>())),
-                             change_.changed_rows);
+    const FactorModification done = factor_.modify(matrix, storage_, change_.changed_rows);
     if (done != FactorModification::modified) return false;
     ++counters_.factor_modifications;
     counters_.rows_modified += static_cast<int>(change_.changed_rows.size());

@@ -365,12 +365,7 @@ class ConstantFactorPreconditioner final : public Preconditioner {
     }
     if (options_.modify_factor_in_place) {
       try {
-        const FactorModification done =
-            storage_ == SymmetricStorage::full
-                ? factor_.modify(constant_, change_.changed_rows)
-                : factor_.modify(SparseMatrix(Eigen::SparseMatrix<double, Eigen::ColMajor, int>(
-                                     constant_.selfadjointView<Eigen::Lower>())),
-                                 change_.changed_rows);
+        const FactorModification done = factor_.modify(constant_, storage_, change_.changed_rows);
         if (done == FactorModification::modified) {
           ++counters.factor_modifications;
           counters.rows_modified += static_cast<int>(change_.changed_rows.size());
