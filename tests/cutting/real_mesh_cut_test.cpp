@@ -378,16 +378,9 @@ TEST(RealMeshCutSweeps, ABentCutThatPassesAVertexOnBothSidesIsReconciled) {
   if (path.empty()) GTEST_SKIP() << "SOFTCUT_EXTERNAL_DATA is not set";
   fem::TetMesh mesh = scenes::read_mesh(path).mesh;
   const BendingBladeSweep sweep(bounds_of(mesh), 92, true, true, true);
-  const std::vector<BladePose> poses = sweep.poses();
-  Cutter cutter(CutterVariant::mes, mesh, {}, 0.3);
-  for (std::size_t k = 0; k + 1 < poses.size(); ++k) {
-    ASSERT_NO_THROW(cutter.step(poses[k], poses[k + 1])) << "step " << k;
-    const auto violations = mesh.validate();
-    ASSERT_TRUE(violations.empty()) << "step " << k << ": " << violations.front().message;
-  }
-  EXPECT_GT(cutter.totals().crossings_reconciled, 0);
-  cutter.withdraw();
-  EXPECT_TRUE(mesh.validate().empty());
+  SweepTotals totals;
+  EXPECT_TRUE(run_checked_sweep(mesh, sweep.poses(), CutterVariant::mes, 0.3, "seed 92", totals));
+  EXPECT_GT(totals.crossings_reconciled, 0);
 }
 
 // The same with a hand that goes back and forth: 15 % of the poses step back by 0.3 of a step
@@ -465,16 +458,9 @@ TEST(RealMeshCutSweeps, AShortBladesTipGoingAroundAnEdgeIsHeldBackAStep) {
   if (path.empty()) GTEST_SKIP() << "SOFTCUT_EXTERNAL_DATA is not set";
   fem::TetMesh mesh = scenes::read_mesh(path).mesh;
   const BendingBladeSweep sweep(bounds_of(mesh), 99, false, false, true, false, true);
-  const std::vector<BladePose> poses = sweep.poses();
-  Cutter cutter(CutterVariant::progressive_ss_shortcut, mesh, {}, 0.0);
-  for (std::size_t k = 0; k + 1 < poses.size(); ++k) {
-    ASSERT_NO_THROW(cutter.step(poses[k], poses[k + 1])) << "step " << k;
-    const auto violations = mesh.validate();
-    ASSERT_TRUE(violations.empty()) << "step " << k << ": " << violations.front().message;
-  }
-  EXPECT_GT(cutter.totals().excursions_deferred, 0);
-  cutter.withdraw();
-  EXPECT_TRUE(mesh.validate().empty());
+  SweepTotals totals;
+  EXPECT_TRUE(run_checked_sweep(mesh, sweep.poses(), CutterVariant::progressive_ss_shortcut, 0.0, "seed 99", totals));
+  EXPECT_GT(totals.excursions_deferred, 0);
 }
 
 // A bowed and turning blade whose cutting edge dips through a face of a tet it has cut through
@@ -487,15 +473,8 @@ TEST(RealMeshCutSweeps, ACuttingEdgeDippingThroughTheFaceOfACutTetIsANotch) {
   if (path.empty()) GTEST_SKIP() << "SOFTCUT_EXTERNAL_DATA is not set";
   fem::TetMesh mesh = scenes::read_mesh(path).mesh;
   const BendingBladeSweep sweep(bounds_of(mesh), 16, true, true, true);
-  const std::vector<BladePose> poses = sweep.poses();
-  Cutter cutter(CutterVariant::mes, mesh, {}, 0.0);
-  for (std::size_t k = 0; k + 1 < poses.size(); ++k) {
-    ASSERT_NO_THROW(cutter.step(poses[k], poses[k + 1])) << "step " << k;
-    const auto violations = mesh.validate();
-    ASSERT_TRUE(violations.empty()) << "step " << k << ": " << violations.front().message;
-  }
-  cutter.withdraw();
-  EXPECT_TRUE(mesh.validate().empty());
+  SweepTotals totals;
+  EXPECT_TRUE(run_checked_sweep(mesh, sweep.poses(), CutterVariant::mes, 0.0, "seed 16", totals));
 }
 
 // A blade turning about its direction of travel (liver2, BendingBladeSweep seed 59, twisted,
@@ -508,15 +487,8 @@ TEST(RealMeshCutSweeps, AnEdgeThatATwistedStripCrossesThreeTimesIsCrossedOnce) {
   if (path.empty()) GTEST_SKIP() << "SOFTCUT_EXTERNAL_DATA is not set";
   fem::TetMesh mesh = scenes::read_mesh(path).mesh;
   const BendingBladeSweep sweep(bounds_of(mesh), 59, false, true, true);
-  const std::vector<BladePose> poses = sweep.poses();
-  Cutter cutter(CutterVariant::progressive_ss_shortcut, mesh, {}, 0.15);
-  for (std::size_t k = 0; k + 1 < poses.size(); ++k) {
-    ASSERT_NO_THROW(cutter.step(poses[k], poses[k + 1])) << "step " << k;
-    const auto violations = mesh.validate();
-    ASSERT_TRUE(violations.empty()) << "step " << k << ": " << violations.front().message;
-  }
-  cutter.withdraw();
-  EXPECT_TRUE(mesh.validate().empty());
+  SweepTotals totals;
+  EXPECT_TRUE(run_checked_sweep(mesh, sweep.poses(), CutterVariant::progressive_ss_shortcut, 0.15, "seed 59", totals));
 }
 
 INSTANTIATE_TEST_SUITE_P(SharedData, RealMeshCut,

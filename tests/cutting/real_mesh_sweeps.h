@@ -30,6 +30,8 @@ struct SweepTotals {
   int steps_checked = 0;
   int openings_deferred = 0;
   int points_moved_inside = 0;
+  int crossings_reconciled = 0;
+  int excursions_deferred = 0;
 };
 
 // Cuts `mesh` through `poses` (step k from pose k to pose k + 1) with the variant, then withdraws:
@@ -59,6 +61,8 @@ inline bool run_checked_sweep(fem::TetMesh& mesh, const std::vector<BladePose>& 
   EXPECT_TRUE(violations.empty()) << context << " withdrawn: " << violations.front().message;
   totals.openings_deferred += cutter.totals().openings_deferred;
   totals.points_moved_inside += cutter.totals().points_moved_inside;
+  totals.crossings_reconciled += cutter.totals().crossings_reconciled;
+  totals.excursions_deferred += cutter.totals().excursions_deferred;
   return violations.empty();
 }
 
