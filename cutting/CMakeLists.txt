@@ -26,6 +26,7 @@ softcut_library(cutting
     src/step_observation.cpp
     src/cut_point_placement.cpp
     src/progressive_cutter.cpp
+    src/derived_nodes.cpp
     src/non_progressive_cutter.cpp
     src/opening_prediction.cpp
     src/opening_order.cpp

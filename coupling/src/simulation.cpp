@@ -103,7 +103,7 @@ Simulation::Simulation(fem::TetMesh mesh, const SimulationSetup& setup)
     cutter_ = std::make_unique<cutting::Cutter>(
         variant, *mesh_,
         setup.cutter->cut_current_shape ? cutting::node_positions(state_.positions) : std::vector<fem::Vec3>{},
-        setup.cutter->snap_threshold);
+        setup.cutter->snap_threshold, setup.cutter->face_rule);
     trajectory_.emplace(setup.cutter->blade_edge, setup.cutter->keyframes);
     surface_depth_ = cutting::surface_depth(*mesh_, kCoreDepth);
   }

@@ -21,6 +21,11 @@
 // inside the tet (crack polygons, the bipyramid's quad) are split by fixed local rules, the same
 // for both sides of the crack so the two crack surfaces coincide.
 //
+// Symmetric subdivision (FaceRule::chord_midpoint, subdivision_pattern.h) is written once for
+// every class instead (symmetric_pattern): each face is triangulated by its own cut data, chords
+// bisected at their midpoints, and the triangles are coned from the centre (per side for a
+// complete cut). MES patterns under that rule are the ones above with their chords bisected.
+//
 // Sub-tets are oriented on a reference geometry of the class (a planar cut realising the
 // canonical state): a sub-tet's orientation is combinatorial, the same for every geometry in
 // which the pattern is valid, so one evaluation per template decides it.
@@ -31,6 +36,8 @@
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
+#include <optional>
+#include <set>
 #include <stdexcept>
 
 #include "softcut/cutting/canonical_form.h"
@@ -98,6 +105,7 @@ class CanonicalBuilder {
   int lower(int a, int b) const {
     return rank_[static_cast<std::size_t>(a)] < rank_[static_cast<std::size_t>(b)] ? a : b;
   }
+  int rank(int v) const { return rank_[static_cast<std::size_t>(v)]; }
   int lowest(std::initializer_list<int> vertices) const {
     int best = *vertices.begin();
     for (int v : vertices) best = lower(best, v);
@@ -127,11 +135,47 @@ class CanonicalBuilder {
     return {{V(vb), xa, V(va)}, {V(vb), xb, xa}};
   }
 
+  // Declares `node` the mean of `parents` (once; later calls for the same node are ignored).
+  void derive(PatternNode node, std::vector<PatternNode> parents) {
+    for (const DerivedNode& known : pattern_.derived)
+      if (known.node == node) return;
+    pattern_.derived.push_back({node, std::move(parents)});
+  }
+
+  // Every sub-tet holding the edge {a, b} is split in two at `middle` (a derived node), so the
+  // edge is bisected the same way in all of them.
+  void bisect(PatternNode a, PatternNode b, PatternNode middle) {
+    std::vector<std::array<PatternNode, 4>> before;
+    before.swap(pattern_.tets);
+    for (const auto& t : before) {
+      const auto* at_a = std::find(t.begin(), t.end(), a);
+      const auto* at_b = std::find(t.begin(), t.end(), b);
+      if (at_a == t.end() || at_b == t.end()) {
+        pattern_.tets.push_back(t);
+        continue;
+      }
+      for (const auto* replaced : {at_a, at_b}) {
+        std::array<PatternNode, 4> half = t;
+        half[static_cast<std::size_t>(replaced - t.begin())] = middle;
+        tet(half[0], half[1], half[2], half[3]);
+      }
+    }
+  }
+
   SubdivisionPattern take() { return std::move(pattern_); }
 
  private:
   Vec3 position(const PatternNode& node) const {
     switch (node.kind) {
+      case PatternNodeKind::face_midpoint:
+      case PatternNodeKind::centre:
+        for (const DerivedNode& known : pattern_.derived)
+          if (known.node == node) {
+            Vec3 mean = Vec3::Zero();
+            for (const PatternNode& parent : known.parents) mean += position(parent);
+            return mean / static_cast<double>(known.parents.size());
+          }
+        throw std::logic_error("canonical_pattern: " + to_string(node) + " used before it is derived");
       case PatternNodeKind::vertex:
         return kReferenceVertices[static_cast<std::size_t>(node.a)];
       case PatternNodeKind::edge_point: {
@@ -163,8 +207,7 @@ SubdivisionPattern whole_tet() {
   return pattern;
 }
 
-SubdivisionPattern pattern_a(const std::array<int, 4>& rank) {
-  CanonicalBuilder b(half_way_cut(), rank);
+void pattern_a(CanonicalBuilder& b) {
   b.tet(V(0), X(0, 1), X(0, 2), X(0, 3));
   const PatternNode x1 = X(1, 0), x2 = X(2, 0), x3 = X(3, 0);
   std::vector<Triangle> prism{{V(1), V(2), V(3)}, {x1, x2, x3}};
@@ -172,11 +215,9 @@ SubdivisionPattern pattern_a(const std::array<int, 4>& rank) {
   prism = joined(prism, b.face_quad(1, x1, 3, x3));  // on f2
   prism = joined(prism, b.face_quad(2, x2, 3, x3));  // on f1
   b.cone(V(b.lowest({1, 2, 3})), prism);
-  return b.take();
 }
 
-SubdivisionPattern pattern_b(const std::array<int, 4>& rank) {
-  CanonicalBuilder b(half_way_cut(), rank);
+void pattern_b(CanonicalBuilder& b) {
   for (const auto& [p, q, r, s] :
        {std::array<int, 4>{0, 1, 2, 3}, std::array<int, 4>{2, 3, 0, 1}}) {
     // Side {p, q}; the cut edges join p and q to r and s.
@@ -190,11 +231,9 @@ SubdivisionPattern pattern_b(const std::array<int, 4>& rank) {
     prism.push_back({pr, qs, qr});
     b.cone(V(b.lower(p, q)), prism);
   }
-  return b.take();
 }
 
-SubdivisionPattern pattern_c(const std::array<int, 4>& rank) {
-  CanonicalBuilder b(reference_for_c(), rank);
+void pattern_c(CanonicalBuilder& b) {
   const PatternNode p = F(2), q = F(3);
   b.tet(V(0), X(0, 1), p, q);
   b.tet(V(1), X(1, 0), p, q);
@@ -204,11 +243,9 @@ SubdivisionPattern pattern_c(const std::array<int, 4>& rank) {
                                          : std::vector<Triangle>{{q, p, V(3)}, {q, V(3), V(2)}};
   b.cone(V(0), quad);
   b.cone(V(1), quad);
-  return b.take();
 }
 
-SubdivisionPattern pattern_d(const std::array<int, 4>& rank) {
-  CanonicalBuilder b(reference_for_d(), rank);
+void pattern_d(CanonicalBuilder& b) {
   const PatternNode p = F(2), q = F(1);
   // The crack quad x01 P Q x02, split by the diagonal x01-Q on both sides.
   b.cone(V(0), {{X(0, 1), p, q}, {X(0, 1), q, X(0, 2)}});
@@ -218,11 +255,9 @@ SubdivisionPattern pattern_d(const std::array<int, 4>& rank) {
                              {q, V(2), x2},      {x1, p, q},    {x1, q, x2},     {p, q, V(3)}};
   rest = joined(rest, b.face_quad(1, x1, 2, x2));  // on f3
   b.cone(V(b.lower(1, 2)), rest);
-  return b.take();
 }
 
-SubdivisionPattern pattern_e(const std::array<int, 4>& rank) {
-  CanonicalBuilder b(reference_for_e(), rank);
+void pattern_e(CanonicalBuilder& b) {
   const PatternNode p = F(0), q = F(1);
   b.tet(V(2), V(3), p, q);
   // Each side is split from a node whose faces are all fans from it: its lower tet vertex when
@@ -253,7 +288,185 @@ SubdivisionPattern pattern_e(const std::array<int, 4>& rank) {
     side = joined(side, crack(x30, x10, x12));
     b.cone(side13_takes_v1 ? V(1) : x10, side);
   }
-  return b.take();
+}
+
+// The reference geometry of a canonical state's class (its cut edges decide it).
+ReferenceCut reference_for(const CutState& canonical_state) {
+  switch (canonical_state.cut_edge_count()) {
+    case 1:
+      return reference_for_c();
+    case 2:
+      return reference_for_d();
+    case 3:
+      return canonical_state.front_point_count() == 0 ? half_way_cut() : reference_for_e();
+    default:
+      return half_way_cut();
+  }
+}
+
+bool edge_is_cut(const CutState& state, int a, int b) {
+  return (state.cut_edges >> local_edge_between(a, b) & 1u) != 0;
+}
+
+// A chord across a face: the two cut edges of a face without a front point meet at `corner`;
+// `near_*` are the edge points' copies on the corner's side, `far_*` those on the other side,
+// whose two tet vertices are `far_vertices`.
+struct FaceChord {
+  int face = -1;
+  int corner = -1;
+  std::array<int, 2> far_vertices{};
+  std::array<PatternNode, 2> near_copies{};
+  std::array<PatternNode, 2> far_copies{};
+  PatternNode near_midpoint, far_midpoint;
+};
+
+// The face's chord, if it has one (two cut edges, no front point).
+std::optional<FaceChord> chord_of(const CanonicalBuilder& b, const CutState& state, int face) {
+  if (state.front_points[static_cast<std::size_t>(face)] != 0) return std::nullopt;
+  const auto& v = fem::kLocalFaceVertices[static_cast<std::size_t>(face)];
+  for (int k = 0; k < 3; ++k) {
+    const int corner = v[static_cast<std::size_t>(k)];
+    const int p = v[static_cast<std::size_t>((k + 1) % 3)], q = v[static_cast<std::size_t>((k + 2) % 3)];
+    if (!edge_is_cut(state, corner, p) || !edge_is_cut(state, corner, q)) continue;
+    if (edge_is_cut(state, p, q))
+      throw std::logic_error("canonical_pattern: face " + std::to_string(face) + " has three cut edges");
+    FaceChord chord;
+    chord.face = face;
+    chord.corner = corner;
+    chord.far_vertices = {p, q};
+    chord.near_copies = {X(corner, p), X(corner, q)};
+    chord.far_copies = {X(p, corner), X(q, corner)};
+    // Each copy is named by its side's lowest-id vertex on the face.
+    chord.near_midpoint = PatternNode::face_midpoint(face, corner);
+    chord.far_midpoint = PatternNode::face_midpoint(face, b.lower(p, q));
+    return chord;
+  }
+  return std::nullopt;
+}
+
+// MES under FaceRule::chord_midpoint: every chord bisected on both sides (the face rule of an SS
+// neighbour; the interior stays minimal).
+void bisect_chords(CanonicalBuilder& b, const CutState& state) {
+  for (int f = 0; f < kTetFaceCount; ++f) {
+    const auto chord = chord_of(b, state, f);
+    if (!chord) continue;
+    b.derive(chord->near_midpoint, {chord->near_copies[0], chord->near_copies[1]});
+    b.derive(chord->far_midpoint, {chord->far_copies[0], chord->far_copies[1]});
+    b.bisect(chord->near_copies[0], chord->near_copies[1], chord->near_midpoint);
+    b.bisect(chord->far_copies[0], chord->far_copies[1], chord->far_midpoint);
+  }
+}
+
+// A face triangle, with a tet vertex on its side of the cut (for a complete cut's two cones).
+struct SidedTriangle {
+  Triangle corners;
+  int side_vertex = -1;
+};
+
+// Face f triangulated by its own cut data (subdivision_pattern.h, the face rule with chord
+// midpoints); declares the midpoints it uses.
+std::vector<SidedTriangle> symmetric_face(CanonicalBuilder& b, const CutState& state, int f) {
+  const auto& v = fem::kLocalFaceVertices[static_cast<std::size_t>(f)];
+  const int fronts = state.front_points[static_cast<std::size_t>(f)];
+  int cut = 0;
+  for (int k = 0; k < 3; ++k)
+    cut += edge_is_cut(state, v[static_cast<std::size_t>(k)], v[static_cast<std::size_t>((k + 1) % 3)]) ? 1 : 0;
+  if (cut == 0 && fronts == 0) return {{{V(v[0]), V(v[1]), V(v[2])}, v[0]}};
+  if (cut == 1 && fronts == 1) {
+    // The fan from the front point; the slit from it to the edge point separates the copies.
+    for (int k = 0; k < 3; ++k) {
+      const int u = v[static_cast<std::size_t>(k)], w = v[static_cast<std::size_t>((k + 1) % 3)];
+      const int o = v[static_cast<std::size_t>((k + 2) % 3)];
+      if (!edge_is_cut(state, u, w)) continue;
+      const PatternNode p = F(f);
+      return {{{p, V(u), X(u, w)}, u}, {{p, X(w, u), V(w)}, w}, {{p, V(w), V(o)}, w}, {{p, V(o), V(u)}, u}};
+    }
+  }
+  if (const auto chord = chord_of(b, state, f); chord && cut == 2) {
+    b.derive(chord->near_midpoint, {chord->near_copies[0], chord->near_copies[1]});
+    b.derive(chord->far_midpoint, {chord->far_copies[0], chord->far_copies[1]});
+    const int a = chord->corner;
+    const auto [p, q] = chord->far_vertices;
+    std::vector<SidedTriangle> result{{{V(a), chord->near_copies[0], chord->near_midpoint}, a},
+                                      {{V(a), chord->near_midpoint, chord->near_copies[1]}, a}};
+    // The quad split by the lower-id diagonal (face_quad: its second triangle holds the chord),
+    // then the chord bisected.
+    const std::vector<Triangle> quad = b.face_quad(p, chord->far_copies[0], q, chord->far_copies[1]);
+    result.push_back({quad[0], p});
+    Triangle on_chord = quad[1];
+    for (const PatternNode& end : chord->far_copies) {
+      Triangle half = on_chord;
+      *std::find(half.begin(), half.end(), end) = chord->far_midpoint;
+      result.push_back({half, p});
+    }
+    return result;
+  }
+  throw std::logic_error("canonical_pattern: no symmetric face rule for face " + std::to_string(f) +
+                         " of " + to_string(state));
+}
+
+// Symmetric subdivision of a canonical state: its faces coned from the centre.
+void symmetric_pattern(CanonicalBuilder& b, const CutState& state) {
+  std::vector<SidedTriangle> boundary;
+  for (int f = 0; f < kTetFaceCount; ++f) {
+    const auto face = symmetric_face(b, state, f);
+    boundary.insert(boundary.end(), face.begin(), face.end());
+  }
+  if (state.front_point_count() > 0) {
+    // One centre, the middle of the front segment: the crack closes at the front.
+    std::vector<PatternNode> fronts;
+    for (int f = 0; f < kTetFaceCount; ++f)
+      if (state.front_points[static_cast<std::size_t>(f)] != 0) fronts.push_back(F(f));
+    if (fronts.size() != 2)
+      throw std::logic_error("canonical_pattern: no symmetric pattern for " + to_string(state));
+    const PatternNode centre = PatternNode::centre();
+    b.derive(centre, fronts);
+    std::vector<Triangle> all;
+    for (const SidedTriangle& t : boundary) all.push_back(t.corners);
+    b.cone(centre, all);
+    return;
+  }
+  // A complete cut: a centre per side (connected by uncut edges), the mean of that side's copies
+  // of the edge points (for class B of two opposite ones: its crack is a quad).
+  std::array<int, 4> side_of{0, 1, 2, 3};
+  for (int e = 0; e < 6; ++e)
+    if ((state.cut_edges >> e & 1u) == 0) {
+      const auto [p, q] = fem::kLocalEdgeVertices[static_cast<std::size_t>(e)];
+      const int from = side_of[static_cast<std::size_t>(q)], to = side_of[static_cast<std::size_t>(p)];
+      for (int& s : side_of) s = s == from ? to : s;
+    }
+  std::vector<int> cut_edges;
+  for (int e = 0; e < 6; ++e)
+    if ((state.cut_edges >> e & 1u) != 0) cut_edges.push_back(e);
+  if (cut_edges.size() == 4) {
+    // Keep the cut edge of lowest-ranked ends and the one opposite it (edge 5 - e).
+    const auto ends_rank = [&](int e) {
+      const auto [p, q] = fem::kLocalEdgeVertices[static_cast<std::size_t>(e)];
+      const int low = b.lower(p, q);
+      return std::pair{b.rank(low), b.rank(low == p ? q : p)};
+    };
+    const int first = *std::min_element(cut_edges.begin(), cut_edges.end(),
+                                        [&](int x, int y) { return ends_rank(x) < ends_rank(y); });
+    cut_edges = {first, 5 - first};
+  }
+  for (int side : std::set<int>(side_of.begin(), side_of.end())) {
+    std::vector<int> members;
+    for (int u = 0; u < kTetVertexCount; ++u)
+      if (side_of[static_cast<std::size_t>(u)] == side) members.push_back(u);
+    int name = members.front();
+    for (int u : members) name = b.lower(name, u);
+    std::vector<PatternNode> parents;
+    for (int e : cut_edges) {
+      const auto [p, q] = fem::kLocalEdgeVertices[static_cast<std::size_t>(e)];
+      parents.push_back(side_of[static_cast<std::size_t>(p)] == side ? X(p, q) : X(q, p));
+    }
+    const PatternNode centre = PatternNode::centre(name);
+    b.derive(centre, parents);
+    std::vector<Triangle> own;
+    for (const SidedTriangle& t : boundary)
+      if (side_of[static_cast<std::size_t>(t.side_vertex)] == side) own.push_back(t.corners);
+    b.cone(centre, own);
+  }
 }
 
 void check_rank(const std::array<int, 4>& rank) {
@@ -275,7 +488,7 @@ void expect_canonical(const CutState& state, std::uint8_t cut_edges,
 }  // namespace
 
 SubdivisionPattern canonical_pattern(PatternFamily family, const CutState& canonical_state,
-                                     const std::array<int, 4>& vertex_rank) {
+                                     const std::array<int, 4>& vertex_rank, FaceRule faces) {
   check_rank(vertex_rank);
   if (const CutDefect defect = find_defect(canonical_state); defect != CutDefect::none)
     throw std::invalid_argument("canonical_pattern: state " + to_string(canonical_state) +
@@ -288,32 +501,43 @@ SubdivisionPattern canonical_pattern(PatternFamily family, const CutState& canon
   if (canonical_state != canonicalize(canonical_state).state)
     throw std::invalid_argument("canonical_pattern: " + to_string(canonical_state) +
                                 " is not a canonical representative");
-  if (phase == CutPhase::start) return whole_tet();
+  // The start state, and 0x01: the tip's notch lies in one face.
+  if (phase == CutPhase::start || canonical_state.cut_edge_count() == 0) return whole_tet();
 
-  // The SS patterns share the MES topology of the class the state freezes into (see README).
+  CanonicalBuilder b(reference_for(canonical_state), vertex_rank);
+  if (family == PatternFamily::ss && faces == FaceRule::chord_midpoint) {
+    symmetric_pattern(b, canonical_state);
+    return b.take();
+  }
+  // The minimal patterns; the minimal SS patterns share the MES topology of the class the state
+  // freezes into (see README).
   switch (canonical_state.cut_edge_count()) {
-    case 0:
-      return whole_tet();  // 0x01: the tip's notch lies in one face
     case 1:
       expect_canonical(canonical_state, 0b000001, {0, 0, 1, 1});
-      return pattern_c(vertex_rank);
+      pattern_c(b);
+      break;
     case 2:
       expect_canonical(canonical_state, 0b000011, {0, 1, 1, 0});
-      return pattern_d(vertex_rank);
+      pattern_d(b);
+      break;
     case 3:
       if (phase == CutPhase::complete) {
         expect_canonical(canonical_state, 0b000111, {0, 0, 0, 0});
-        return pattern_a(vertex_rank);
+        pattern_a(b);
+      } else {
+        expect_canonical(canonical_state, 0b001101, {1, 1, 0, 0});
+        pattern_e(b);
       }
-      expect_canonical(canonical_state, 0b001101, {1, 1, 0, 0});
-      return pattern_e(vertex_rank);
+      break;
     case 4:
       expect_canonical(canonical_state, 0b011110, {0, 0, 0, 0});
-      return pattern_b(vertex_rank);
-    default:
+      pattern_b(b);
       break;
+    default:
+      throw std::logic_error("canonical_pattern: no template for " + to_string(canonical_state));
   }
-  throw std::logic_error("canonical_pattern: no template for " + to_string(canonical_state));
+  if (faces == FaceRule::chord_midpoint) bisect_chords(b, canonical_state);
+  return b.take();
 }
 
 }  // namespace softcut::cutting

@@ -31,6 +31,20 @@ bool tets_around_are_positive(const fem::TetMesh& mesh, std::span<const fem::Vec
   return true;
 }
 
+// Places the nodes derived from `node` where it now is, then: every live tet around it and
+// around them positive in the rest shape and at the grid's positions.
+bool follow_and_check(fem::TetMesh& mesh, TrackingGrid& grid, const DerivedNodes* derived,
+                      fem::NodeId node) {
+  std::vector<fem::NodeId> nodes{node};
+  if (derived != nullptr) {
+    const std::vector<fem::NodeId> followers = derived->follow(node, mesh, grid);
+    nodes.insert(nodes.end(), followers.begin(), followers.end());
+  }
+  return std::all_of(nodes.begin(), nodes.end(), [&](fem::NodeId n) {
+    return tets_around_are_positive(mesh, grid.positions(), n);
+  });
+}
+
 // The CutNode entry of `node` in this step's report, or nullptr.
 CutNode* entry_of(CutStepReport& report, fem::NodeId node) {
   for (auto* list : {&report.change.new_nodes, &report.change.moved_nodes})
@@ -45,7 +59,7 @@ int keep_edge_point_tets_positive(fem::TetMesh& mesh, TrackingGrid& grid,
                                   std::map<fem::EdgeKey, double>& edge_parameter,
                                   const EdgeCopies& edge_copies,
                                   const std::map<fem::EdgeKey, fem::NodeId>* joined,
-                                  CutStepReport& report) {
+                                  CutStepReport& report, const DerivedNodes* derived) {
   std::vector<fem::TetId> flat;
   for (fem::TetId t : report.change.added_tets)
     if (mesh.is_live(t) && !tet_is_positive(mesh, grid.positions(), t)) flat.push_back(t);
@@ -62,14 +76,21 @@ int keep_edge_point_tets_positive(fem::TetMesh& mesh, TrackingGrid& grid,
       copies_of_edge[edge].push_back(node);
     }
   auto all_positive_around = [&](const std::vector<fem::NodeId>& nodes) {
-    return std::all_of(nodes.begin(), nodes.end(), [&](fem::NodeId node) {
-      return tets_around_are_positive(mesh, grid.positions(), node);
-    });
+    bool positive = true;
+    for (fem::NodeId node : nodes) positive = follow_and_check(mesh, grid, derived, node) && positive;
+    return positive;
   };
   int moved = 0;
   for (fem::TetId t : flat) {
     if (!mesh.is_live(t) || tet_is_positive(mesh, grid.positions(), t)) continue;  // fixed already
+    // The tet's edge points, and those a derived node of it is the mean of.
+    std::vector<fem::NodeId> candidates;
     for (fem::NodeId node : mesh.tet(t)) {
+      candidates.push_back(node);
+      if (derived != nullptr)
+        for (fem::NodeId parent : derived->parents_of(node)) candidates.push_back(parent);
+    }
+    for (fem::NodeId node : candidates) {
       const auto found = edge_of_copy.find(node);
       if (found == edge_of_copy.end()) continue;
       const fem::EdgeKey& edge = found->second;
@@ -106,11 +127,13 @@ int keep_edge_point_tets_positive(fem::TetMesh& mesh, TrackingGrid& grid,
         ++moved;
         break;
       }
-      if (!repaired)
+      if (!repaired) {
         for (std::size_t c = 0; c < copies.size(); ++c) {
           mesh.set_rest_position(copies[c], before[c].first);
           grid.move_node(mesh, copies[c], before[c].second);
         }
+        all_positive_around(copies);  // the derived nodes back with them
+      }
       if (tet_is_positive(mesh, grid.positions(), t)) break;
     }
   }
@@ -119,10 +142,10 @@ int keep_edge_point_tets_positive(fem::TetMesh& mesh, TrackingGrid& grid,
 
 int keep_front_tets_positive(fem::TetMesh& mesh, TrackingGrid& grid,
                              const std::map<fem::FaceKey, fem::NodeId>& front_nodes,
-                             CutStepReport& report) {
+                             CutStepReport& report, const DerivedNodes* derived) {
   int moved = 0;
   for (const auto& [face, node] : front_nodes) {
-    if (tets_around_are_positive(mesh, grid.positions(), node)) continue;
+    if (follow_and_check(mesh, grid, derived, node)) continue;
     CutNode* entry = entry_of(report, node);
     const fem::Vec3 rest_before = mesh.rest_position(node);
     const auto corner = [&](int k) { return mesh.rest_position(face.nodes[static_cast<std::size_t>(k)]); };
@@ -135,7 +158,7 @@ int keep_front_tets_positive(fem::TetMesh& mesh, TrackingGrid& grid,
       for (std::size_t k = 0; k < 3; ++k) trial[k] = (1 - fraction) * weights[k] + fraction / 3;
       mesh.set_rest_position(node, interpolate(mesh.rest_positions(), face.nodes, trial));
       grid.move_node(mesh, node, interpolate(grid.positions(), face.nodes, trial));
-      if (!tets_around_are_positive(mesh, grid.positions(), node)) continue;
+      if (!follow_and_check(mesh, grid, derived, node)) continue;
       if (entry == nullptr) {
         report.change.moved_nodes.push_back({node, PatternNodeKind::face_point,
                                              {face.nodes[0], face.nodes[1], face.nodes[2]},
@@ -150,6 +173,7 @@ int keep_front_tets_positive(fem::TetMesh& mesh, TrackingGrid& grid,
     if (!repaired) {
       mesh.set_rest_position(node, rest_before);
       grid.move_node(mesh, node, current_before);
+      follow_and_check(mesh, grid, derived, node);  // the derived nodes back with it
     }
   }
   return moved;

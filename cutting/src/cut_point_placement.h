@@ -11,11 +11,18 @@
 // makes every tet around it positive in the rest and the current shape. A front node is
 // temporary (the next step places it again), so it only needs to be near the blade; an edge
 // point is permanent, and is moved only where a tet made this step is not positive.
+//
+// With symmetric subdivision a centre or a face midpoint (derived_nodes.h) sits at the mean of
+// front nodes or edge points, and a tet flat by rounding may hold it and none of them (a centre
+// that fell into the plane of a face, the blade lying in that plane). `derived` (if given) makes
+// each trial move the nodes derived from the point with it, counts their tets among those around
+// the point, and lets a flat tet's derived node offer its parents for moving.
 
 #include <map>
 #include <utility>
 #include <vector>
 
+#include "softcut/cutting/derived_nodes.h"
 #include "softcut/cutting/progressive_cutter.h"
 #include "softcut/cutting/tracking_grid.h"
 #include "softcut/fem/tet_mesh.h"
@@ -29,7 +36,7 @@ namespace softcut::cutting::detail {
 // (validate() then reports the tet).
 int keep_front_tets_positive(fem::TetMesh& mesh, TrackingGrid& grid,
                              const std::map<fem::FaceKey, fem::NodeId>& front_nodes,
-                             CutStepReport& report);
+                             CutStepReport& report, const DerivedNodes* derived = nullptr);
 
 // The same for edge points, after the front nodes: for every tet added this step that is not
 // positive in the rest or current shape, each cut edge whose point is one of its nodes is tried
@@ -43,6 +50,6 @@ int keep_edge_point_tets_positive(fem::TetMesh& mesh, TrackingGrid& grid,
                                   std::map<fem::EdgeKey, double>& edge_parameter,
                                   const EdgeCopies& edge_copies,
                                   const std::map<fem::EdgeKey, fem::NodeId>* joined,
-                                  CutStepReport& report);
+                                  CutStepReport& report, const DerivedNodes* derived = nullptr);
 
 }  // namespace softcut::cutting::detail

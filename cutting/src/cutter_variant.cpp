@@ -38,13 +38,26 @@ std::vector<CutterVariant> all_cutter_variants() {
   return variants;
 }
 
+FaceRule Cutter::default_face_rule(CutterVariant variant, double snap_threshold) {
+  const bool progressive =
+      variant == CutterVariant::progressive_ss || variant == CutterVariant::progressive_ss_shortcut;
+  return progressive && snap_threshold == 0.0 ? FaceRule::chord_midpoint : FaceRule::quad_diagonal;
+}
+
 Cutter::Cutter(CutterVariant variant, fem::TetMesh& mesh,
-               std::span<const fem::Vec3> current_positions, double snap_threshold)
+               std::span<const fem::Vec3> current_positions, double snap_threshold,
+               std::optional<FaceRule> faces)
     : variant_(variant) {
   if (snap_threshold != 0.0 && !snaps(variant))
     throw std::invalid_argument("cutter variant '" + std::string(to_string(variant)) +
                                 "' has no snapping (built for mes, hybrid and the progressive variants); "
                                 "snap threshold must be 0");
+  const FaceRule face_rule = faces.value_or(default_face_rule(variant, snap_threshold));
+  if (face_rule == FaceRule::chord_midpoint && default_face_rule(variant, snap_threshold) != face_rule)
+    throw std::invalid_argument("cutter variant '" + std::string(to_string(variant)) +
+                                "' with snap threshold " + std::to_string(snap_threshold) +
+                                " has no symmetric subdivision (face rule chord-midpoint is built for "
+                                "progressive-ss and progressive-ss-shortcut without snapping); use quad-diagonal");
   switch (variant) {
     case CutterVariant::progressive_ss:
     case CutterVariant::progressive_ss_shortcut: {
@@ -54,7 +67,8 @@ Cutter::Cutter(CutterVariant variant, fem::TetMesh& mesh,
         cutter_ = std::make_unique<NonProgressiveCutter>(mesh, current_positions, snap_threshold,
                                                          HullCutting::everywhere, shortcuts);
       else
-        cutter_ = std::make_unique<ProgressiveCutter>(mesh, shortcuts, current_positions);
+        cutter_ = std::make_unique<ProgressiveCutter>(mesh, shortcuts, current_positions,
+                                                      CoreFronts::follow, face_rule);
       return;
     }
     case CutterVariant::hybrid:

@@ -859,6 +859,12 @@ fem::NodeId NonProgressiveCutter::node_for(const MeshPatternNode& node, CutStepR
       return front_nodes_.at(node.face);
     case PatternNodeKind::edge_point:
       break;
+    case PatternNodeKind::face_midpoint:
+    case PatternNodeKind::centre:
+      // Its patterns use FaceRule::quad_diagonal (cutter_variant.h): no symmetric subdivision.
+      throw std::logic_error("NonProgressiveCutter: no symmetric-subdivision node (" +
+                             std::string(node.kind == PatternNodeKind::centre ? "centre" : "face midpoint") +
+                             ") in its patterns");
   }
   const bool opened = opened_.count(node.edge) > 0;
   if (opened) {

@@ -4,6 +4,8 @@
 #include "opening_prediction.h"
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 
 #include "softcut/cutting/edge_refinement.h"
 #include "softcut/cutting/subdivision_pattern.h"
@@ -92,6 +94,12 @@ fem::NodeId NonProgressiveCutter::OpeningPrediction::node_of(const MeshPatternNo
       return cutter_.front_nodes_.at(node.face);
     case PatternNodeKind::edge_point:
       break;
+    case PatternNodeKind::face_midpoint:
+    case PatternNodeKind::centre:
+      // Its patterns use FaceRule::quad_diagonal (cutter_variant.h): no symmetric subdivision.
+      throw std::logic_error("NonProgressiveCutter: no symmetric-subdivision node (" +
+                             std::string(node.kind == PatternNodeKind::centre ? "centre" : "face midpoint") +
+                             ") in its patterns");
   }
   const fem::EdgeKey& edge = node.edge;
   if (!cutter_.opened_.count(edge) && !trial.opening.count(edge)) return joined_node(edge, trial);

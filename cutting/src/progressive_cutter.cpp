@@ -42,14 +42,15 @@ CutterCounters& CutterCounters::operator+=(const CutterCounters& other) {
 
 ProgressiveCutter::ProgressiveCutter(fem::TetMesh& mesh, ShortcutMode shortcuts,
                                      std::span<const fem::Vec3> current_positions,
-                                     CoreFronts core_fronts)
+                                     CoreFronts core_fronts, FaceRule faces)
     : mesh_(mesh),
       grid_(mesh, current_positions.empty() ? mesh.rest_positions() : current_positions),
       grid_at_rest_(current_positions.empty()),
       shortcuts_(shortcuts),
       core_fronts_(core_fronts),
       original_surface_(mesh.surface_node_flags()),
-      machine_(cut_state_machine()) {}
+      machine_(cut_state_machine()),
+      faces_(faces) {}
 
 std::vector<fem::TetNodes> ProgressiveCutter::penetrated() const {
   std::vector<fem::TetNodes> tets;
@@ -204,6 +205,9 @@ fem::NodeId ProgressiveCutter::node_for(const MeshPatternNode& node, CutStepRepo
       return node.vertex;
     case PatternNodeKind::face_point:
       return front_nodes_.at(node.face);
+    case PatternNodeKind::face_midpoint:
+    case PatternNodeKind::centre:
+      return derived_.find(node);  // made by make_derived_nodes before the sub-tets
     case PatternNodeKind::edge_point:
       break;
   }
@@ -222,6 +226,18 @@ fem::NodeId ProgressiveCutter::node_for(const MeshPatternNode& node, CutStepRepo
                                      {1 - t, t, 0.0},
                                      node.vertex});
   return id;
+}
+
+void ProgressiveCutter::make_derived_nodes(const SubdivisionPattern& pattern, const fem::TetNodes& tet,
+                                           CutStepReport& report) {
+  for (const DerivedNode& derived : pattern.derived) {
+    const MeshPatternNode key = mesh_node(derived.node, tet);
+    // A face midpoint is shared with the face's other tet; a centre is new with each subdivision.
+    if (key.kind == PatternNodeKind::face_midpoint && derived_.find(key) != fem::kInvalidNode) continue;
+    std::vector<fem::NodeId> parents;
+    for (const PatternNode& parent : derived.parents) parents.push_back(node_for(mesh_node(parent, tet), report));
+    derived_.make(key, parents, mesh_, grid_, report.change);
+  }
 }
 
 void ProgressiveCutter::apply(const std::vector<Change>& changes, CutStepReport& report,
@@ -245,7 +261,7 @@ void ProgressiveCutter::apply(const std::vector<Change>& changes, CutStepReport&
       counters.transitions += static_cast<int>(events->size());
     }
     const CutState& target = catalog.at(change.to).state;
-    const SubdivisionPattern next = pattern(family, target, change.nodes);
+    const SubdivisionPattern next = pattern(family, target, change.nodes, faces_);
 
     std::vector<fem::TetId> old_pieces = change.record >= 0
                                              ? records_.at(change.record).pieces
@@ -254,7 +270,7 @@ void ProgressiveCutter::apply(const std::vector<Change>& changes, CutStepReport&
     // class) is no deletion: the pieces stay.
     const bool same_pieces =
         change.record >= 0 && catalog.at(change.from).state.cut_edges != 0 &&
-        pattern(PatternFamily::ss, catalog.at(change.from).state, change.nodes).tets == next.tets;
+        pattern(PatternFamily::ss, catalog.at(change.from).state, change.nodes, faces_).tets == next.tets;
     std::vector<fem::TetId> pieces;
     if (same_pieces) {
       pieces = old_pieces;
@@ -267,6 +283,7 @@ void ProgressiveCutter::apply(const std::vector<Change>& changes, CutStepReport&
         report.change.removed_tets.push_back(t);
         ++counters.tets_removed;
       }
+      make_derived_nodes(next, change.nodes, report);
       for (const auto& sub_tet : next.tets) {
         fem::TetNodes ids{};
         for (std::size_t k = 0; k < 4; ++k)
@@ -291,9 +308,13 @@ void ProgressiveCutter::apply(const std::vector<Change>& changes, CutStepReport&
       records_.erase(change.record);
     }
   }
-  counters.points_moved_inside = detail::keep_front_tets_positive(mesh_, grid_, front_nodes_, report);
-  counters.points_moved_inside +=
-      detail::keep_edge_point_tets_positive(mesh_, grid_, edge_parameter_, edge_copies_, nullptr, report);
+  // The centres with the fronts before positivity is judged; the placement repairs move them with
+  // the points they move.
+  derived_.follow_change(report.change, mesh_, grid_, false);
+  counters.points_moved_inside = detail::keep_front_tets_positive(mesh_, grid_, front_nodes_, report, &derived_);
+  counters.points_moved_inside += detail::keep_edge_point_tets_positive(mesh_, grid_, edge_parameter_, edge_copies_,
+                                                                         nullptr, report, &derived_);
+  derived_.follow_change(report.change, mesh_, grid_, true);
   counters.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
   totals_ += counters;

@@ -26,27 +26,33 @@ void check_distinct(const fem::TetNodes& tet, const char* where) {
 // The pattern in the tet's local labels when its local vertices' global ids rank as
 // `local_rank` (0 = lowest): all the global ids decide is the quad diagonals.
 SubdivisionPattern pattern_for_rank(PatternFamily family, const CutState& state,
-                                    const std::array<int, 4>& local_rank) {
+                                    const std::array<int, 4>& local_rank, FaceRule faces) {
   const CanonicalForm canonical = canonicalize(state);
   // Canonical vertex u is the tet's local vertex from_canonical.vertex(u).
   const TetPermutation from_canonical = canonical.to_canonical.inverse();
   std::array<int, 4> rank{};
   for (int u = 0; u < kTetVertexCount; ++u)
     rank[static_cast<std::size_t>(u)] = local_rank[static_cast<std::size_t>(from_canonical.vertex(u))];
-  SubdivisionPattern result = canonical_pattern(family, canonical.state, rank);
+  SubdivisionPattern result = canonical_pattern(family, canonical.state, rank, faces);
   for (auto& sub_tet : result.tets) {
     for (PatternNode& node : sub_tet) node = permuted(node, from_canonical);
     // A mirror turns every sub-tet inside out; swapping two nodes turns it back.
     if (canonical.mirrored) std::swap(sub_tet[2], sub_tet[3]);
   }
+  for (DerivedNode& derived : result.derived) {
+    derived.node = permuted(derived.node, from_canonical);
+    for (PatternNode& parent : derived.parents) parent = permuted(parent, from_canonical);
+  }
   return result;
 }
 
-// Key of a (family, labelled state, local rank) triple: 1 + 15 + 8 bits.
-std::uint32_t pattern_key(PatternFamily family, const CutState& state, const std::array<int, 4>& local_rank) {
+// Key of a (face rule, family, labelled state, local rank) quadruple: 1 + 1 + 15 + 8 bits.
+std::uint32_t pattern_key(PatternFamily family, const CutState& state, const std::array<int, 4>& local_rank,
+                          FaceRule faces) {
   std::uint32_t rank_bits = 0;
   for (int r : local_rank) rank_bits = rank_bits << 2 | static_cast<std::uint32_t>(r);
-  return (family == PatternFamily::mes ? 1u << 23 : 0u) | static_cast<std::uint32_t>(state.code()) << 8 | rank_bits;
+  return (faces == FaceRule::chord_midpoint ? 1u << 24 : 0u) | (family == PatternFamily::mes ? 1u << 23 : 0u) |
+         static_cast<std::uint32_t>(state.code()) << 8 | rank_bits;
 }
 
 // The patterns made so far, shared by every cutter of the process (there are at most about 3000:
@@ -99,7 +105,8 @@ fem::NodeId quad_diagonal_vertex(fem::NodeId a, fem::NodeId b) {
   return std::min(a, b);
 }
 
-SubdivisionPattern pattern(PatternFamily family, const CutState& state, const fem::TetNodes& tet) {
+SubdivisionPattern pattern(PatternFamily family, const CutState& state, const fem::TetNodes& tet,
+                           FaceRule faces) {
   const char* where = family == PatternFamily::mes ? "mes_pattern" : "ss_pattern";
   check_distinct(tet, where);
   // The rank of each local vertex among the tet's global ids.
@@ -107,22 +114,33 @@ SubdivisionPattern pattern(PatternFamily family, const CutState& state, const fe
   for (std::size_t v = 0; v < tet.size(); ++v)
     for (std::size_t w = 0; w < tet.size(); ++w)
       if (tet[w] < tet[v]) ++local_rank[v];
-  return pattern_cache().get(pattern_key(family, state, local_rank), [&] {
+  return pattern_cache().get(pattern_key(family, state, local_rank, faces), [&] {
     if (const CutDefect defect = find_defect(state); defect != CutDefect::none)
       throw std::invalid_argument(std::string(where) + ": state " + to_string(state) +
                                   " is invalid (" + std::string(to_string(defect)) + ")");
-    return pattern_for_rank(family, state, local_rank);  // throws for MES of a cutting state
+    return pattern_for_rank(family, state, local_rank, faces);  // throws for MES of a cutting state
   });
 }
 
-SubdivisionPattern mes_pattern(const CutState& end_state, const fem::TetNodes& tet) {
-  return pattern(PatternFamily::mes, end_state, tet);
+SubdivisionPattern mes_pattern(const CutState& end_state, const fem::TetNodes& tet, FaceRule faces) {
+  return pattern(PatternFamily::mes, end_state, tet, faces);
 }
 
-SubdivisionPattern ss_pattern(const CutState& state, const fem::TetNodes& tet) {
-  return pattern(PatternFamily::ss, state, tet);
+SubdivisionPattern ss_pattern(const CutState& state, const fem::TetNodes& tet, FaceRule faces) {
+  return pattern(PatternFamily::ss, state, tet, faces);
 }
 
 std::string to_string(PatternFamily family) { return family == PatternFamily::mes ? "mes" : "ss"; }
+
+std::string to_string(FaceRule faces) {
+  return faces == FaceRule::quad_diagonal ? "quad-diagonal" : "chord-midpoint";
+}
+
+FaceRule parse_face_rule(std::string_view name) {
+  if (name == "quad-diagonal") return FaceRule::quad_diagonal;
+  if (name == "chord-midpoint") return FaceRule::chord_midpoint;
+  throw std::invalid_argument("unknown face rule '" + std::string(name) +
+                              "' (known: quad-diagonal, chord-midpoint)");
+}
 
 }  // namespace softcut::cutting

@@ -179,6 +179,53 @@ void write_pattern_table(std::ostream& out, const StateCatalog& catalog) {
   out << "\n";
 }
 
+// The derived nodes of a pattern: "m3/0 = (x0/1 + x0/2) / 2; ...".
+std::string derived_text(const SubdivisionPattern& pattern) {
+  std::string text;
+  for (const DerivedNode& d : pattern.derived) {
+    if (!text.empty()) text += "; ";
+    text += to_string(d.node) + " = (";
+    for (std::size_t k = 0; k < d.parents.size(); ++k) text += (k > 0 ? " + " : "") + to_string(d.parents[k]);
+    text += ") / " + std::to_string(d.parents.size());
+  }
+  return text;
+}
+
+// The sub-tet counts of a family under a face rule over all 24 id orders: "n" or "fewest-most".
+std::string count_range(PatternFamily family, const CutState& representative, FaceRule faces) {
+  int fewest = 1 << 20, most = 0;
+  std::array<int, 4> rank{0, 1, 2, 3};
+  do {
+    const int n = static_cast<int>(canonical_pattern(family, representative, rank, faces).tets.size());
+    fewest = std::min(fewest, n);
+    most = std::max(most, n);
+  } while (std::next_permutation(rank.begin(), rank.end()));
+  return fewest == most ? std::to_string(fewest) : std::to_string(fewest) + "-" + std::to_string(most);
+}
+
+void write_symmetric_pattern_table(std::ostream& out, const StateCatalog& catalog) {
+  out << "### Symmetric subdivision patterns (face rule chord-midpoint)\n\n"
+      << "The progressive variants' default (subdivision_pattern.h): per class, the SS sub-tets "
+         "and new nodes, the MES sub-tets when its chords are bisected (a shortcut beside SS "
+         "tets; over the 24 id orders), the derived nodes (face midpoints `mF/v`, the copy on "
+         "the side of vertex v of face F's chord midpoint; centres `c`, joined, or `cv`, the copy "
+         "on the side of vertex v) with their parents, and the SS sub-tets when the ids rise with "
+         "the local index.\n\n"
+      << "| code | SS sub-tets | new nodes | MES sub-tets | derived nodes | SS sub-tets, ids rising with the index |\n"
+      << "|---|---|---|---|---|---|\n";
+  const std::array<int, 4> order{0, 1, 2, 3};
+  for (const StateClass& c : catalog.classes()) {
+    if (c.phase == CutPhase::start) continue;
+    const bool end = c.phase == CutPhase::complete || c.phase == CutPhase::partial;
+    const SubdivisionPattern rising =
+        canonical_pattern(PatternFamily::ss, c.representative, order, FaceRule::chord_midpoint);
+    out << "| " << c.code << " | " << rising.tets.size() << " | " << rising.new_node_count() << " | "
+        << (end ? count_range(PatternFamily::mes, c.representative, FaceRule::chord_midpoint) : "-")
+        << " | " << derived_text(rising) << " | " << pattern_text(rising) << " |\n";
+  }
+  out << "\n";
+}
+
 }  // namespace
 
 void write_state_tables_markdown(std::ostream& out, const CutStateMachine& machine) {
@@ -189,6 +236,7 @@ void write_state_tables_markdown(std::ostream& out, const CutStateMachine& machi
   write_distance_matrix(out, machine, representatives);
   out << "\n";
   write_pattern_table(out, machine.catalog());
+  write_symmetric_pattern_table(out, machine.catalog());
 }
 
 std::string state_tables_markdown(const CutStateMachine& machine) {

@@ -29,6 +29,9 @@ constexpr std::array<std::pair<std::string_view, CutterVariant>, 6> kCutterVaria
 constexpr std::array<std::pair<std::string_view, Pictures>, 3> kPictures = {
     {{"none", Pictures::none}, {"final", Pictures::final}, {"frames", Pictures::frames}}};
 
+constexpr std::array<std::pair<std::string_view, CutterFaceRule>, 2> kFaceRules = {
+    {{"chord-midpoint", CutterFaceRule::chord_midpoint}, {"quad-diagonal", CutterFaceRule::quad_diagonal}}};
+
 constexpr std::array<std::pair<std::string_view, bool>, 2> kCutShapes = {{{"rest", false}, {"current", true}}};
 
 constexpr std::array<std::pair<std::string_view, FemUpdate>, 3> kFemUpdates = {
@@ -127,6 +130,7 @@ CutterSpec read_cutter(JsonObject cutter) {
   CutterSpec spec;
   spec.variant = cutter.enumeration<CutterVariant>("variant", kCutterVariants);
   spec.snap_threshold = cutter.number_or("snap_threshold", 0.0, NumberRange::half_open(0.0, 0.5));
+  if (cutter.has("face_rule")) spec.face_rule = cutter.enumeration<CutterFaceRule>("face_rule", kFaceRules);
   spec.cut_current_shape = cutter.enumeration_or<bool>("shape", false, kCutShapes);
 
   JsonObject blade = cutter.object("blade");

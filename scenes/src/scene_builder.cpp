@@ -153,9 +153,21 @@ std::unique_ptr<coupling::Simulation> build_simulation(const Scene& scene) {
       throw InputError(source_of(scene), "cutter.snap_threshold",
                        "snapping is not built yet for the '" + variant + "' cutter (it is for: " +
                            coupling::snapping_variant_names() + "); use 0 (e.g. --set cutter.snap_threshold=0)");
+    std::optional<cutting::FaceRule> face_rule;
+    if (spec.face_rule)
+      face_rule = *spec.face_rule == CutterFaceRule::chord_midpoint ? cutting::FaceRule::chord_midpoint
+                                                                    : cutting::FaceRule::quad_diagonal;
+    if (face_rule == cutting::FaceRule::chord_midpoint &&
+        cutting::Cutter::default_face_rule(cutting::parse_cutter_variant(variant), spec.snap_threshold) !=
+            cutting::FaceRule::chord_midpoint)
+      throw InputError(source_of(scene), "cutter.face_rule",
+                       "the symmetric patterns (chord-midpoint) are built only for progressive-ss and "
+                       "progressive-ss-shortcut without snapping, not for '" + variant + "' with snap threshold " +
+                           std::to_string(spec.snap_threshold) + "; use quad-diagonal (e.g. --set cutter.face_rule=quad-diagonal)");
     coupling::CutterSetup cutter;
     cutter.variant = variant;
     cutter.snap_threshold = spec.snap_threshold;
+    cutter.face_rule = face_rule;
     cutter.cut_current_shape = spec.cut_current_shape;
     cutter.blade_edge = spec.blade_points;
     for (const BladeKeyframe& k : spec.trajectory)

@@ -39,6 +39,14 @@ class RunCommand : public ::testing::Test {
   std::string scene(const char* name) const { return shell_quoted(softcut::testing::source_dir() / "scenes" / name); }
   std::string out() const { return shell_quoted(out_); }
 
+  // The kidney scene run with `settings` is bad input (exit code 2) whose message holds `expected`.
+  void expect_kidney_run_refused(const std::string& settings, const std::string& expected) const {
+    const auto result = run_with_softcut("\"$SOFTCUT\" run " + scene("kidney-hybrid-cut.json") + " --out " + out() +
+                                         " " + settings);
+    EXPECT_EQ(result.exit_code, 2) << settings;
+    EXPECT_NE(result.output.find(expected), std::string::npos) << result.output;
+  }
+
   std::filesystem::path out_;
 };
 
@@ -148,12 +156,14 @@ TEST_F(RunCommand, BeamCutRunsWithTheConstantFactorPreconditioner) {
 
 TEST_F(RunCommand, SnappingForAVariantThatCannotSnapIsBadInputNamingIt) {
   // Element deletion removes tets whole: it has nothing to snap.
-  const auto snapping = run_with_softcut("\"$SOFTCUT\" run " + scene("kidney-hybrid-cut.json") + " --out " + out() +
-                                  " --set cutter.variant=element-deletion --set cutter.snap_threshold=0.15");
-  EXPECT_EQ(snapping.exit_code, 2);
-  EXPECT_NE(snapping.output.find("cutter.snap_threshold: snapping is not built yet for the 'element-deletion' cutter"),
-            std::string::npos)
-      << snapping.output;
+  expect_kidney_run_refused("--set cutter.variant=element-deletion --set cutter.snap_threshold=0.15",
+                            "cutter.snap_threshold: snapping is not built yet for the 'element-deletion' cutter");
+}
+
+TEST_F(RunCommand, SymmetricPatternsForAVariantWithoutThemAreBadInputNamingTheKey) {
+  expect_kidney_run_refused("--set cutter.face_rule=chord-midpoint",
+                            "cutter.face_rule: the symmetric patterns (chord-midpoint) are built only for");
+  expect_kidney_run_refused("--set cutter.face_rule=midpoints", "cutter.face_rule");
 }
 
 // ---- The extreme scenes (scenes/extreme-*.json) and the verification mode ----

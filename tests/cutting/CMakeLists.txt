@@ -33,7 +33,7 @@ softcut_add_test(cutting_geometry_tests
 softcut_add_test(cutting_progressive_tests
   SOURCES progressive_cutter_test.cpp deformed_cut_test.cpp hybrid_cut_test.cpp
     non_progressive_cutter_test.cpp snapping_test.cpp degenerate_contact_test.cpp
-    true_hybrid_test.cpp blade_reversal_test.cpp blade_tip_test.cpp
+    true_hybrid_test.cpp blade_reversal_test.cpp blade_tip_test.cpp symmetric_subdivision_test.cpp
   LIBS softcut::cutting)
 
 # ---- cutting: cuts of the real meshes in ../shared/data ----

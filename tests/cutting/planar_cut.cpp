@@ -106,8 +106,10 @@ bool plane_crosses(const fem::TetMesh& mesh, fem::TetId tet, const HalfPlaneCut&
 }
 
 SubdividedMesh subdivide(const fem::TetMesh& mesh, const std::vector<fem::TetId>& tets,
-                         const PlanarCutData& data, PatternFamily family, bool tool_inside) {
-  return subdivide(mesh, tets, data, std::vector<TetTreatment>(tets.size(), {family, tool_inside}));
+                         const PlanarCutData& data, PatternFamily family, bool tool_inside,
+                         FaceRule faces) {
+  return subdivide(mesh, tets, data,
+                   std::vector<TetTreatment>(tets.size(), {family, tool_inside, faces}));
 }
 
 SubdividedMesh subdivide(const fem::TetMesh& mesh, const std::vector<fem::TetId>& tets,
@@ -118,8 +120,12 @@ SubdividedMesh subdivide(const fem::TetMesh& mesh, const std::vector<fem::TetId>
   for (const Vec3& x : mesh.rest_positions()) result.mesh.add_node(x);
   std::map<std::pair<fem::EdgeKey, fem::NodeId>, fem::NodeId> edge_copies;
   std::map<fem::FaceKey, fem::NodeId> face_nodes;
+  std::map<MeshPatternNode, fem::NodeId> derived_nodes;  // made before the sub-tets that use them
   auto resolve = [&](const MeshPatternNode& node) -> fem::NodeId {
     switch (node.kind) {
+      case PatternNodeKind::face_midpoint:
+      case PatternNodeKind::centre:
+        return derived_nodes.at(node);
       case PatternNodeKind::vertex:
         return node.vertex;
       case PatternNodeKind::edge_point: {
@@ -151,7 +157,7 @@ SubdividedMesh subdivide(const fem::TetMesh& mesh, const std::vector<fem::TetId>
   });
   for (std::size_t i = 0; i < tets.size(); ++i) {
     const fem::TetNodes& nodes = mesh.tet(tets[i]);
-    const auto [family, tool_inside] = treatments[i];
+    const auto [family, tool_inside, faces] = treatments[i];
     const CutState state = labelled_state(nodes, data, tool_inside);
     result.states.push_back(state);
     if (phase_of(state) ==
@@ -160,7 +166,15 @@ SubdividedMesh subdivide(const fem::TetMesh& mesh, const std::vector<fem::TetId>
       result.sub_tet_counts.push_back(1);
       continue;
     }
-    const SubdivisionPattern sub = cutting::pattern(family, state, nodes);
+    const SubdivisionPattern sub = cutting::pattern(family, state, nodes, faces);
+    for (const DerivedNode& derived : sub.derived) {
+      const MeshPatternNode key = mesh_node(derived.node, nodes);
+      if (derived_nodes.count(key)) continue;  // a midpoint the face's other tet made
+      Vec3 mean = Vec3::Zero();
+      for (const PatternNode& parent : derived.parents)
+        mean += result.mesh.rest_position(resolve(mesh_node(parent, nodes)));
+      derived_nodes.emplace(key, result.mesh.add_node(mean / static_cast<double>(derived.parents.size())));
+    }
     for (const auto& sub_tet : sub.tets) {
       fem::TetNodes ids{};
       for (std::size_t k = 0; k < 4; ++k) ids[k] = resolve(mesh_node(sub_tet[k], nodes));

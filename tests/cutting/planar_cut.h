@@ -62,14 +62,17 @@ struct SubdividedMesh {
 
 // A copy of `mesh` in which each tet of `tets` is replaced by its pattern of `family` for its
 // labelled state (SS uses cutting states for partial cuts when `tool_inside`). Edge-point copies
-// and face points are created once per edge key / face key, as the cutter will.
+// and face points are created once per edge key / face key, face midpoints once per face and
+// side, centres once per tet, each at the mean of its parents, as the cutter will.
 SubdividedMesh subdivide(const fem::TetMesh& mesh, const std::vector<fem::TetId>& tets,
-                         const PlanarCutData& data, PatternFamily family, bool tool_inside);
+                         const PlanarCutData& data, PatternFamily family, bool tool_inside,
+                         FaceRule faces = FaceRule::quad_diagonal);
 
 // The same with a family and tool flag per tet of `tets` (an MES core tet beside an SS hull tet).
 struct TetTreatment {
   PatternFamily family = PatternFamily::mes;
   bool tool_inside = false;
+  FaceRule faces = FaceRule::quad_diagonal;
 };
 SubdividedMesh subdivide(const fem::TetMesh& mesh, const std::vector<fem::TetId>& tets,
                          const PlanarCutData& data, const std::vector<TetTreatment>& treatments);

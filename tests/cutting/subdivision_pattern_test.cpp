@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <map>
 #include <numeric>
 #include <random>
@@ -31,6 +32,22 @@ const std::map<std::string, ExpectedCounts> kExpectedCounts{
     {"0xE1", {9, 10, 8}}, {"0xA3", {4, 4, 6}}, {"0xB3", {6, 6, 8}},
     {"0xC3", {6, 6, 4}},  {"0xD3", {8, 8, 6}}, {"0xE3", {9, 10, 8}}};
 
+// The same for symmetric subdivision (SS, FaceRule::chord_midpoint; README "Symmetric
+// subdivision"): a cone over the faces' triangles, so no id order changes the count.
+const std::map<std::string, ExpectedCounts> kSymmetricCounts{
+    {"0x01", {1, 1, 0}},    {"0xC1", {10, 10, 5}}, {"0xD1", {14, 14, 9}},
+    {"0xE1", {18, 18, 13}}, {"0xA3", {16, 16, 14}}, {"0xB3", {20, 20, 18}},
+    {"0xC3", {10, 10, 5}},  {"0xD3", {14, 14, 9}}, {"0xE3", {18, 18, 13}}};
+
+// The documented counts of a family under a face rule; MES under chord midpoints has no table
+// (its bisections depend on the id order), nullptr.
+const ExpectedCounts* expected_counts(PatternFamily family, FaceRule faces, const std::string& code) {
+  if (faces == FaceRule::quad_diagonal) return &kExpectedCounts.at(code);
+  return family == PatternFamily::ss ? &kSymmetricCounts.at(code) : nullptr;
+}
+
+constexpr std::array<FaceRule, 2> kFaceRules{FaceRule::quad_diagonal, FaceRule::chord_midpoint};
+
 // The 24 orders of four global ids.
 std::vector<fem::TetNodes> all_id_orders() {
   std::vector<fem::TetNodes> orders;
@@ -48,7 +65,10 @@ bool node_on_face(const PatternNode& node, int face) {
     case PatternNodeKind::edge_point:
       return node.a != face && node.b != face;
     case PatternNodeKind::face_point:
+    case PatternNodeKind::face_midpoint:
       return node.a == face;
+    case PatternNodeKind::centre:
+      return false;  // inside the tet
   }
   return false;
 }
@@ -105,6 +125,74 @@ TEST(SubdivisionPattern, TetAndNodeCountsPerClassForEveryStateAndIdOrder) {
   }
 }
 
+// The faces with a chord (two cut edges, no front point): the paper's "incised faces".
+int chord_faces(const CutState& state) {
+  int count = 0;
+  for (int f = 0; f < kTetFaceCount; ++f) {
+    int cut = 0;
+    for (int e : edges_of_face(f)) cut += state.edge_is_cut(e) ? 1 : 0;
+    count += cut == 2 && state.front_points[static_cast<std::size_t>(f)] == 0 ? 1 : 0;
+  }
+  return count;
+}
+
+std::set<std::array<MeshPatternNode, 3>> triangles_on_face(const SubdivisionPattern& p,
+                                                           const fem::TetNodes& tet, int face);
+
+TEST(SubdivisionPattern, SymmetricSubdivisionConesTheSplitFacesFromTheCentreForEveryStateAndIdOrder) {
+  const StateCatalog catalog;
+  std::set<std::string> seen;
+  for (const LabelledState& labelled : catalog.states()) {
+    const StateClass& c = catalog.classes()[static_cast<std::size_t>(labelled.class_index)];
+    if (c.phase == CutPhase::start || labelled.state.cut_edge_count() == 0) continue;
+    const bool end = c.phase == CutPhase::complete || c.phase == CutPhase::partial;
+    for (const fem::TetNodes& ids : all_id_orders()) {
+      const std::string context = c.code + " " + to_string(labelled.state);
+      const SubdivisionPattern p = ss_pattern(labelled.state, ids, FaceRule::chord_midpoint);
+      seen.insert(c.code);
+      EXPECT_EQ(static_cast<int>(p.tets.size()), kSymmetricCounts.at(c.code).most_tets) << context;
+      EXPECT_EQ(p.new_node_count(), kSymmetricCounts.at(c.code).new_nodes) << context;
+      // A cone: one sub-tet per face triangle, each with exactly one centre as its apex.
+      std::size_t face_triangles = 0;
+      for (int f = 0; f < kTetFaceCount; ++f) face_triangles += triangles_on_face(p, ids, f).size();
+      EXPECT_EQ(p.tets.size(), face_triangles) << context;
+      for (const auto& t : p.tets)
+        EXPECT_EQ(std::count_if(t.begin(), t.end(),
+                                [](const PatternNode& n) { return n.kind == PatternNodeKind::centre; }),
+                  1)
+            << context;
+      // Two midpoints per incised face, one centre for a cut with a front, one per side for a
+      // complete one; each midpoint the mean of two edge points of its face.
+      int midpoints = 0, centres = 0;
+      for (const DerivedNode& d : p.derived) {
+        if (d.node.kind == PatternNodeKind::face_midpoint) {
+          ++midpoints;
+          ASSERT_EQ(d.parents.size(), 2u) << context;
+          for (const PatternNode& parent : d.parents) {
+            ASSERT_EQ(parent.kind, PatternNodeKind::edge_point) << context;
+            EXPECT_TRUE(node_on_face(parent, d.node.a)) << context << " " << to_string(parent);
+          }
+        } else {
+          ASSERT_EQ(d.node.kind, PatternNodeKind::centre) << context;
+          ++centres;
+        }
+      }
+      EXPECT_EQ(midpoints, 2 * chord_faces(labelled.state)) << context;
+      EXPECT_EQ(centres, labelled.state.front_point_count() > 0 ? 1 : 2) << context;
+      if (!end) continue;
+      // More sub-tets than MES under the same face rule, which bisects its chords: more than MES.
+      const SubdivisionPattern mes_minimal = mes_pattern(labelled.state, ids);
+      const SubdivisionPattern mes_bisected = mes_pattern(labelled.state, ids, FaceRule::chord_midpoint);
+      EXPECT_GT(p.tets.size(), mes_bisected.tets.size()) << context;
+      if (chord_faces(labelled.state) > 0)
+        EXPECT_GT(mes_bisected.tets.size(), mes_minimal.tets.size()) << context;
+      else
+        EXPECT_EQ(mes_bisected.tets, mes_minimal.tets) << context;
+    }
+  }
+  EXPECT_EQ(seen.size(), kSymmetricCounts.size() - 1);  // all classes but the notch 0x01
+}
+
 // The face rule, stated independently: the triangles a pattern puts on one face of the tet, as
 // global (mesh) nodes, depend only on that face's cut data and ids. Two tets sharing the face
 // with the same cut data therefore split it identically.
@@ -127,11 +215,12 @@ std::set<std::array<MeshPatternNode, 3>> triangles_on_face(const SubdivisionPatt
   return triangles;
 }
 
-TEST(SubdivisionPattern, FaceSplitDependsOnlyOnTheFaceForEveryStatePairAndIdOrder) {
+TEST(SubdivisionPattern, FaceSplitDependsOnlyOnTheFaceForEveryStatePairIdOrderAndFaceRule) {
   const StateCatalog catalog;
-  // Key: global face data (sorted ids, cut edges as global keys, front point present); value:
-  // the triangles seen for it. Every tet of every state and id order must agree.
-  std::map<std::tuple<fem::FaceKey, std::set<fem::EdgeKey>, bool>,
+  // Key: face rule, global face data (sorted ids, cut edges as global keys, front point
+  // present); value: the triangles seen for it. Every tet of every state, family and id order
+  // must agree (MES and SS tets under one rule conform).
+  std::map<std::tuple<FaceRule, fem::FaceKey, std::set<fem::EdgeKey>, bool>,
            std::set<std::array<MeshPatternNode, 3>>>
       split_of_face;
   int comparisons = 0;
@@ -139,14 +228,15 @@ TEST(SubdivisionPattern, FaceSplitDependsOnlyOnTheFaceForEveryStatePairAndIdOrde
     if (phase_of(labelled.state) == CutPhase::start) continue;
     if (labelled.state.cut_edge_count() == 0) continue;  // 0x01 keeps the tet whole
     for (const fem::TetNodes& ids : all_id_orders())
+      for (const FaceRule faces : kFaceRules)
       for (PatternFamily family : {PatternFamily::mes, PatternFamily::ss}) {
         if (family == PatternFamily::mes && phase_of(labelled.state) == CutPhase::cutting) continue;
-        const SubdivisionPattern p = pattern(family, labelled.state, ids);
+        const SubdivisionPattern p = pattern(family, labelled.state, ids, faces);
         for (int f = 0; f < kTetFaceCount; ++f) {
           std::set<fem::EdgeKey> cut;
           for (int e : edges_of_face(f))
             if (labelled.state.edge_is_cut(e)) cut.insert(fem::edge_key_of(ids, e));
-          const auto key = std::tuple(fem::face_key_of(ids, f), cut,
+          const auto key = std::tuple(faces, fem::face_key_of(ids, f), cut,
                                       labelled.state.front_points[static_cast<std::size_t>(f)] > 0);
           const auto triangles = triangles_on_face(p, ids, f);
           const auto [it, inserted] = split_of_face.emplace(key, triangles);
@@ -154,13 +244,15 @@ TEST(SubdivisionPattern, FaceSplitDependsOnlyOnTheFaceForEveryStatePairAndIdOrde
             ++comparisons;
             ASSERT_EQ(it->second, triangles) << "face " << f << " of " << to_string(labelled.state);
           }
-          const std::size_t expected = cut.empty() ? 1 : cut.size() == 2 ? 3 : 4;
+          // Whole; a triangle and a quad (its chord bisected: 2 + 3); a fan of 4.
+          const std::size_t chord = faces == FaceRule::chord_midpoint ? 5 : 3;
+          const std::size_t expected = cut.empty() ? 1 : cut.size() == 2 ? chord : 4;
           EXPECT_EQ(triangles.size(), expected)
               << "face " << f << " of " << to_string(labelled.state);
         }
       }
   }
-  EXPECT_GT(comparisons, 1000);
+  EXPECT_GT(comparisons, 2000);
 }
 
 // Nodes added in a shuffled order, so the global ids rank the corners in every possible way.
@@ -219,17 +311,20 @@ TEST(SubdivisionPattern, SingleTetPlanarCutsGiveValidConformingSubdivisions) {
     const PlanarCutData data = testing::planar_cut_data(mesh, {0}, cut, 0.03);
     if (!data.well_separated || data.edge_parameter.empty()) continue;
     ++samples;
+    for (const FaceRule faces : kFaceRules)
     for (const auto& [family, tool_inside] :
          {std::pair{PatternFamily::mes, false}, std::pair{PatternFamily::ss, false},
           std::pair{PatternFamily::ss, true}}) {
-      const SubdividedMesh result = testing::subdivide(mesh, {0}, data, family, tool_inside);
+      const SubdividedMesh result = testing::subdivide(mesh, {0}, data, family, tool_inside, faces);
       const CutState& state = result.states.front();
       const std::string code = catalog.class_of(*catalog.find(state)).code;
-      const std::string context = to_string(family) + " " + code + " " + to_string(state) +
-                                  " trial " + std::to_string(trial);
+      const std::string context = to_string(family) + " " + to_string(faces) + " " + code + " " +
+                                  to_string(state) + " trial " + std::to_string(trial);
       ++seen[code];
-      EXPECT_GE(result.sub_tet_counts.front(), kExpectedCounts.at(code).fewest_tets) << context;
-      EXPECT_LE(result.sub_tet_counts.front(), kExpectedCounts.at(code).most_tets) << context;
+      if (const ExpectedCounts* expected = expected_counts(family, faces, code)) {
+        EXPECT_GE(result.sub_tet_counts.front(), expected->fewest_tets) << context;
+        EXPECT_LE(result.sub_tet_counts.front(), expected->most_tets) << context;
+      }
       expect_valid_subdivision(mesh, result, context);
       // A complete cut separates the tet into two pieces; a partial one leaves it whole.
       const int pieces = phase_of(state) == CutPhase::complete ? 2 : 1;
@@ -272,10 +367,11 @@ TEST(SubdivisionPattern, FaceSharingPairPlanarCutsConform) {
           std::count(shared.nodes.begin(), shared.nodes.end(), edge.nodes[1]))
         shared_is_cut = true;
 
+    for (const FaceRule faces : kFaceRules)
     for (const auto& [family, tool_inside] :
          {std::pair{PatternFamily::mes, false}, std::pair{PatternFamily::ss, true}}) {
-      const SubdividedMesh result = testing::subdivide(mesh, both, data, family, tool_inside);
-      std::string context = to_string(family) + " trial " + std::to_string(trial);
+      const SubdividedMesh result = testing::subdivide(mesh, both, data, family, tool_inside, faces);
+      std::string context = to_string(family) + " " + to_string(faces) + " trial " + std::to_string(trial);
       for (const CutState& s : result.states) {
         const std::string code = catalog.class_of(*catalog.find(s)).code;
         context += " " + code;
@@ -284,14 +380,15 @@ TEST(SubdivisionPattern, FaceSharingPairPlanarCutsConform) {
       expect_valid_subdivision(mesh, result, context);
       EXPECT_LE(result.mesh.connected_components().count, 3) << context;
     }
-    // The hull/core interface: one tet MES (end state, core), the other SS with the blade
-    // still inside (hull).
-    for (int mes_tet = 0; mes_tet < 2; ++mes_tet) {
-      std::vector<testing::TetTreatment> treatments(2, {PatternFamily::ss, true});
-      treatments[static_cast<std::size_t>(mes_tet)] = {PatternFamily::mes, false};
-      const SubdividedMesh result = testing::subdivide(mesh, both, data, treatments);
-      expect_valid_subdivision(mesh, result, "mixed trial " + std::to_string(trial));
-    }
+    // The hull/core interface: one tet MES (end state, core, or a shortcut), the other SS with
+    // the blade still inside (hull), under either face rule.
+    for (const FaceRule faces : kFaceRules)
+      for (int mes_tet = 0; mes_tet < 2; ++mes_tet) {
+        std::vector<testing::TetTreatment> treatments(2, {PatternFamily::ss, true, faces});
+        treatments[static_cast<std::size_t>(mes_tet)] = {PatternFamily::mes, false, faces};
+        const SubdividedMesh result = testing::subdivide(mesh, both, data, treatments);
+        expect_valid_subdivision(mesh, result, "mixed " + to_string(faces) + " trial " + std::to_string(trial));
+      }
   }
   RecordProperty("samples", samples);
   EXPECT_GE(samples, 3000);
@@ -313,6 +410,9 @@ TEST(SubdivisionPattern, BadInputIsRejectedWithAMessage) {
   EXPECT_THROW(canonical_pattern(PatternFamily::mes, CutState{0b000111, {}, false}, {0, 1, 1, 3}),
                std::invalid_argument);
   EXPECT_THROW(quad_diagonal_vertex(4, 4), std::invalid_argument);
+  EXPECT_THROW(parse_face_rule("midpoints"), std::invalid_argument);
+  EXPECT_EQ(parse_face_rule(to_string(FaceRule::chord_midpoint)), FaceRule::chord_midpoint);
+  EXPECT_THROW(PatternNode::face_midpoint(2, 2), std::invalid_argument);  // vertex 2 is off face 2
   EXPECT_EQ(quad_diagonal_vertex(9, 4), 4);
 }
 

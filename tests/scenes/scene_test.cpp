@@ -122,6 +122,10 @@ TEST(Scene, OverridesUseTheDocumentedKeyNames) {
                                          "mesh.file=meshes/kidney.msh"});
   EXPECT_EQ(scene.cutter->variant, CutterVariant::mes);
   EXPECT_EQ(scene.cutter->snap_threshold, 0.15);
+  EXPECT_FALSE(scene.cutter->face_rule.has_value());  // unset: the variant's own
+  EXPECT_EQ(load(with_cutter, {"cutter.face_rule=quad-diagonal"}).cutter->face_rule, CutterFaceRule::quad_diagonal);
+  EXPECT_EQ(load(with_cutter, {"cutter.face_rule=chord-midpoint"}).cutter->face_rule, CutterFaceRule::chord_midpoint);
+  expect_input_error([&] { load(with_cutter, {"cutter.face_rule=midpoint"}); }, {"cutter.face_rule:", "unknown value"});
   EXPECT_EQ(scene.time.dt, 0.005);
   EXPECT_EQ(scene.solver.type, "eigen-ldlt");
   EXPECT_EQ(scene.integrator.type, "symplectic-euler");

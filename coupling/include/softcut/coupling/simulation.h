@@ -45,6 +45,7 @@ struct ConstraintSet {
 struct CutterSetup {
   std::string variant = "progressive-ss-shortcut";
   double snap_threshold = 0.0;
+  std::optional<cutting::FaceRule> face_rule;  // the subdivision patterns; unset: the variant's default
   std::vector<Eigen::Vector3d> blade_edge;
   std::vector<BladeKeyframe> keyframes;
   // Which shape the blade cuts: the rest shape (the blade's path is a path through the material;

@@ -14,6 +14,7 @@
 //   nearest-node             NearestNodeCutter (the baseline separating along existing faces)
 
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -48,8 +49,17 @@ class Cutter {
   // then run on NonProgressiveCutter with every tet progressive, HullCutting::everywhere; at 0
   // they run on ProgressiveCutter): std::invalid_argument for a baseline with a threshold > 0, or
   // a threshold outside [0, 0.5).
+  //
+  // `faces` chooses the patterns (subdivision_pattern.h, FaceRule): chord_midpoint is the paper's
+  // symmetric subdivision, built for the progressive variants without snapping, and their default;
+  // quad_diagonal the minimal patterns, every other variant's only rule. std::invalid_argument for
+  // chord_midpoint elsewhere.
   Cutter(CutterVariant variant, fem::TetMesh& mesh,
-         std::span<const fem::Vec3> current_positions = {}, double snap_threshold = 0.0);
+         std::span<const fem::Vec3> current_positions = {}, double snap_threshold = 0.0,
+         std::optional<FaceRule> faces = std::nullopt);
+
+  // The face rule a variant uses when none is asked for.
+  static FaceRule default_face_rule(CutterVariant variant, double snap_threshold);
 
   // Whether `variant` supports snapping.
   static bool snaps(CutterVariant variant) {

@@ -14,6 +14,14 @@
 // Every tet with a cut edge or a front point is subdivided at every step, so the mesh conforms
 // (and passes validate()) after each step.
 //
+// Patterns (subdivision_pattern.h): with FaceRule::chord_midpoint (the progressive variants,
+// cutter_variant.h) the SS patterns are the symmetric subdivision, a cone from a centre node with
+// every chord bisected at a face midpoint, and shortcuts take the MES pattern with bisected
+// chords; with FaceRule::quad_diagonal both take the minimal topology. Midpoints and centres are
+// new nodes at the mean of their parents (edge-point copies on their side, or the two front
+// nodes); they follow their parents when these move (a centre follows the blade with the front).
+// A centre belongs to its tet's current subdivision: a state change makes a new one.
+//
 // Deformed configuration: step() may be given the current node positions (one per node of the
 // mesh as it is, i.e. including the nodes earlier steps created, which the FEM carries with the
 // TopologyChange weights). Candidates, crossings and degeneracy decisions are taken there; edge
@@ -35,11 +43,13 @@
 
 #include "softcut/cutting/blade.h"
 #include "softcut/cutting/cut_trail.h"
+#include "softcut/cutting/derived_nodes.h"
 #include "softcut/cutting/incision.h"
 #include "softcut/cutting/mes_through_cut.h"
 #include "softcut/cutting/spatial_grid.h"
 #include "softcut/cutting/tracking_grid.h"
 #include "softcut/cutting/state_machine.h"
+#include "softcut/cutting/subdivision_pattern.h"
 #include "softcut/cutting/topology_change.h"
 #include "softcut/fem/tet_mesh.h"
 
@@ -97,7 +107,8 @@ class ProgressiveCutter {
   // `current_positions`: the deformed shape to build the grid over (empty = rest positions).
   ProgressiveCutter(fem::TetMesh& mesh, ShortcutMode shortcuts,
                     std::span<const fem::Vec3> current_positions = {},
-                    CoreFronts core_fronts = CoreFronts::follow);
+                    CoreFronts core_fronts = CoreFronts::follow,
+                    FaceRule faces = FaceRule::quad_diagonal);
 
   // One blade step from pose `from` to pose `to`, cutting the shape at `current_positions` (one
   // per node, mesh.num_nodes() of them; empty = the rest positions). Throws
@@ -141,6 +152,10 @@ class ProgressiveCutter {
   void apply(const std::vector<Change>& changes, CutStepReport& report,
              std::chrono::steady_clock::time_point start_time);
   fem::NodeId node_for(const MeshPatternNode& node, CutStepReport& report);
+  // Makes the pattern's face midpoints (once per face and side) and centres (new for each
+  // subdivision of `tet`), after their parents.
+  void make_derived_nodes(const SubdivisionPattern& pattern, const fem::TetNodes& tet,
+                          CutStepReport& report);
 
   fem::TetMesh& mesh_;
   TrackingGrid grid_;  // over the current positions of the last step
@@ -155,6 +170,8 @@ class ProgressiveCutter {
   std::map<fem::EdgeKey, double> edge_parameter_;  // cut edges, never uncut
   std::map<std::pair<fem::EdgeKey, fem::NodeId>, fem::NodeId> edge_copies_;
   std::map<fem::FaceKey, fem::NodeId> front_nodes_;  // current temporary front nodes
+  FaceRule faces_;
+  DerivedNodes derived_;  // face midpoints and the current centres (symmetric subdivision)
   CutterCounters totals_;
   CuttingDirection cutting_direction_;  // a step back along the cut sweeps nothing
   CutTrail trail_;                      // the crack front the blade left behind (cut_trail.h)

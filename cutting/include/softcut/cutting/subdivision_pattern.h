@@ -15,15 +15,34 @@
 //   - a face with no cut point stays whole;
 //   - a face with two edge points (an arc cutting off one corner) is a triangle and a quad; the
 //     quad has two tet vertices a, b and is split by the diagonal through the one with the lower
-//     global node id (quad_diagonal_vertex);
+//     global node id (quad_diagonal_vertex); with FaceRule::chord_midpoint the chord between the
+//     two edge points is then bisected at its midpoint (a node per side), which splits the
+//     corner triangle and the quad's triangle on the chord in two;
 //   - a face with one edge point and one face point is a fan of 4 triangles from the face point
 //     (the arc from the edge point to the face point is a slit: the edge point's two copies).
-// Both families use the same face rule, so an SS tet (hull) and an MES tet (core) sharing a face
-// still conform. The lower-id rule also keeps every prism of patterns A and B splittable into 3
-// tets: a prism's lowest vertex lies on two of its quads and takes both their diagonals.
+// Every pattern of one cutter uses the same face rule, so an SS tet (hull) and an MES tet (core,
+// or a shortcut) sharing a face still conform. The lower-id rule also keeps every prism of
+// patterns A and B splittable into 3 tets: a prism's lowest vertex lies on two of its quads and
+// takes both their diagonals.
+//
+// The face rule also chooses the SS topology:
+//   quad_diagonal   SS states take the MES topology of the class they freeze into (softcut's
+//                   minimal SS: no node beyond the cut points, the hybrid's hull);
+//   chord_midpoint  symmetric subdivision (Zhang et al. 2009 Fig. 2, after Bielser et al. 2004,
+//                   whose "face subdivision schemes introduce two additional face midpoints per
+//                   incised face"): the tet's faces, split as above, are coned from a centre
+//                   node. A cut with a crack front has one centre, the middle of the front
+//                   segment; a complete cut one per side, the mean of the side's edge points
+//                   (of two opposite ones for class B). The centre lies inside the tet, so every
+//                   cone tet is positive whatever the shape of the cut. MES patterns keep their
+//                   minimal interior and only bisect their chords (a shortcut beside SS tets).
+// The exact figures of the paper's SS patterns were not available; this is the reconstruction of
+// cutting/README.md ("Symmetric subdivision").
 
 #include <array>
+#include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "softcut/cutting/cut_state.h"
@@ -34,14 +53,28 @@ namespace softcut::cutting {
 
 enum class PatternFamily { mes, ss };
 
+// How a face crossed by a chord between two edge points is split, and with it the SS topology
+// (see above).
+enum class FaceRule : std::uint8_t { quad_diagonal, chord_midpoint };
+
+// A node placed at the mean of other nodes of the same pattern (face midpoints, centres).
+struct DerivedNode {
+  PatternNode node;
+  std::vector<PatternNode> parents;  // 2 or 3, never derived themselves
+
+  friend bool operator==(const DerivedNode&, const DerivedNode&) = default;
+};
+
 struct SubdivisionPattern {
   // Sub-tets in the tet's local labels, each positively oriented when the tet is (and the cut
   // points lie where the state says: planar cut pieces; see the tests for the geometry checked).
   std::vector<std::array<PatternNode, 4>> tets;
+  // Where its face midpoints and centres lie, midpoints first (chord_midpoint only).
+  std::vector<DerivedNode> derived;
 
   // The distinct nodes the sub-tets use, sorted.
   std::vector<PatternNode> nodes() const;
-  // Nodes that are not tet vertices: edge-point copies and face points.
+  // Nodes that are not tet vertices: edge-point copies, face points, midpoints and centres.
   int new_node_count() const;
 };
 
@@ -52,7 +85,8 @@ fem::NodeId quad_diagonal_vertex(fem::NodeId a, fem::NodeId b);
 // The MES pattern of an end state (phase complete or partial), in the tet's local labels.
 // `tet` gives the global node ids of the local vertices, which decide quad diagonals.
 // Throws std::invalid_argument for a state that is not a valid end state, or repeated ids.
-SubdivisionPattern mes_pattern(const CutState& end_state, const fem::TetNodes& tet);
+SubdivisionPattern mes_pattern(const CutState& end_state, const fem::TetNodes& tet,
+                               FaceRule faces = FaceRule::quad_diagonal);
 
 // The SS pattern of a progressive state: for a cutting state the temporary sub-tets (the front
 // points move with the blade); for an end state reached through transitions, its final
@@ -60,16 +94,22 @@ SubdivisionPattern mes_pattern(const CutState& end_state, const fem::TetNodes& t
 // no edge cut yet (class 0x01) does not subdivide the tet: its notch lies within one face and
 // the tet on the other side of that face sees the same notch.
 // Throws std::invalid_argument for an invalid state or repeated ids.
-SubdivisionPattern ss_pattern(const CutState& state, const fem::TetNodes& tet);
+SubdivisionPattern ss_pattern(const CutState& state, const fem::TetNodes& tet,
+                              FaceRule faces = FaceRule::quad_diagonal);
 
-SubdivisionPattern pattern(PatternFamily family, const CutState& state, const fem::TetNodes& tet);
+SubdivisionPattern pattern(PatternFamily family, const CutState& state, const fem::TetNodes& tet,
+                           FaceRule faces = FaceRule::quad_diagonal);
 
 // The pattern on the canonical tet of `canonical_state` (as returned by canonicalize) when the
 // canonical vertices' global ids rank as `vertex_rank` (a permutation of 0..3; lower rank = lower
 // id). This is the table the two functions above read; cutting/README.md prints it.
 SubdivisionPattern canonical_pattern(PatternFamily family, const CutState& canonical_state,
-                                     const std::array<int, 4>& vertex_rank);
+                                     const std::array<int, 4>& vertex_rank,
+                                     FaceRule faces = FaceRule::quad_diagonal);
 
 std::string to_string(PatternFamily family);
+std::string to_string(FaceRule faces);  // "quad-diagonal", "chord-midpoint"
+// Throws std::invalid_argument naming the two rules for another name.
+FaceRule parse_face_rule(std::string_view name);
 
 }  // namespace softcut::cutting

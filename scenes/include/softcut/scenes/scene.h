@@ -41,6 +41,10 @@
 //   cutter                     {"variant"*: progressive-ss | progressive-ss-shortcut | mes |
 //                               hybrid | element-deletion | nearest-node,
 //                               "snap_threshold": in [0, 0.5) as a fraction of edge length,
+//                               "face_rule": "chord-midpoint" (the paper's symmetric SS patterns;
+//                                         the default of progressive-ss and -shortcut without
+//                                         snapping, and built only for them) | "quad-diagonal"
+//                                         (the minimal patterns; every other variant's),
 //                               "shape": "rest" (default) | "current": the shape the blade cuts,
 //                               "blade"*: {"points"*: [[..], [..], ...]}  the cutting edge, a
 //                                         polyline in the blade frame, no zero-length segment,
@@ -144,6 +148,8 @@ struct SolverSpec {
 
 enum class CutterVariant { progressive_ss, progressive_ss_shortcut, mes, hybrid, element_deletion, nearest_node };
 std::string_view to_string(CutterVariant variant);
+// cutting::FaceRule: the subdivision patterns.
+enum class CutterFaceRule { chord_midpoint, quad_diagonal };
 
 struct BladeKeyframe {
   double time = 0.0;
@@ -154,6 +160,7 @@ struct BladeKeyframe {
 struct CutterSpec {
   CutterVariant variant = CutterVariant::hybrid;
   double snap_threshold = 0.0;
+  std::optional<CutterFaceRule> face_rule;  // unset: the variant's default
   bool cut_current_shape = false;
   std::vector<Vec3> blade_points;  // the cutting edge in the blade frame
   std::vector<BladeKeyframe> trajectory;

@@ -1,0 +1,66 @@
+#pragma once
+// Nodes a cutter places at the mean of other nodes: the face midpoints and centres of symmetric
+// subdivision (subdivision_pattern.h, FaceRule::chord_midpoint). A derived node keeps following
+// its parents: when an edge point or a front node moves (the blade moves on, or
+// cut_point_placement.h moves it inside its face or edge), the nodes derived from it move with
+// it, in the rest shape and in the current one, and the FEM hears of it through the step's
+// TopologyChange (a moved node listed after its parents).
+//
+// No derived node is a parent: a midpoint is the mean of two edge-point copies, a centre of two
+// front nodes or of edge-point copies, so one pass in id order places them all.
+
+#include <map>
+#include <span>
+#include <unordered_map>
+#include <vector>
+
+#include "softcut/cutting/pattern_node.h"
+#include "softcut/cutting/topology_change.h"
+#include "softcut/cutting/tracking_grid.h"
+#include "softcut/fem/tet_mesh.h"
+
+namespace softcut::cutting {
+
+class DerivedNodes {
+ public:
+  // The node made for `key` (a face midpoint or a centre), or fem::kInvalidNode.
+  fem::NodeId find(const MeshPatternNode& key) const;
+
+  // Makes `key`'s node at the mean of `parents` (2 or 3 existing nodes) in the rest shape of
+  // `mesh` and the current shape of `grid`, listed in change.new_nodes. A centre made again for
+  // the same tet and side replaces the one before (whose sub-tets are gone: it follows nothing).
+  // Throws std::invalid_argument for a key of another kind or a wrong parent count.
+  fem::NodeId make(const MeshPatternNode& key, const std::vector<fem::NodeId>& parents,
+                   fem::TetMesh& mesh, TrackingGrid& grid, TopologyChange& change);
+
+  // Places the nodes derived from `parent` at their parents' mean again; returns them.
+  std::vector<fem::NodeId> follow(fem::NodeId parent, fem::TetMesh& mesh, TrackingGrid& grid) const;
+
+  // The parents of `node`; empty if it is not a derived node.
+  std::span<const fem::NodeId> parents_of(fem::NodeId node) const;
+
+  // Places every node derived from a node made or moved in `change` again; with `record`, lists
+  // each in change.moved_nodes where the FEM needs it: an older node, or one made in this change
+  // whose parent is an older node that moves (the FEM places new nodes before it moves any).
+  // Call with `record` once per change, last.
+  void follow_change(TopologyChange& change, fem::TetMesh& mesh, TrackingGrid& grid, bool record) const;
+
+  bool empty() const { return derivation_.empty(); }
+
+ private:
+  struct Derivation {
+    std::vector<fem::NodeId> parents;
+    PatternNodeKind kind = PatternNodeKind::centre;
+    fem::NodeId side = fem::kInvalidNode;
+  };
+  // The node's place and its CutNode record (equal weights over its parents).
+  CutNode placed(fem::NodeId node, const Derivation& derivation, const fem::TetMesh& mesh,
+                 std::span<const fem::Vec3> current, fem::Vec3& rest_out, fem::Vec3& current_out) const;
+  void forget(fem::NodeId node);
+
+  std::map<MeshPatternNode, fem::NodeId> node_of_;
+  std::unordered_map<fem::NodeId, Derivation> derivation_;
+  std::unordered_multimap<fem::NodeId, fem::NodeId> derived_from_;  // parent -> derived node
+};
+
+}  // namespace softcut::cutting

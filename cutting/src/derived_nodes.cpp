@@ -1,0 +1,102 @@
+#include "softcut/cutting/derived_nodes.h"
+
+#include <set>
+#include <stdexcept>
+#include <string>
+
+namespace softcut::cutting {
+
+fem::NodeId DerivedNodes::find(const MeshPatternNode& key) const {
+  const auto found = node_of_.find(key);
+  return found == node_of_.end() ? fem::kInvalidNode : found->second;
+}
+
+CutNode DerivedNodes::placed(fem::NodeId node, const Derivation& derivation, const fem::TetMesh& mesh,
+                             std::span<const fem::Vec3> current, fem::Vec3& rest_out,
+                             fem::Vec3& current_out) const {
+  CutNode record{node, derivation.kind, {fem::kInvalidNode, fem::kInvalidNode, fem::kInvalidNode},
+                 {0.0, 0.0, 0.0}, derivation.side};
+  const double weight = 1.0 / static_cast<double>(derivation.parents.size());
+  rest_out = fem::Vec3::Zero();
+  current_out = fem::Vec3::Zero();
+  for (std::size_t k = 0; k < derivation.parents.size(); ++k) {
+    const fem::NodeId parent = derivation.parents[k];
+    record.parents[k] = parent;
+    record.weights[k] = weight;
+    rest_out += weight * mesh.rest_position(parent);
+    current_out += weight * current[static_cast<std::size_t>(parent)];
+  }
+  return record;
+}
+
+void DerivedNodes::forget(fem::NodeId node) {
+  for (auto at = derived_from_.begin(); at != derived_from_.end();)
+    at = at->second == node ? derived_from_.erase(at) : std::next(at);
+  derivation_.erase(node);
+}
+
+fem::NodeId DerivedNodes::make(const MeshPatternNode& key, const std::vector<fem::NodeId>& parents,
+                               fem::TetMesh& mesh, TrackingGrid& grid, TopologyChange& change) {
+  if (key.kind != PatternNodeKind::face_midpoint && key.kind != PatternNodeKind::centre)
+    throw std::invalid_argument("DerivedNodes::make: only face midpoints and centres are derived");
+  if (parents.size() < 2 || parents.size() > 3)
+    throw std::invalid_argument("DerivedNodes::make: " + std::to_string(parents.size()) +
+                                " parents (a derived node has 2 or 3)");
+  if (const auto found = node_of_.find(key); found != node_of_.end()) {
+    forget(found->second);
+    node_of_.erase(found);
+  }
+  const Derivation derivation{parents, key.kind, key.vertex};
+  fem::Vec3 rest, current;
+  CutNode record = placed(fem::kInvalidNode, derivation, mesh, grid.positions(), rest, current);
+  record.node = mesh.add_node(rest);
+  grid.add_node(current);
+  change.new_nodes.push_back(record);
+  node_of_.emplace(key, record.node);
+  for (fem::NodeId parent : parents) derived_from_.emplace(parent, record.node);
+  derivation_.emplace(record.node, derivation);
+  return record.node;
+}
+
+std::vector<fem::NodeId> DerivedNodes::follow(fem::NodeId parent, fem::TetMesh& mesh,
+                                              TrackingGrid& grid) const {
+  std::vector<fem::NodeId> moved;
+  for (auto [at, end] = derived_from_.equal_range(parent); at != end; ++at) {
+    fem::Vec3 rest, current;
+    placed(at->second, derivation_.at(at->second), mesh, grid.positions(), rest, current);
+    mesh.set_rest_position(at->second, rest);
+    grid.move_node(mesh, at->second, current);
+    moved.push_back(at->second);
+  }
+  return moved;
+}
+
+std::span<const fem::NodeId> DerivedNodes::parents_of(fem::NodeId node) const {
+  const auto found = derivation_.find(node);
+  if (found == derivation_.end()) return {};
+  return found->second.parents;
+}
+
+void DerivedNodes::follow_change(TopologyChange& change, fem::TetMesh& mesh, TrackingGrid& grid,
+                                 bool record) const {
+  if (derivation_.empty()) return;
+  std::set<fem::NodeId> made, moved;
+  for (const CutNode& n : change.new_nodes) made.insert(n.node);
+  for (const CutNode& n : change.moved_nodes) moved.insert(n.node);
+  std::set<fem::NodeId> followers;
+  for (const auto* changed : {&made, &moved})
+    for (fem::NodeId parent : *changed)
+      for (auto [at, end] = derived_from_.equal_range(parent); at != end; ++at) followers.insert(at->second);
+  for (fem::NodeId node : followers) {
+    const Derivation& derivation = derivation_.at(node);
+    fem::Vec3 rest, current;
+    const CutNode entry = placed(node, derivation, mesh, grid.positions(), rest, current);
+    if (mesh.rest_position(node) != rest) mesh.set_rest_position(node, rest);
+    grid.move_node(mesh, node, current);
+    bool parent_moves = false;
+    for (fem::NodeId parent : derivation.parents) parent_moves = parent_moves || moved.count(parent) > 0;
+    if (record && (!made.count(node) || parent_moves)) change.moved_nodes.push_back(entry);
+  }
+}
+
+}  // namespace softcut::cutting

@@ -1,0 +1,138 @@
+// Symmetric subdivision (FaceRule::chord_midpoint) in the progressive cutter: the paper's SS
+// patterns, whose face midpoints and centres are nodes placed at the mean of other nodes and
+// carried along when those move.
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "cut_checks.h"
+#include "softcut/cutting/cutter_variant.h"
+#include "softcut/cutting/progressive_cutter.h"
+#include "softcut/fem/topology_change.h"
+
+namespace softcut::cutting {
+namespace {
+
+using testing::box_mesh;
+using testing::expect_valid;
+using testing::tilted_blade;
+
+Vec3 sheared(const Vec3& p) { return {p.x() + 0.3 * p.y(), p.y(), p.z() + 0.1 * p.x()}; }
+
+Eigen::VectorXd flatten(std::span<const Vec3> points) {
+  Eigen::VectorXd v(3 * static_cast<Eigen::Index>(points.size()));
+  for (std::size_t n = 0; n < points.size(); ++n) v.segment<3>(3 * static_cast<Eigen::Index>(n)) = points[n];
+  return v;
+}
+
+Vec3 at(const Eigen::VectorXd& v, fem::NodeId node) { return v.segment<3>(3 * static_cast<Eigen::Index>(node)); }
+
+struct SweepResult {
+  std::size_t tets = 0;
+  int midpoints = 0;
+  int centres = 0;
+  int centre_moves = 0;  // centres listed as moved nodes (following the front)
+  int shortcuts = 0;
+};
+
+// The 4^3 box cut by the tilted blade in `steps` steps and withdrawn, in the sheared shape
+// current = S rest. After every step: the mesh valid with its volume; the change consistent;
+// and the FEM's reading of the change (fem::carry_node_vector over the rest positions and over
+// the current ones) places every node, new or moved, where the cutter put it: the rest positions
+// equal the mesh's and the current ones S of them. Tolerance 1e-12: O(1) coordinates through a
+// few means and interpolations.
+SweepResult cut_sheared_box(FaceRule faces, ShortcutMode shortcuts, int steps) {
+  SweepResult result;
+  fem::TetMesh mesh = box_mesh(4);
+  const double volume = mesh.total_volume();
+  std::vector<Vec3> current;
+  for (const Vec3& p : mesh.rest_positions()) current.push_back(sheared(p));
+  ProgressiveCutter cutter(mesh, shortcuts, current, CoreFronts::follow, faces);
+  for (int k = 0; k <= steps; ++k) {
+    const std::string context = to_string(faces) + " step " + std::to_string(k);
+    Eigen::VectorXd rest = flatten(mesh.rest_positions());
+    Eigen::VectorXd moving = flatten(current);
+    const auto sheared_blade = [](double y) {
+      BladePose pose = tilted_blade(y);
+      for (Vec3& p : pose.points) p = sheared(p);
+      return pose;
+    };
+    const double y0 = -0.45 + 1.95 * k / steps, y1 = -0.45 + 1.95 * (k + 1) / steps;
+    const CutStepReport report = k < steps ? cutter.step(sheared_blade(y0), sheared_blade(y1), current)
+                                           : cutter.withdraw();
+    expect_valid(mesh, volume, context);
+    const fem::TopologyChange change = to_fem_change(report.change, mesh);
+    const auto problems = fem::check_topology_change(mesh, change);
+    EXPECT_TRUE(problems.empty()) << context << ": " << (problems.empty() ? "" : problems.front());
+    fem::carry_node_vector(change, rest);
+    fem::carry_node_vector(change, moving);
+    current.clear();
+    for (std::size_t n = 0; n < mesh.num_nodes(); ++n) {
+      const auto node = static_cast<fem::NodeId>(n);
+      EXPECT_LT((at(rest, node) - mesh.rest_position(node)).norm(), 1e-12) << context << " node " << n;
+      EXPECT_LT((at(moving, node) - sheared(mesh.rest_position(node))).norm(), 1e-12) << context << " node " << n;
+      current.push_back(at(moving, node));
+    }
+    for (const CutNode& n : report.change.new_nodes) {
+      result.midpoints += n.kind == PatternNodeKind::face_midpoint;
+      result.centres += n.kind == PatternNodeKind::centre;
+    }
+    for (const CutNode& n : report.change.moved_nodes) result.centre_moves += n.kind == PatternNodeKind::centre;
+  }
+  EXPECT_EQ(mesh.connected_components().count, 2) << to_string(faces);
+  result.tets = mesh.num_tets();
+  result.shortcuts = cutter.totals().shortcuts;
+  return result;
+}
+
+// The paper's SS grows the mesh more than the minimal patterns, and its shortcuts (MES with
+// bisected chords) less than SS itself; both cut the box in two, keep it valid and keep the FEM's
+// reading of every change equal to the cutter's own placement, centres following the front.
+TEST(SymmetricSubdivision, ProgressiveCutsGrowMoreTetsAndTheFemPlacesEveryNodeAsTheCutterDid) {
+  const SweepResult minimal = cut_sheared_box(FaceRule::quad_diagonal, ShortcutMode::off, 40);
+  const SweepResult symmetric = cut_sheared_box(FaceRule::chord_midpoint, ShortcutMode::off, 40);
+  RecordProperty("minimal_tets", static_cast<int>(minimal.tets));
+  RecordProperty("symmetric_tets", static_cast<int>(symmetric.tets));
+  EXPECT_EQ(minimal.midpoints + minimal.centres, 0);
+  EXPECT_GT(symmetric.midpoints, 0);
+  EXPECT_GT(symmetric.centres, 0);
+  EXPECT_GT(symmetric.centre_moves, 0);  // tiny steps: centres follow the blade between events
+  EXPECT_GT(symmetric.tets, 2 * minimal.tets);
+
+  // Long steps: tets crossed within one step take the shortcut.
+  const SweepResult fast = cut_sheared_box(FaceRule::chord_midpoint, ShortcutMode::off, 3);
+  const SweepResult fast_shortcut = cut_sheared_box(FaceRule::chord_midpoint, ShortcutMode::on, 3);
+  const SweepResult fast_minimal = cut_sheared_box(FaceRule::quad_diagonal, ShortcutMode::on, 3);
+  EXPECT_GT(fast_shortcut.shortcuts, 0);
+  EXPECT_LT(fast_shortcut.tets, fast.tets);
+  EXPECT_GT(fast_shortcut.tets, fast_minimal.tets);
+}
+
+// The variants choose the rule: the progressive ones default to the paper's patterns; the rule
+// is refused where it is not built (snapping, the non-progressive machinery).
+TEST(SymmetricSubdivision, TheProgressiveVariantsDefaultToItAndTheOthersRefuseIt) {
+  EXPECT_EQ(Cutter::default_face_rule(CutterVariant::progressive_ss, 0.0), FaceRule::chord_midpoint);
+  EXPECT_EQ(Cutter::default_face_rule(CutterVariant::progressive_ss_shortcut, 0.0), FaceRule::chord_midpoint);
+  EXPECT_EQ(Cutter::default_face_rule(CutterVariant::progressive_ss, 0.05), FaceRule::quad_diagonal);
+  EXPECT_EQ(Cutter::default_face_rule(CutterVariant::hybrid, 0.0), FaceRule::quad_diagonal);
+  fem::TetMesh mesh = box_mesh(2);
+  for (const CutterVariant variant : all_cutter_variants()) {
+    const bool built = Cutter::default_face_rule(variant, 0.0) == FaceRule::chord_midpoint;
+    if (built) {
+      EXPECT_NO_THROW(Cutter(variant, mesh, {}, 0.0, FaceRule::chord_midpoint));
+    } else {
+      EXPECT_THROW(Cutter(variant, mesh, {}, 0.0, FaceRule::chord_midpoint), std::invalid_argument)
+          << to_string(variant);
+    }
+    EXPECT_NO_THROW(Cutter(variant, mesh, {}, 0.0, FaceRule::quad_diagonal)) << to_string(variant);
+  }
+  EXPECT_THROW(Cutter(CutterVariant::progressive_ss, mesh, {}, 0.05, FaceRule::chord_midpoint),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace softcut::cutting
