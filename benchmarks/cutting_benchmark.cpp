@@ -14,6 +14,7 @@
 #include <benchmark/benchmark.h>
 
 #include <memory>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -44,9 +45,11 @@ BladePose blade_at(int n, double y) {
   return BladePose{{on_plane(-0.5 * kCell), on_plane(3.6 * kCell)}};
 }
 
-// Every named variant (cutter_variant.h), and progressive-ss given the current positions every
-// step (the deformed-configuration path: a copy and a scan of all nodes).
-enum class Mode { named, deformed };
+// Every named variant (cutter_variant.h) with its default patterns, progressive-ss given the
+// current positions every step (the deformed-configuration path: a copy and a scan of all
+// nodes), and a progressive variant on the minimal patterns (face rule quad-diagonal) instead of
+// its default symmetric ones, to compare the two in one run.
+enum class Mode { named, deformed, minimal_patterns };
 
 template <softcut::cutting::CutterVariant variant, Mode mode = Mode::named>
 void cutter_step(benchmark::State& state) {
@@ -59,7 +62,9 @@ void cutter_step(benchmark::State& state) {
     cutter.reset();
     mesh = slab(n);
     y = -0.2 * kCell;  // the blade starts outside the slab
-    cutter = std::make_unique<softcut::cutting::Cutter>(variant, mesh);
+    std::optional<softcut::cutting::FaceRule> faces;
+    if constexpr (mode == Mode::minimal_patterns) faces = softcut::cutting::FaceRule::quad_diagonal;
+    cutter = std::make_unique<softcut::cutting::Cutter>(variant, mesh, std::span<const Vec3>{}, 0.0, faces);
   };
   reset();
   double added = 0, removed = 0, steps = 0;
@@ -94,6 +99,8 @@ using softcut::cutting::CutterVariant;
 BENCHMARK(cutter_step<CutterVariant::progressive_ss>) SOFTCUT_CUTTER_SIZES;
 BENCHMARK(cutter_step<CutterVariant::progressive_ss_shortcut>) SOFTCUT_CUTTER_SIZES;
 BENCHMARK(cutter_step<CutterVariant::progressive_ss, Mode::deformed>) SOFTCUT_CUTTER_SIZES;
+BENCHMARK(cutter_step<CutterVariant::progressive_ss, Mode::minimal_patterns>) SOFTCUT_CUTTER_SIZES;
+BENCHMARK(cutter_step<CutterVariant::progressive_ss_shortcut, Mode::minimal_patterns>) SOFTCUT_CUTTER_SIZES;
 BENCHMARK(cutter_step<CutterVariant::hybrid>) SOFTCUT_CUTTER_SIZES;
 BENCHMARK(cutter_step<CutterVariant::mes>) SOFTCUT_CUTTER_SIZES;
 BENCHMARK(cutter_step<CutterVariant::element_deletion>) SOFTCUT_CUTTER_SIZES;
