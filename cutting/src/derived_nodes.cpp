@@ -30,9 +30,12 @@ CutNode DerivedNodes::placed(fem::NodeId node, const Derivation& derivation, con
 }
 
 void DerivedNodes::forget(fem::NodeId node) {
-  for (auto at = derived_from_.begin(); at != derived_from_.end();)
-    at = at->second == node ? derived_from_.erase(at) : std::next(at);
-  derivation_.erase(node);
+  const auto found = derivation_.find(node);
+  if (found == derivation_.end()) return;
+  for (fem::NodeId parent : found->second.parents)
+    for (auto [at, end] = derived_from_.equal_range(parent); at != end;)
+      at = at->second == node ? derived_from_.erase(at) : std::next(at);
+  derivation_.erase(found);
 }
 
 fem::NodeId DerivedNodes::make(const MeshPatternNode& key, const std::vector<fem::NodeId>& parents,
@@ -92,7 +95,7 @@ void DerivedNodes::follow_change(TopologyChange& change, fem::TetMesh& mesh, Tra
     fem::Vec3 rest, current;
     const CutNode entry = placed(node, derivation, mesh, grid.positions(), rest, current);
     if (mesh.rest_position(node) != rest) mesh.set_rest_position(node, rest);
-    grid.move_node(mesh, node, current);
+    if (grid.positions()[static_cast<std::size_t>(node)] != current) grid.move_node(mesh, node, current);
     bool parent_moves = false;
     for (fem::NodeId parent : derivation.parents) parent_moves = parent_moves || moved.count(parent) > 0;
     if (record && (!made.count(node) || parent_moves)) change.moved_nodes.push_back(entry);

@@ -115,7 +115,7 @@ TopologyChange cut_through(fem::TetMesh& mesh, SpatialGrid& grid, const SweptSur
   };
   for (const auto& [t, state] : cut_tets) {
     const fem::TetNodes tet = mesh.tet(t);
-    const SubdivisionPattern sub = mes_pattern(state, tet);
+    const SubdivisionPattern& sub = mes_pattern(state, tet);
     grid.remove(t);
     mesh.remove_tet(t);
     result.removed_tets.push_back(t);

@@ -311,7 +311,7 @@ void NonProgressiveCutter::apply(const std::vector<Plan>& plans, CutStepReport& 
   // neighbours split their edges and hull neighbours their faces.
   for (int key : hull_rebuild) {
     WaitingTet& tet = waiting_.at(key);
-    const SubdivisionPattern pattern = ss_pattern(catalog.at(tet.state).state, tet.nodes);
+    const SubdivisionPattern& pattern = ss_pattern(catalog.at(tet.state).state, tet.nodes);
     std::vector<fem::TetNodes> pieces;
     for (const auto& sub_tet : pattern.tets) {
       fem::TetNodes ids{};

@@ -261,7 +261,7 @@ void ProgressiveCutter::apply(const std::vector<Change>& changes, CutStepReport&
       counters.transitions += static_cast<int>(events->size());
     }
     const CutState& target = catalog.at(change.to).state;
-    const SubdivisionPattern next = pattern(family, target, change.nodes, faces_);
+    const SubdivisionPattern& next = pattern(family, target, change.nodes, faces_);
 
     std::vector<fem::TetId> old_pieces = change.record >= 0
                                              ? records_.at(change.record).pieces

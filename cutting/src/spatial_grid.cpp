@@ -88,7 +88,11 @@ void SpatialGrid::remove(fem::TetId tet) {
   for_each_cell(found->second, [&](CellKey cell) {
     auto bucket = cells_.find(cell);
     auto& tets = bucket->second;
-    tets.erase(std::find(tets.begin(), tets.end(), tet));
+    // Searched from the back: the tets a cutter removes are mostly the temporary sub-tets it
+    // inserted a step or two before, while a cell along a cut fills with the finished ones. Order
+    // within a cell is free (query sorts what it finds): swap with the last and pop.
+    *std::find(tets.rbegin(), tets.rend(), tet) = tets.back();
+    tets.pop_back();
     if (tets.empty()) cells_.erase(bucket);
   });
   boxes_.erase(found);

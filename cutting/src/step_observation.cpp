@@ -131,7 +131,10 @@ std::span<const fem::Vec3> follow_current_positions(const fem::TetMesh& mesh, Tr
                                 std::to_string(current_positions.size()) +
                                 " current positions for " + std::to_string(mesh.num_nodes()) +
                                 " nodes");
-  for (std::size_t n = 0; n < current_positions.size(); ++n)
+  // The caller's positions are checked; the mesh's own rest positions are finite already (the
+  // mesh is validated when read, and cuts only interpolate), and scanning them every step would
+  // make a step cost grow with the mesh.
+  for (std::size_t n = 0; !at_rest && n < current_positions.size(); ++n)
     if (!current_positions[n].allFinite())
       throw std::invalid_argument(std::string(where) + ": current position of node " +
                                   std::to_string(n) + " is not finite");

@@ -62,8 +62,9 @@ std::uint32_t pattern_key(PatternFamily family, const CutState& state, const std
 // at once, so the first cut does not pay for all of them (about 20 ms); readers share the lock.
 class PatternCache {
  public:
+  // A reference to the kept pattern: an unordered_map never moves its elements.
   template <class Make>
-  SubdivisionPattern get(std::uint32_t key, Make&& make) {
+  const SubdivisionPattern& get(std::uint32_t key, Make&& make) {
     {
       std::shared_lock lock(mutex_);
       if (const auto found = patterns_.find(key); found != patterns_.end()) return found->second;
@@ -105,8 +106,8 @@ fem::NodeId quad_diagonal_vertex(fem::NodeId a, fem::NodeId b) {
   return std::min(a, b);
 }
 
-SubdivisionPattern pattern(PatternFamily family, const CutState& state, const fem::TetNodes& tet,
-                           FaceRule faces) {
+const SubdivisionPattern& pattern(PatternFamily family, const CutState& state, const fem::TetNodes& tet,
+                                  FaceRule faces) {
   const char* where = family == PatternFamily::mes ? "mes_pattern" : "ss_pattern";
   check_distinct(tet, where);
   // The rank of each local vertex among the tet's global ids.
@@ -122,11 +123,11 @@ SubdivisionPattern pattern(PatternFamily family, const CutState& state, const fe
   });
 }
 
-SubdivisionPattern mes_pattern(const CutState& end_state, const fem::TetNodes& tet, FaceRule faces) {
+const SubdivisionPattern& mes_pattern(const CutState& end_state, const fem::TetNodes& tet, FaceRule faces) {
   return pattern(PatternFamily::mes, end_state, tet, faces);
 }
 
-SubdivisionPattern ss_pattern(const CutState& state, const fem::TetNodes& tet, FaceRule faces) {
+const SubdivisionPattern& ss_pattern(const CutState& state, const fem::TetNodes& tet, FaceRule faces) {
   return pattern(PatternFamily::ss, state, tet, faces);
 }
 

@@ -166,7 +166,7 @@ SubdividedMesh subdivide(const fem::TetMesh& mesh, const std::vector<fem::TetId>
       result.sub_tet_counts.push_back(1);
       continue;
     }
-    const SubdivisionPattern sub = cutting::pattern(family, state, nodes, faces);
+    const SubdivisionPattern& sub = cutting::pattern(family, state, nodes, faces);
     for (const DerivedNode& derived : sub.derived) {
       const MeshPatternNode key = mesh_node(derived.node, nodes);
       if (derived_nodes.count(key)) continue;  // a midpoint the face's other tet made

@@ -85,7 +85,10 @@ fem::NodeId quad_diagonal_vertex(fem::NodeId a, fem::NodeId b);
 // The MES pattern of an end state (phase complete or partial), in the tet's local labels.
 // `tet` gives the global node ids of the local vertices, which decide quad diagonals.
 // Throws std::invalid_argument for a state that is not a valid end state, or repeated ids.
-SubdivisionPattern mes_pattern(const CutState& end_state, const fem::TetNodes& tet,
+//
+// The three functions below return a reference into the process-wide table of patterns made so
+// far (filled on demand, never emptied): it stays valid for the life of the process.
+const SubdivisionPattern& mes_pattern(const CutState& end_state, const fem::TetNodes& tet,
                                FaceRule faces = FaceRule::quad_diagonal);
 
 // The SS pattern of a progressive state: for a cutting state the temporary sub-tets (the front
@@ -94,10 +97,10 @@ SubdivisionPattern mes_pattern(const CutState& end_state, const fem::TetNodes& t
 // no edge cut yet (class 0x01) does not subdivide the tet: its notch lies within one face and
 // the tet on the other side of that face sees the same notch.
 // Throws std::invalid_argument for an invalid state or repeated ids.
-SubdivisionPattern ss_pattern(const CutState& state, const fem::TetNodes& tet,
+const SubdivisionPattern& ss_pattern(const CutState& state, const fem::TetNodes& tet,
                               FaceRule faces = FaceRule::quad_diagonal);
 
-SubdivisionPattern pattern(PatternFamily family, const CutState& state, const fem::TetNodes& tet,
+const SubdivisionPattern& pattern(PatternFamily family, const CutState& state, const fem::TetNodes& tet,
                            FaceRule faces = FaceRule::quad_diagonal);
 
 // The pattern on the canonical tet of `canonical_state` (as returned by canonicalize) when the
