@@ -20,7 +20,10 @@ namespace softcut::cutting {
 // A node created by a cut, at sum_k weights[k] * position(parents[k]):
 //   edge point copy: parents = the edge's two nodes (third kInvalidNode, weight 0), `side` the
 //                    end whose side of the cut the copy is on;
-//   face point:      parents = the face's three nodes (barycentric weights), side kInvalidNode.
+//   face point:      parents = the face's three nodes (barycentric weights), side kInvalidNode;
+//   face midpoint,   (symmetric subdivision, derived_nodes.h) parents = the 2 or 3 nodes it is
+//   centre:          the mean of (edge-point copies or front nodes), equal weights; side = the
+//                    vertex naming its side of the cut, or kInvalidNode for a joined centre.
 struct CutNode {
   fem::NodeId node = fem::kInvalidNode;
   PatternNodeKind kind = PatternNodeKind::edge_point;
