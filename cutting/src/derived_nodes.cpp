@@ -1,5 +1,6 @@
 #include "softcut/cutting/derived_nodes.h"
 
+#include <algorithm>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -38,6 +39,20 @@ void DerivedNodes::forget(fem::NodeId node) {
   derivation_.erase(found);
 }
 
+void DerivedNodes::release_centres(const fem::TetNodes& tet) {
+  fem::TetNodes sorted = tet;
+  std::sort(sorted.begin(), sorted.end());
+  for (auto at = node_of_.begin(); at != node_of_.end();) {
+    if (at->first.kind == PatternNodeKind::centre && at->first.tet == sorted) {
+      forget(at->second);
+      spare_centres_[sorted].push_back(at->second);
+      at = node_of_.erase(at);
+    } else {
+      ++at;
+    }
+  }
+}
+
 fem::NodeId DerivedNodes::make(const MeshPatternNode& key, const std::vector<fem::NodeId>& parents,
                                fem::TetMesh& mesh, TrackingGrid& grid, TopologyChange& change) {
   if (key.kind != PatternNodeKind::face_midpoint && key.kind != PatternNodeKind::centre)
@@ -52,9 +67,27 @@ fem::NodeId DerivedNodes::make(const MeshPatternNode& key, const std::vector<fem
   const Derivation derivation{parents, key.kind, key.vertex};
   fem::Vec3 rest, current;
   CutNode record = placed(fem::kInvalidNode, derivation, mesh, grid.positions(), rest, current);
-  record.node = mesh.add_node(rest);
-  grid.add_node(current);
-  change.new_nodes.push_back(record);
+  // A centre the tet had before (released): moved to its new parents' mean, listed as moved (a
+  // moved node may name any existing node), instead of staying behind as a node no tet uses.
+  // Not one made in this change: a new node's parents must be older than it.
+  auto& spare = key.kind == PatternNodeKind::centre ? spare_centres_[key.tet] : no_spare_;
+  const auto reusable = std::find_if(spare.begin(), spare.end(), [&](fem::NodeId node) {
+    return std::none_of(change.new_nodes.begin(), change.new_nodes.end(),
+                        [&](const CutNode& n) { return n.node == node; });
+  });
+  if (reusable != spare.end()) {
+    record.node = *reusable;
+    spare.erase(reusable);
+    mesh.set_rest_position(record.node, rest);
+    grid.move_node(mesh, record.node, current);
+    std::erase_if(change.moved_nodes, [&](const CutNode& n) { return n.node == record.node; });
+    change.moved_nodes.push_back(record);
+  } else {
+    record.node = mesh.add_node(rest);
+    grid.add_node(current);
+    change.new_nodes.push_back(record);
+  }
+  if (spare.empty() && key.kind == PatternNodeKind::centre) spare_centres_.erase(key.tet);
   node_of_.emplace(key, record.node);
   for (fem::NodeId parent : parents) derived_from_.emplace(parent, record.node);
   derivation_.emplace(record.node, derivation);
@@ -98,7 +131,11 @@ void DerivedNodes::follow_change(TopologyChange& change, fem::TetMesh& mesh, Tra
     if (grid.positions()[static_cast<std::size_t>(node)] != current) grid.move_node(mesh, node, current);
     bool parent_moves = false;
     for (fem::NodeId parent : derivation.parents) parent_moves = parent_moves || moved.count(parent) > 0;
-    if (record && (!made.count(node) || parent_moves)) change.moved_nodes.push_back(entry);
+    if (record && (!made.count(node) || parent_moves)) {
+      // After its parents' moves: an earlier entry (a centre moved to new parents) goes.
+      std::erase_if(change.moved_nodes, [&](const CutNode& n) { return n.node == node; });
+      change.moved_nodes.push_back(entry);
+    }
   }
 }
 

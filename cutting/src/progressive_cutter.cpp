@@ -283,6 +283,7 @@ void ProgressiveCutter::apply(const std::vector<Change>& changes, CutStepReport&
         report.change.removed_tets.push_back(t);
         ++counters.tets_removed;
       }
+      derived_.release_centres(change.nodes);
       make_derived_nodes(next, change.nodes, report);
       for (const auto& sub_tet : next.tets) {
         fem::TetNodes ids{};

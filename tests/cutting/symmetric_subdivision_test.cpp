@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <set>
 #include <string>
@@ -37,6 +38,7 @@ struct SweepResult {
   int centres = 0;
   int centre_moves = 0;  // centres listed as moved nodes (following the front)
   int shortcuts = 0;
+  long unused_nodes = 0;  // nodes no tet uses after the cut (temporary nodes left behind)
 };
 
 // The 4^3 box cut by the tilted blade in `steps` steps and withdrawn, in the sheared shape
@@ -86,6 +88,11 @@ SweepResult cut_sheared_box(FaceRule faces, ShortcutMode shortcuts, int steps) {
   EXPECT_EQ(mesh.connected_components().count, 2) << to_string(faces);
   result.tets = mesh.num_tets();
   result.shortcuts = cutter.totals().shortcuts;
+  std::vector<bool> used(mesh.num_nodes(), false);
+  mesh.for_each_tet([&](fem::TetId, const fem::TetNodes& nodes) {
+    for (fem::NodeId n : nodes) used[static_cast<std::size_t>(n)] = true;
+  });
+  result.unused_nodes = std::count(used.begin(), used.end(), false);
   return result;
 }
 
@@ -102,6 +109,10 @@ TEST(SymmetricSubdivision, ProgressiveCutsGrowMoreTetsAndTheFemPlacesEveryNodeAs
   EXPECT_GT(symmetric.centres, 0);
   EXPECT_GT(symmetric.centre_moves, 0);  // tiny steps: centres follow the blade between events
   EXPECT_GT(symmetric.tets, 2 * minimal.tets);
+  // A tet subdivided again moves its centre instead of leaving it unused: the temporary nodes left
+  // behind are the front nodes', as with the minimal patterns.
+  EXPECT_LE(symmetric.unused_nodes, minimal.unused_nodes);
+  RecordProperty("unused_nodes", static_cast<int>(symmetric.unused_nodes));
 
   // Long steps: tets crossed within one step take the shortcut.
   const SweepResult fast = cut_sheared_box(FaceRule::chord_midpoint, ShortcutMode::off, 3);

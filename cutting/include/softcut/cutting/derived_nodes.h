@@ -27,11 +27,17 @@ class DerivedNodes {
   fem::NodeId find(const MeshPatternNode& key) const;
 
   // Makes `key`'s node at the mean of `parents` (2 or 3 existing nodes) in the rest shape of
-  // `mesh` and the current shape of `grid`, listed in change.new_nodes. A centre made again for
-  // the same tet and side replaces the one before (whose sub-tets are gone: it follows nothing).
-  // Throws std::invalid_argument for a key of another kind or a wrong parent count.
+  // `mesh` and the current shape of `grid`, listed in change.new_nodes. A centre takes, where it
+  // can, a node its tet released (release_centres): that node moves to the new mean and is listed
+  // in change.moved_nodes, so a tet subdivided again leaves no unused centre behind (not a node
+  // made in this change: a new node's parents must be older). Throws std::invalid_argument for a
+  // key of another kind or a wrong parent count.
   fem::NodeId make(const MeshPatternNode& key, const std::vector<fem::NodeId>& parents,
                    fem::TetMesh& mesh, TrackingGrid& grid, TopologyChange& change);
+
+  // The tet (its nodes, any order) is subdivided again: its centres, whose sub-tets are gone,
+  // follow nothing any more and may be taken by the next centres made for it.
+  void release_centres(const fem::TetNodes& tet);
 
   // Places the nodes derived from `parent` at their parents' mean again; returns them.
   std::vector<fem::NodeId> follow(fem::NodeId parent, fem::TetMesh& mesh, TrackingGrid& grid) const;
@@ -61,6 +67,8 @@ class DerivedNodes {
   std::map<MeshPatternNode, fem::NodeId> node_of_;
   std::unordered_map<fem::NodeId, Derivation> derivation_;
   std::unordered_multimap<fem::NodeId, fem::NodeId> derived_from_;  // parent -> derived node
+  std::map<fem::TetNodes, std::vector<fem::NodeId>> spare_centres_;  // released, by sorted tet
+  std::vector<fem::NodeId> no_spare_;                                 // (midpoints take none)
 };
 
 }  // namespace softcut::cutting

@@ -20,7 +20,7 @@
 // chords; with FaceRule::quad_diagonal both take the minimal topology. Midpoints and centres are
 // new nodes at the mean of their parents (edge-point copies on their side, or the two front
 // nodes); they follow their parents when these move (a centre follows the blade with the front).
-// A centre belongs to its tet's current subdivision: a state change makes a new one.
+// A centre belongs to its tet: a state change moves it to its new parents' mean.
 //
 // Deformed configuration: step() may be given the current node positions (one per node of the
 // mesh as it is, i.e. including the nodes earlier steps created, which the FEM carries with the
