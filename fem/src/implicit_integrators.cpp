@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
-#include <cstdint>
 #include <sstream>
 
 #include "integrator_backends.h"
@@ -25,13 +24,10 @@ void record(const LinearSolveReport& solve, StepReport& report) {
 //   (M + h D + h^2 K) dv = h (f + f_ext - D v_n - h K v_n),  D = alpha M + beta K,
 //   v_{n+1} = v_n + dv,  x_{n+1} = x_n + h v_{n+1}.
 // The system matrix is assembled as its lower triangle alone when the linear solver accepts it
-// (LinearSolver::accepts): CHOLMOD (stype +1 on the CSC view), Eigen's LDL^T and incomplete
-// Cholesky (Eigen::Upper of the CSC view) and PCG's product (SymmetricProduct) all read the CSR
-// lower triangle of a full matrix anyway, so storing just that triangle costs them no copy or
-// transpose, while the assembly scatters 78 instead of 144 entries per tet and the matrix (and
-// CHOLMOD's copy of it) is half as large. Lower, not upper: CHOLMOD's supernodal factorisation
-// reads the CSC upper triangle with one permuted transpose (two from a lower one; see
-// cholmod_factor_update.cpp), and in each CSR row the diagonal then comes last.
+// (SolverSystemMatrix): the assembly scatters 78 instead of 144 entries per tet and the matrix
+// (and CHOLMOD's copy of it) is half as large. Lower, not upper: CHOLMOD's supernodal
+// factorisation reads the CSC upper triangle with one permuted transpose (two from a lower one;
+// see cholmod_factor_update.cpp), and in each CSR row the diagonal then comes last.
 class LinearizedBackwardEuler final : public Integrator {
  public:
   explicit LinearizedBackwardEuler(const IntegratorOptions& options)
@@ -40,35 +36,21 @@ class LinearizedBackwardEuler final : public Integrator {
   std::string_view name() const override { return "backward-euler"; }
   void notify_topology_change(bool pattern_changed) override {
     topology_changes_.note(pattern_changed);
-    pattern_id_ = 0;
-    matrix_ = SparseMatrix();
+    system_matrix_.reset();
     velocity_change_.resize(0);
   }
   const LinearSolver* linear_solver() const override { return solver_.get(); }
-  // Stored in full whatever the solver was given: the lower triangle is expanded on the first
-  // call after a step (a copy, kept until the next step).
+  // In full whatever the solver was given (SolverSystemMatrix::full).
   const SparseMatrix* last_system_matrix() const override {
-    if (solver_->counters().numeric_factorizations == 0 || matrix_.rows() == 0) return nullptr;
-    if (storage_ == SymmetricStorage::full) return &matrix_;
-    if (!full_matrix_valid_) {
-      full_matrix_ = SparseMatrix(Eigen::SparseMatrix<double, Eigen::ColMajor, int>(matrix_.selfadjointView<Eigen::Lower>()));
-      full_matrix_valid_ = true;
-    }
-    return &full_matrix_;
+    return solver_->counters().numeric_factorizations > 0 ? system_matrix_.full() : nullptr;
   }
 
   StepReport step(const FemSystem& system, FemState& state, double dt) override {
     check_time_step(name(), dt);
     const auto& pattern = system.assembler().pattern();
-    const SymmetricStorage storage = solver_->accepts(SymmetricStorage::lower_triangle)
-                                         ? SymmetricStorage::lower_triangle
-                                         : SymmetricStorage::full;
-    if (pattern_id_ != pattern.pattern_id() || storage != storage_ || matrix_.rows() == 0) {
-      pattern_id_ = pattern.pattern_id();
-      storage_ = storage;
-      matrix_ = pattern.make_matrix(storage);
-    }
-    full_matrix_valid_ = false;
+    system_matrix_.prepare(pattern, *solver_);
+    const SymmetricStorage storage = system_matrix_.storage();
+    SparseMatrix& matrix = system_matrix_.matrix();
     StepReport report;
     ElasticForces forces;
     const double h = dt;
@@ -79,8 +61,8 @@ class LinearizedBackwardEuler final : public Integrator {
     // directly (K itself is never stored), then the mass is added (the diagonal, if lumped). The
     // rhs term h (beta + h) K v is W v.
     system.assembler().assemble_weighted_tangent(state.positions, v, system.stiffness_mode(), h * beta + h * h,
-                                                 forces, storage, matrix_, weighted_stiffness_times_v_);
-    add_mass(system, 1.0 + h * alpha, matrix_, storage);
+                                                 forces, storage, matrix, weighted_stiffness_times_v_);
+    add_mass(system, 1.0 + h * alpha, matrix, storage);
     report.inverted_tets = forces.inverted_tets;
     Eigen::VectorXd rhs = h * (forces.forces + system.external_forces() - alpha * system.mass().apply(v)) -
                           weighted_stiffness_times_v_;
@@ -94,13 +76,10 @@ class LinearizedBackwardEuler final : public Integrator {
       system.constraints().apply_positions(system.mesh(), state.time + h, target);
       for (int dof : constrained) prescribed(dof) = (target(dof) - state.positions(dof)) / h - v(dof);
     }
-    impose_dirichlet(pattern, constrained, prescribed, matrix_, rhs, storage);
-    pin_isolated_dofs(pattern, matrix_, rhs, storage);
+    impose_dirichlet(pattern, constrained, prescribed, matrix, rhs, storage);
+    pin_isolated_dofs(pattern, matrix, rhs, storage);
 
-    if (storage == SymmetricStorage::lower_triangle)
-      solver_->setup_lower_triangle(matrix_);
-    else
-      solver_->setup(matrix_);
+    system_matrix_.set_up(*solver_);
     if (velocity_change_.size() != rhs.size()) velocity_change_.setZero(rhs.size());
     record(solver_->solve(rhs, velocity_change_), report);
 
@@ -116,11 +95,7 @@ class LinearizedBackwardEuler final : public Integrator {
  private:
   std::unique_ptr<LinearSolver> solver_;
   TopologyChangeForwarder topology_changes_;
-  SparseMatrix matrix_;                                 // A, stored as storage_
-  SymmetricStorage storage_ = SymmetricStorage::full;
-  mutable SparseMatrix full_matrix_;                    // A in full, made by last_system_matrix()
-  mutable bool full_matrix_valid_ = false;
-  std::uint64_t pattern_id_ = 0;     // pattern the matrix was made for
+  SolverSystemMatrix system_matrix_;  // A
   Eigen::VectorXd velocity_change_;  // warm start of iterative solvers
   Eigen::VectorXd weighted_stiffness_times_v_;  // (h beta + h^2) K v
 };
@@ -141,25 +116,25 @@ class NewtonIntegrator final : public Integrator {
   std::string_view name() const override { return dynamic_ ? "backward-euler-newton" : "quasi-static"; }
   void notify_topology_change(bool pattern_changed) override {
     topology_changes_.note(pattern_changed);
-    pattern_id_ = 0;
+    system_matrix_.reset();
     stiffness_ = SparseMatrix();
     damping_stiffness_ = SparseMatrix();
-    matrix_ = SparseMatrix();
   }
   const LinearSolver* linear_solver() const override { return solver_.get(); }
+  // In full whatever the solver was given (SolverSystemMatrix::full).
   const SparseMatrix* last_system_matrix() const override {
-    return solver_->counters().numeric_factorizations > 0 && matrix_.rows() > 0 ? &matrix_ : nullptr;
+    return solver_->counters().numeric_factorizations > 0 ? system_matrix_.full() : nullptr;
   }
 
   StepReport step(const FemSystem& system, FemState& state, double dt) override {
     check_time_step(name(), dt);
     const auto& pattern = system.assembler().pattern();
-    if (pattern_id_ != pattern.pattern_id()) {
-      pattern_id_ = pattern.pattern_id();
-      stiffness_ = pattern.make_matrix();
-      damping_stiffness_ = pattern.make_matrix();
-      matrix_ = pattern.make_matrix();
+    // K and K_n in the storage of the Hessian they are summed into.
+    if (system_matrix_.prepare(pattern, *solver_)) {
+      stiffness_ = pattern.make_matrix(system_matrix_.storage());
+      damping_stiffness_ = pattern.make_matrix(system_matrix_.storage());
     }
+    const SymmetricStorage storage = system_matrix_.storage();
     const double h = dt;
     const double mass_weight = dynamic_ ? 1.0 / (h * h) : 0.0;
     const double damping_weight = dynamic_ ? 1.0 / h : 0.0;
@@ -172,12 +147,13 @@ class NewtonIntegrator final : public Integrator {
     solver_->set_default_num_threads(system.assembler().num_threads());
     const Eigen::VectorXd free_mask = Eigen::VectorXd::Ones(x_n.size()) - system.constrained_dof_mask();
     ElasticForces forces;
-    if (beta > 0.0) system.assembler().assemble_tangent(x_n, StiffnessMode::warped, forces, damping_stiffness_);
+    if (beta > 0.0)
+      system.assembler().assemble_tangent(x_n, StiffnessMode::warped, forces, storage, damping_stiffness_);
 
     // Potential and its gradient at x.
     const auto damping_times = [&](const Eigen::VectorXd& u) {
       Eigen::VectorXd result = alpha * system.mass().apply(u);
-      if (beta > 0.0) result += beta * (damping_stiffness_ * u);
+      if (beta > 0.0) result += beta * symmetric_product(damping_stiffness_, storage, u);
       return result;
     };
     const auto potential = [&](const Eigen::VectorXd& x, double elastic_energy) {
@@ -201,7 +177,7 @@ class NewtonIntegrator final : public Integrator {
     double force_scale = 0.0;
     Eigen::VectorXd step_direction = Eigen::VectorXd::Zero(x.size());
     for (int iteration = 0;; ++iteration) {
-      system.assembler().assemble_tangent(x, system.stiffness_mode(), forces, stiffness_);
+      system.assembler().assemble_tangent(x, system.stiffness_mode(), forces, storage, stiffness_);
       report.inverted_tets = forces.inverted_tets;
       const Eigen::VectorXd g = gradient(x, forces);
       if (iteration == 0) {
@@ -266,22 +242,24 @@ class NewtonIntegrator final : public Integrator {
                            const std::vector<int>& constrained, const Eigen::VectorXd& rhs,
                            Eigen::VectorXd& direction, StepReport& report, bool force_warped) {
     const auto& pattern = system.assembler().pattern();
+    const SymmetricStorage storage = system_matrix_.storage();
+    SparseMatrix& matrix = system_matrix_.matrix();
     const auto build_and_solve = [&](const SparseMatrix& stiffness) {
-      // H = (m + d alpha) M + K + d beta K_n.
-      combine_mass_and_stiffness(system, mass_weight + damping_weight * alpha, stiffness, 1.0, matrix_);
+      // H = (m + d alpha) M + K + d beta K_n, all three in `storage`.
+      combine_mass_and_stiffness(system, mass_weight + damping_weight * alpha, stiffness, 1.0, matrix, storage);
       if (beta > 0.0) {
         const double weight = damping_weight * beta;
-        for (int e = 0; e < pattern.num_entries(); ++e)
-          matrix_.valuePtr()[e] += weight * damping_stiffness_.valuePtr()[e];
+        for (int e = 0; e < pattern.num_entries(storage); ++e)
+          matrix.valuePtr()[e] += weight * damping_stiffness_.valuePtr()[e];
       }
       Eigen::VectorXd b = rhs;
-      impose_dirichlet(pattern, constrained, Eigen::VectorXd::Zero(b.size()), matrix_, b);
-      pin_isolated_dofs(pattern, matrix_, b);
-      solver_->setup(matrix_);
+      impose_dirichlet(pattern, constrained, Eigen::VectorXd::Zero(b.size()), matrix, b, storage);
+      pin_isolated_dofs(pattern, matrix, b, storage);
+      system_matrix_.set_up(*solver_);
       record(solver_->solve(b, direction), report);
     };
     if (force_warped) {
-      system.assembler().assemble_tangent(x, StiffnessMode::warped, forces, stiffness_);
+      system.assembler().assemble_tangent(x, StiffnessMode::warped, forces, storage, stiffness_);
       build_and_solve(stiffness_);
       return;
     }
@@ -289,7 +267,7 @@ class NewtonIntegrator final : public Integrator {
       build_and_solve(stiffness_);
     } catch (const LinearSolverError&) {
       if (system.stiffness_mode() != StiffnessMode::exact_tangent) throw;
-      system.assembler().assemble_tangent(x, StiffnessMode::warped, forces, stiffness_);
+      system.assembler().assemble_tangent(x, StiffnessMode::warped, forces, storage, stiffness_);
       build_and_solve(stiffness_);
     }
   }
@@ -298,8 +276,8 @@ class NewtonIntegrator final : public Integrator {
   bool dynamic_;
   std::unique_ptr<LinearSolver> solver_;
   TopologyChangeForwarder topology_changes_;
-  SparseMatrix stiffness_, damping_stiffness_, matrix_;
-  std::uint64_t pattern_id_ = 0;  // pattern the matrices were made for
+  SolverSystemMatrix system_matrix_;            // the Hessian H
+  SparseMatrix stiffness_, damping_stiffness_;  // K(x) and K_n, stored like H
 };
 
 }  // namespace

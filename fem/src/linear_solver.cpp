@@ -66,15 +66,17 @@ std::vector<std::string> linear_solver_names() { return registry().names(); }
 
 namespace detail {
 
+Eigen::VectorXd symmetric_product(const SparseMatrix& a, SymmetricStorage storage, const Eigen::VectorXd& u) {
+  if (storage == SymmetricStorage::full) return a * u;
+  return a.selfadjointView<Eigen::Lower>() * u;
+}
+
 double checked_relative_residual(const char* solver, const SparseMatrix& matrix, SymmetricStorage storage,
                                  const Eigen::VectorXd& rhs, const Eigen::VectorXd& solution) {
   if (!solution.allFinite())
     throw LinearSolverError(std::string(solver) + ": the solution is not finite");
   const double rhs_norm = rhs.norm();
-  const Eigen::VectorXd product = storage == SymmetricStorage::full
-                                      ? Eigen::VectorXd(matrix * solution)
-                                      : Eigen::VectorXd(matrix.selfadjointView<Eigen::Lower>() * solution);
-  const double residual = (rhs - product).norm();
+  const double residual = (rhs - symmetric_product(matrix, storage, solution)).norm();
   return rhs_norm > 0.0 ? residual / rhs_norm : residual;
 }
 

@@ -13,6 +13,9 @@ std::unique_ptr<LinearSolver> make_pcg_jacobi_solver(const LinearSolverOptions& 
 std::unique_ptr<LinearSolver> make_pcg_incomplete_cholesky_solver(const LinearSolverOptions& options);
 std::unique_ptr<LinearSolver> make_pcg_constant_factor_solver(const LinearSolverOptions& options);
 
+// A u for a symmetric A stored as `storage` (for the lower triangle L: A = L + L^T - diag L).
+Eigen::VectorXd symmetric_product(const SparseMatrix& a, SymmetricStorage storage, const Eigen::VectorXd& u);
+
 // |b - A x| / |b|, or |A x| if b = 0, for `matrix` stored as `storage`. Throws LinearSolverError
 // naming `solver` on a non-finite x.
 double checked_relative_residual(const char* solver, const SparseMatrix& matrix, SymmetricStorage storage,

@@ -10,6 +10,10 @@
 //   (M + gamma D + gamma^2 K) dv = M bv - gamma K bx,
 // which the softcut LinearSolver solves. The SUNDIALS solver is MATRIX_EMBEDDED (it builds its
 // own matrix, with K at the current Newton iterate, so Newton is exact), attached with A = NULL.
+// The assembly writes W = (gamma beta + gamma^2) K and W bx in one pass (as in the linearised
+// backward Euler step), so gamma K bx = gamma / (gamma beta + gamma^2) W bx needs no product
+// with a matrix, and W goes straight into the system matrix, stored as its lower triangle when
+// the solver accepts it (SolverSystemMatrix).
 
 #include <arkode/arkode_arkstep.h>
 #include <nvector/nvector_serial.h>
@@ -50,16 +54,17 @@ class ArkodeIntegrator final : public Integrator {
   void notify_topology_change(bool pattern_changed) override {
     topology_changes_.note(pattern_changed);  // reaches the solver with its rows at the next setup
     release();
-    pattern_id_ = 0;
-    stiffness_ = SparseMatrix();
-    matrix_ = SparseMatrix();
+    system_matrix_.reset();
+    damping_stiffness_ = SparseMatrix();
+    damping_pattern_id_ = 0;
     warm_start_.resize(0);
     last_positions_.resize(0);
     last_velocities_.resize(0);
   }
   const LinearSolver* linear_solver() const override { return solver_.get(); }
+  // In full whatever the solver was given (SolverSystemMatrix::full).
   const SparseMatrix* last_system_matrix() const override {
-    return solver_->counters().numeric_factorizations > 0 && matrix_.rows() > 0 ? &matrix_ : nullptr;
+    return solver_->counters().numeric_factorizations > 0 ? system_matrix_.full() : nullptr;
   }
 
   StepReport step(const FemSystem& system, FemState& state, double dt) override {
@@ -198,9 +203,18 @@ class ArkodeIntegrator final : public Integrator {
     const Eigen::VectorXd positions = x;
     Eigen::VectorXd force = system.external_forces() - system.damping().mass_coefficient * system.mass().apply(v);
     if (system.damping().stiffness_coefficient > 0.0) {
-      make_matrices_for(system.assembler().pattern());
-      system.assembler().assemble_tangent(positions, StiffnessMode::warped, forces_, stiffness_);
-      force -= system.damping().stiffness_coefficient * (stiffness_ * v);
+      // beta K v from the element matrices (assemble_weighted_tangent); the matrix beta K is not
+      // read, so it is stored as its lower triangle, the smaller.
+      const StiffnessPattern& pattern = system.assembler().pattern();
+      if (damping_pattern_id_ != pattern.pattern_id()) {
+        damping_stiffness_ = pattern.make_matrix(SymmetricStorage::lower_triangle);
+        damping_pattern_id_ = pattern.pattern_id();
+      }
+      system.assembler().assemble_weighted_tangent(positions, v, StiffnessMode::warped,
+                                                   system.damping().stiffness_coefficient, forces_,
+                                                   SymmetricStorage::lower_triangle, damping_stiffness_,
+                                                   damping_force_);
+      force -= damping_force_;
     } else {
       system.assembler().assemble_forces(positions, forces_);
     }
@@ -248,18 +262,22 @@ class ArkodeIntegrator final : public Integrator {
     Eigen::Map<Eigen::VectorXd> delta_x(N_VGetArrayPointer_Serial(solution_vector), n);
     Eigen::Map<Eigen::VectorXd> delta_v(N_VGetArrayPointer_Serial(solution_vector) + n, n);
 
-    make_matrices_for(pattern);
-    system.assembler().assemble_tangent(positions, system.stiffness_mode(), forces_, stiffness_);
-    // A = M + gamma D + gamma^2 K = (1 + gamma alpha) M + (gamma beta + gamma^2) K.
+    system_matrix_.prepare(pattern, *solver_);
+    const SymmetricStorage storage = system_matrix_.storage();
+    SparseMatrix& matrix = system_matrix_.matrix();
+    // A = M + gamma D + gamma^2 K = (1 + gamma alpha) M + W, W = (gamma beta + gamma^2) K.
     const double alpha = system.damping().mass_coefficient;
     const double beta = system.damping().stiffness_coefficient;
-    combine_mass_and_stiffness(system, 1.0 + gamma * alpha, stiffness_, gamma * beta + gamma * gamma, matrix_);
-    Eigen::VectorXd b = system.mass().apply(rhs_v) - gamma * (stiffness_ * rhs_x);
+    const double stiffness_weight = gamma * beta + gamma * gamma;  // > 0: ARKODE's gamma > 0
+    system.assembler().assemble_weighted_tangent(positions, rhs_x, system.stiffness_mode(), stiffness_weight,
+                                                 forces_, storage, matrix, weighted_stiffness_times_rhs_x_);
+    add_mass(system, 1.0 + gamma * alpha, matrix, storage);
+    Eigen::VectorXd b = system.mass().apply(rhs_v) - (gamma / stiffness_weight) * weighted_stiffness_times_rhs_x_;
     const std::vector<int> constrained = system.constraints().constrained_dofs();
-    impose_dirichlet(pattern, constrained, Eigen::VectorXd::Zero(n), matrix_, b);
-    pin_isolated_dofs(pattern, matrix_, b);
+    impose_dirichlet(pattern, constrained, Eigen::VectorXd::Zero(n), matrix, b, storage);
+    pin_isolated_dofs(pattern, matrix, b, storage);
     topology_changes_.forward(system, constrained, *solver_);
-    solver_->setup(matrix_);
+    system_matrix_.set_up(*solver_);
     if (warm_start_.size() != n) warm_start_.setZero(n);
     const LinearSolveReport solve = solver_->solve(b, warm_start_);
     if (step_report_ != nullptr) {
@@ -276,14 +294,6 @@ class ArkodeIntegrator final : public Integrator {
     }
   }
 
-  // Matrices of `pattern`, remade when it is not the one they were made for.
-  void make_matrices_for(const StiffnessPattern& pattern) {
-    if (pattern_id_ == pattern.pattern_id()) return;
-    pattern_id_ = pattern.pattern_id();
-    stiffness_ = pattern.make_matrix();
-    matrix_ = pattern.make_matrix();
-  }
-
   IntegratorOptions options_;
   std::unique_ptr<LinearSolver> solver_;
   TopologyChangeForwarder topology_changes_;
@@ -297,8 +307,11 @@ class ArkodeIntegrator final : public Integrator {
   std::exception_ptr pending_error_;
   std::string arkode_message_;
   int last_linear_flag_ = SUNLS_SUCCESS;
-  SparseMatrix stiffness_, matrix_;
-  std::uint64_t pattern_id_ = 0;  // pattern stiffness_ and matrix_ were made for
+  SolverSystemMatrix system_matrix_;                // A
+  Eigen::VectorXd weighted_stiffness_times_rhs_x_;  // W bx
+  SparseMatrix damping_stiffness_;                  // beta K(x) of the rhs, lower triangle
+  std::uint64_t damping_pattern_id_ = 0;            // pattern damping_stiffness_ was made for
+  Eigen::VectorXd damping_force_;                   // beta K(x) v
   ElasticForces forces_;
   Eigen::VectorXd warm_start_;
   Eigen::VectorXd last_positions_, last_velocities_;

@@ -7,6 +7,50 @@
 
 namespace softcut::fem::detail {
 
+bool SolverSystemMatrix::prepare(const StiffnessPattern& pattern, const LinearSolver& solver) {
+  const SymmetricStorage storage =
+      solver.accepts(SymmetricStorage::lower_triangle) ? SymmetricStorage::lower_triangle : SymmetricStorage::full;
+  expanded_valid_ = false;
+  if (pattern_ == &pattern && pattern_id_ == pattern.pattern_id() && storage_ == storage && matrix_.rows() > 0)
+    return false;
+  pattern_ = &pattern;
+  pattern_id_ = pattern.pattern_id();
+  storage_ = storage;
+  matrix_ = pattern.make_matrix(storage);
+  expanded_ = SparseMatrix();
+  return true;
+}
+
+void SolverSystemMatrix::reset() {
+  matrix_ = SparseMatrix();
+  expanded_ = SparseMatrix();
+  expanded_valid_ = false;
+  pattern_ = nullptr;
+  pattern_id_ = 0;
+}
+
+void SolverSystemMatrix::set_up(LinearSolver& solver) {
+  expanded_valid_ = false;
+  if (storage_ == SymmetricStorage::lower_triangle)
+    solver.setup_lower_triangle(matrix_);
+  else
+    solver.setup(matrix_);
+}
+
+const SparseMatrix* SolverSystemMatrix::full() const {
+  if (pattern_ == nullptr || matrix_.rows() == 0) return nullptr;
+  if (storage_ == SymmetricStorage::full) return &matrix_;
+  if (!expanded_valid_) {
+    if (pattern_->pattern_id() != pattern_id_)
+      throw std::logic_error("last_system_matrix: the stiffness pattern changed since the last step "
+                             "(notify_topology_change() was not called)");
+    if (expanded_.rows() == 0) expanded_ = pattern_->make_matrix();
+    pattern_->expand_lower_triangle(matrix_, expanded_);
+    expanded_valid_ = true;
+  }
+  return &expanded_;
+}
+
 void add_mass(const FemSystem& system, double mass_weight, SparseMatrix& out, SymmetricStorage storage) {
   const StiffnessPattern& pattern = system.assembler().pattern();
   if (out.nonZeros() != pattern.num_entries(storage) || out.rows() != pattern.num_dofs())
@@ -33,16 +77,16 @@ void add_mass(const FemSystem& system, double mass_weight, SparseMatrix& out, Sy
 }
 
 void combine_mass_and_stiffness(const FemSystem& system, double mass_weight, const SparseMatrix& stiffness,
-                                double stiffness_weight, SparseMatrix& out) {
+                                double stiffness_weight, SparseMatrix& out, SymmetricStorage storage) {
   const StiffnessPattern& pattern = system.assembler().pattern();
-  const int entries = pattern.num_entries();
+  const int entries = pattern.num_entries(storage);
   if (stiffness.nonZeros() != entries || out.nonZeros() != entries || !stiffness.isCompressed() ||
       stiffness.rows() != pattern.num_dofs())
     throw std::invalid_argument("combine_mass_and_stiffness: matrices do not have the pattern");
   const double* k = stiffness.valuePtr();
   double* result = out.valuePtr();
   for (int e = 0; e < entries; ++e) result[e] = stiffness_weight * k[e];
-  add_mass(system, mass_weight, out);
+  add_mass(system, mass_weight, out, storage);
 }
 
 void impose_dirichlet(const StiffnessPattern& pattern, std::span<const int> dofs,

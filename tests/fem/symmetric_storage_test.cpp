@@ -1,14 +1,17 @@
 // The system matrix stored as its lower triangle (SymmetricStorage::lower_triangle): the pattern's
-// lower-triangle layout, the assembly into it, and the linearised backward Euler step that uses
-// it with every solver that accepts it, against the full-storage path.
+// lower-triangle layout, the assembly into it, and the implicit integrators (linearised and
+// Newton backward Euler, quasi-static, ARKODE) that use it with every solver that accepts it,
+// against the full-storage path.
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <ostream>
 #include <random>
 #include <string>
 
@@ -143,7 +146,17 @@ TEST_P(LowerTriangleAssembly, IsBitwiseTheLowerTriangleOfTheFullOneOnAnyThreadCo
 INSTANTIATE_TEST_SUITE_P(BothModes, LowerTriangleAssembly,
                          ::testing::Values(StiffnessMode::warped, StiffnessMode::exact_tangent));
 
-// Wrappers of a built-in solver that record the first matrix they are set up with (and keep the
+// What a wrapper below was set up with, since cleared: the first and the latest matrix.
+struct GivenMatrices {
+  SparseMatrix first, last;
+  void record(const SparseMatrix& matrix) {
+    if (first.rows() == 0) first = matrix;
+    last = matrix;
+  }
+};
+GivenMatrices given;
+
+// Wrappers of a built-in solver that record the matrices they are set up with (and keep the
 // inner solver's counters, which last_system_matrix() reads).
 // A user's solver that reads whole rows: it does not override accepts(), so it must be given the
 // full matrix; it calls the built-in solver's full-storage setup().
@@ -153,7 +166,7 @@ class FullRowsSolver final : public LinearSolver {
       : inner_(make_linear_solver(inner, options)) {}
   std::string_view name() const override { return "full-rows"; }
   void setup(const SparseMatrix& matrix) override {
-    if (first_setup.rows() == 0) first_setup = matrix;
+    given.record(matrix);
     inner_->setup(matrix);
     counters_ = inner_->counters();
   }
@@ -161,7 +174,6 @@ class FullRowsSolver final : public LinearSolver {
     return inner_->solve(rhs, solution);
   }
   void set_default_num_threads(int num_threads) override { inner_->set_default_num_threads(num_threads); }
-  static inline SparseMatrix first_setup;  // since last cleared
 
  private:
   std::unique_ptr<LinearSolver> inner_;
@@ -176,7 +188,7 @@ class LowerTriangleSolver final : public LinearSolver {
   bool accepts(SymmetricStorage) const override { return true; }
   void setup(const SparseMatrix&) override { ADD_FAILURE() << "given full storage"; }
   void setup_lower_triangle(const SparseMatrix& lower) override {
-    if (first_setup.rows() == 0) first_setup = lower;
+    given.record(lower);
     inner_->setup_lower_triangle(lower);
     counters_ = inner_->counters();
   }
@@ -184,7 +196,6 @@ class LowerTriangleSolver final : public LinearSolver {
     return inner_->solve(rhs, solution);
   }
   void set_default_num_threads(int num_threads) override { inner_->set_default_num_threads(num_threads); }
-  static inline SparseMatrix first_setup;  // since last cleared
 
  private:
   std::unique_ptr<LinearSolver> inner_;
@@ -206,11 +217,13 @@ TEST(SymmetricStorage, OnlySolversThatSayYesTakeTheLowerTriangle) {
 
 // A system built to exercise every part of the step matrix: a beam clamped at x = 0, its x = 1
 // end moved (prescribed motion: the Dirichlet columns go to the rhs), a node no tet uses
-// (pinned), consistent mass (off-diagonal mass entries) and Rayleigh damping, exact tangent.
-std::unique_ptr<FemSystem> make_constrained_beam(TetMesh& mesh, int threads) {
+// (pinned), Rayleigh damping (K_n in Newton's Hessian, beta K v in ARKODE's rhs), exact tangent,
+// and the consistent mass (off-diagonal mass entries) unless `mass_model` says lumped (ARKODE
+// needs it).
+std::unique_ptr<FemSystem> make_constrained_beam(TetMesh& mesh, int threads, MassModel mass_model) {
   FemSystemOptions options;
   options.material = kMaterial;
-  options.mass_model = MassModel::consistent;
+  options.mass_model = mass_model;
   options.stiffness_mode = StiffnessMode::exact_tangent;
   options.damping = RayleighDamping{.mass_coefficient = 0.3, .stiffness_coefficient = 0.02};
   options.loads.gravity = Vec3(0, 0, -9.81);
@@ -223,47 +236,101 @@ std::unique_ptr<FemSystem> make_constrained_beam(TetMesh& mesh, int threads) {
 }
 
 struct StepRun {
-  FemState state;
-  SparseMatrix first_matrix;  // last_system_matrix() after the first step
+  FemState rest, state;
+  SparseMatrix first_given;        // the wrapper's first setup (empty for a built-in solver)
+  SparseMatrix last_given_step_0;  // its last setup in the first step
+  SparseMatrix system_matrix;      // last_system_matrix() after the first step
 };
 
-StepRun run_steps(const std::string& solver, int threads, int steps) {
+// `steps` steps of 0.01 s of `integrator` with `solver` on make_constrained_beam.
+StepRun run_steps(const std::string& integrator_name, const std::string& solver, int threads, int steps) {
   TetMesh mesh = make_box_mesh(BoxMeshSpec{.min_corner = Vec3(0, 0, 0), .max_corner = Vec3(1.0, 0.25, 0.25),
                                            .cells = {12, 3, 3}});
   mesh.add_node(Vec3(0.5, 2.0, 0.0));  // neither clamped nor moved: pinned
-  const auto system = make_constrained_beam(mesh, threads);
+  const auto system = make_constrained_beam(
+      mesh, threads, integrator_name == "sundials-arkode" ? MassModel::lumped : MassModel::consistent);
   IntegratorOptions options;
   options.linear_solver = solver;
   // PCG: tight, so that both storages reach the same solution to far below the compared
   // tolerance; parallel_min_rows 0 runs the chunked products on this small system too.
   options.linear_solver_options = LinearSolverOptions{.relative_tolerance = 1e-12, .parallel_min_rows = 0};
-  const auto integrator = make_integrator("backward-euler", options);
-  FemState state = make_rest_state(mesh);
-  SparseMatrix first_matrix;
+  const auto integrator = make_integrator(integrator_name, options);
+  given = GivenMatrices();
+  StepRun run;
+  run.rest = make_rest_state(mesh);
+  run.state = run.rest;
   for (int step = 0; step < steps; ++step) {
-    const StepReport report = integrator->step(*system, state, 0.01);
+    const StepReport report = integrator->step(*system, run.state, 0.01);
     EXPECT_TRUE(report.converged) << solver << ", step " << step;
-      if (step == 0) first_matrix = *integrator->last_system_matrix();
+    if (step > 0) continue;
+    run.first_given = given.first;
+    run.last_given_step_0 = given.last;
+    run.system_matrix = *integrator->last_system_matrix();
   }
-  return {state, first_matrix};
+  return run;
 }
 
-// One linearised backward Euler step (and two more from the moving state) with each solver that
-// takes the lower triangle gives the velocities of the same solver given the full matrix (through
-// FullRowsSolver, which the integrator must give full rows). The first steps' system matrices
-// (same state) agree bitwise in the lower triangle (same assembly, mass and Dirichlet operations on the same entries), and
-// last_system_matrix() is the full symmetric matrix in the full pattern. The direct solvers
-// factorise the same lower triangle, so the velocities differ only by what the rhs reads (A_rc
-// for the prescribed columns below the diagonal, where the full path reads A_cr: equal to
-// rounding); PCG's iterations read the lower triangle in both, but on two threads the products of
-// the initial and final residuals sum in another order. Tolerances 1e-12 (direct) and 1e-10
-// (PCG, to a 1e-12 residual) relative; measured: bitwise equal on one thread and for the direct
-// solvers (the assembled matrix is symmetric bitwise here), 5e-16 and 8e-16 for pcg-jacobi and
-// pcg-ic on two threads.
-TEST(SymmetricStorage, BackwardEulerWithEverySolverGivesTheFullStorageVelocities) {
+// The matrix a solver was given in full: every entry of the pattern `reference` has (checked
+// against an expanded lower triangle, whose layout is the pattern's), symmetric to rounding, with
+// an upper triangle that is not zero.
+void expect_whole_symmetric_rows(const SparseMatrix& given_full, const SparseMatrix& reference) {
+  ASSERT_EQ(given_full.rows(), reference.rows());
+  ASSERT_EQ(given_full.nonZeros(), reference.nonZeros());
+  ASSERT_TRUE(std::equal(given_full.outerIndexPtr(), given_full.outerIndexPtr() + given_full.rows() + 1,
+                         reference.outerIndexPtr()));
+  ASSERT_TRUE(std::equal(given_full.innerIndexPtr(), given_full.innerIndexPtr() + given_full.nonZeros(),
+                         reference.innerIndexPtr()));
+  const double largest_upper =
+      SparseMatrix(given_full.triangularView<Eigen::StrictlyUpper>()).coeffs().cwiseAbs().maxCoeff();
+  EXPECT_GT(largest_upper, 0.0);
+  // The full assembly sums each upper entry itself, in another order: equal to rounding of the
+  // off-diagonal entries (1e-15 of them measured).
+  EXPECT_LT(SparseMatrix(SparseMatrix(given_full.transpose()) - given_full).coeffs().cwiseAbs().maxCoeff(),
+            1e-13 * largest_upper);
+}
+
+Eigen::VectorXd lower_triangle_values(const SparseMatrix& full) {
+  return SparseMatrix(full.triangularView<Eigen::Lower>()).coeffs();
+}
+
+// An implicit integrator and the relative tolerances of the comparison of the two storages after
+// three steps, for the direct solvers (cholmod, eigen-ldlt) and for PCG (1e-12 residual).
+struct StorageCase {
+  std::string integrator;
+  int steps;
+  double direct_tolerance, pcg_tolerance;
+};
+
+void PrintTo(const StorageCase& storage_case, std::ostream* out) { *out << storage_case.integrator; }
+
+class ImplicitIntegratorStorage : public ::testing::TestWithParam<StorageCase> {};
+
+// Steps with each solver that takes the lower triangle (through LowerTriangleSolver, which must
+// never get full storage) give the states of the same solver given the full matrix (through
+// FullRowsSolver, which the integrator must give whole rows). The first system matrices (same
+// state) agree bitwise in the lower triangle: same assembly, mass, damping and Dirichlet
+// operations on the same entries. last_system_matrix() is the full symmetric matrix in the full
+// pattern, and its lower triangle is what the solver was last given. The built-in solver, which
+// accepts the lower triangle, gives the wrapper's steps bitwise.
+//
+// Where the states may differ: the linearised step's rhs reads A_rc for the prescribed columns
+// below the diagonal where the full path reads A_cr (equal to rounding); Newton's damping term
+// is a product with the lower triangle (selfadjointView) instead of whole rows; PCG's products on
+// two threads sum the residuals in another order. Measured: bitwise equal on one thread for every
+// integrator and solver; PCG on two threads, relative 2-norm differences up to 1.5e-15
+// (backward-euler), 2.7e-15 (backward-euler-newton), 1.2e-16 (quasi-static) after 3 steps and
+// 1.2e-9 (sundials-arkode) after 1 step, as ARKODE's Newton stops at its own nonlinear tolerance
+// (a fraction of the ODE tolerance) and its error control reacts to the rounding. Tolerances
+// (StorageCase): 1e-12 direct and 1e-10 PCG, but for ARKODE 1e-10 direct and 1e-6 PCG, the
+// relative ODE tolerance, the accuracy ARKODE itself promises.
+TEST_P(ImplicitIntegratorStorage, EverySolverGivesTheFullStorageStates) {
+  const StorageCase& storage_case = GetParam();
   for (const std::string solver : {"cholmod", "eigen-ldlt", "pcg-jacobi", "pcg-ic", "pcg-factor"}) {
-    for (int threads : {1, 2}) {
-      SCOPED_TRACE(solver + ", " + std::to_string(threads) + " threads");
+    const bool iterative = solver.rfind("pcg", 0) == 0;
+    // Two threads for PCG's chunked products; the assembly is bitwise the same on any number
+    // (LowerTriangleAssembly) and the direct solvers do not use the option.
+    for (int threads = 1; threads <= (iterative ? 2 : 1); ++threads) {
+      SCOPED_TRACE(storage_case.integrator + ", " + solver + ", " + std::to_string(threads) + " threads");
       const std::string full_name = "full-rows-" + solver, lower_name = "lower-triangle-" + solver;
       register_linear_solver(full_name, [solver](const LinearSolverOptions& options) {
         return std::make_unique<FullRowsSolver>(solver, options);
@@ -271,51 +338,46 @@ TEST(SymmetricStorage, BackwardEulerWithEverySolverGivesTheFullStorageVelocities
       register_linear_solver(lower_name, [solver](const LinearSolverOptions& options) {
         return std::make_unique<LowerTriangleSolver>(solver, options);
       });
-      LowerTriangleSolver::first_setup = SparseMatrix();
-      FullRowsSolver::first_setup = SparseMatrix();
-      const StepRun lower = run_steps(lower_name, threads, 3);
-      const StepRun full = run_steps(full_name, threads, 3);
-      // The built-in solver itself takes the lower triangle and gives the same steps, bitwise.
-      const StepRun built_in = run_steps(solver, threads, 3);
+      const StepRun lower = run_steps(storage_case.integrator, lower_name, threads, storage_case.steps);
+      const StepRun full = run_steps(storage_case.integrator, full_name, threads, storage_case.steps);
+      const StepRun built_in = run_steps(storage_case.integrator, solver, threads, storage_case.steps);
+      EXPECT_EQ(built_in.state.positions, lower.state.positions);
       EXPECT_EQ(built_in.state.velocities, lower.state.velocities);
-      // The lower-triangle solver was given the lower triangle (the first step's).
-      ASSERT_EQ(2 * LowerTriangleSolver::first_setup.nonZeros(),
-                FullRowsSolver::first_setup.nonZeros() + FullRowsSolver::first_setup.rows());
-      EXPECT_EQ(Eigen::VectorXd(SparseMatrix(lower.first_matrix.triangularView<Eigen::Lower>()).coeffs()),
-                Eigen::VectorXd(LowerTriangleSolver::first_setup.coeffs()));
 
-      // The user's solver got whole rows: every entry of the pattern, symmetric to rounding.
-      const SparseMatrix& given = FullRowsSolver::first_setup;
-      ASSERT_EQ(given.rows(), lower.state.positions.size());
-      const double largest = given.coeffs().cwiseAbs().maxCoeff();
-      EXPECT_LT(SparseMatrix(SparseMatrix(given.transpose()) - given).coeffs().cwiseAbs().maxCoeff(), 1e-14 * largest);
-      EXPECT_GT(SparseMatrix(given.triangularView<Eigen::StrictlyUpper>()).coeffs().cwiseAbs().maxCoeff(),
-                1e-3 * largest);
+      // The lower-triangle solver was given lower triangles: the first is that of the full
+      // path's first matrix, bitwise; the last of step 0 is last_system_matrix()'s.
+      ASSERT_EQ(2 * lower.first_given.nonZeros(), full.first_given.nonZeros() + full.first_given.rows());
+      EXPECT_EQ(Eigen::VectorXd(lower.first_given.coeffs()), lower_triangle_values(full.first_given));
+      EXPECT_EQ(Eigen::VectorXd(lower.last_given_step_0.coeffs()), lower_triangle_values(lower.system_matrix));
+      // last_system_matrix() of the lower path: expanded into the full pattern, bitwise symmetric.
+      expect_whole_symmetric_rows(lower.system_matrix, full.system_matrix);
+      EXPECT_EQ(Eigen::MatrixXd(lower.system_matrix), Eigen::MatrixXd(SparseMatrix(lower.system_matrix.transpose())));
+      // The user's solver got whole rows, and last_system_matrix() is what it was given.
+      expect_whole_symmetric_rows(full.first_given, full.system_matrix);
+      EXPECT_EQ(Eigen::VectorXd(full.last_given_step_0.coeffs()), Eigen::VectorXd(full.system_matrix.coeffs()));
 
-      // The lower-triangle path's matrix, expanded, in the same pattern: the lower triangle
-      // bitwise, the upper one to rounding (there the full path has its own sums).
-      const SparseMatrix& expanded = lower.first_matrix;
-      ASSERT_EQ(expanded.rows(), given.rows());  // (empty if last_system_matrix() gave null)
-      ASSERT_EQ(expanded.nonZeros(), given.nonZeros());
-      ASSERT_TRUE(std::equal(given.outerIndexPtr(), given.outerIndexPtr() + given.rows() + 1, expanded.outerIndexPtr()));
-      ASSERT_TRUE(std::equal(given.innerIndexPtr(), given.innerIndexPtr() + given.nonZeros(), expanded.innerIndexPtr()));
-      for (int row = 0; row < given.rows(); ++row)
-        for (int e = given.outerIndexPtr()[row]; e < given.outerIndexPtr()[row + 1]; ++e) {
-          if (given.innerIndexPtr()[e] <= row)
-            ASSERT_EQ(expanded.valuePtr()[e], given.valuePtr()[e]) << "row " << row;
-          else
-            ASSERT_NEAR(expanded.valuePtr()[e], given.valuePtr()[e], 1e-14 * largest) << "row " << row;
-        }
-
-      const double tolerance = solver.rfind("pcg", 0) == 0 ? 1e-10 : 1e-12;
+      const double tolerance = iterative ? storage_case.pcg_tolerance : storage_case.direct_tolerance;
+      // Not a comparison of states at rest: the prescribed end moves 0.11 m/s.
+      EXPECT_GT((full.state.positions - full.rest.positions).norm(), 1e-3);
+      EXPECT_LT((lower.state.positions - full.state.positions).norm(),
+                tolerance * (full.state.positions - full.rest.positions).norm());
       const Eigen::VectorXd& v = full.state.velocities;
-      EXPECT_GT(v.norm(), 0.1);  // the prescribed end moves at 0.11 m/s: not a comparison of zeros
-      EXPECT_LT((lower.state.velocities - v).norm(), tolerance * v.norm());
-      EXPECT_LT((lower.state.positions - full.state.positions).norm(), tolerance * full.state.positions.norm());
+      EXPECT_LE((lower.state.velocities - v).norm(), tolerance * v.norm());  // quasi-static: both 0
       EXPECT_EQ(lower.state.velocities.tail<3>(), Vec3::Zero());  // the pinned node
+      EXPECT_EQ(lower.state.positions.tail<3>(), full.rest.positions.tail<3>());
     }
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(
+    ImplicitIntegrators, ImplicitIntegratorStorage,
+    ::testing::Values(StorageCase{"backward-euler", 3, 1e-12, 1e-10}, StorageCase{"backward-euler-newton", 3, 1e-12, 1e-10},
+                      StorageCase{"quasi-static", 3, 1e-12, 1e-10}, StorageCase{"sundials-arkode", 1, 1e-10, 1e-6}),
+    [](const ::testing::TestParamInfo<StorageCase>& info) {
+      std::string name = info.param.integrator;
+      std::replace(name.begin(), name.end(), '-', '_');
+      return name;
+    });
 
 }  // namespace
 }  // namespace softcut::fem

@@ -69,7 +69,9 @@ class Integrator {
   virtual const LinearSolver* linear_solver() const { return nullptr; }
   // The SPD system matrix of the last linear solve (Dirichlet rows imposed), for condition
   // probes; nullptr for explicit integrators, before the first step and after
-  // notify_topology_change() until the next step.
+  // notify_topology_change() until the next step. Stored in full in the stiffness pattern's
+  // layout even when the solver was given the lower triangle (then expanded by the pattern on
+  // the first call after a step), so the system of the last step must still exist.
   virtual const SparseMatrix* last_system_matrix() const { return nullptr; }
   // Whether step() accepts a system with stiffness-proportional (Rayleigh beta) damping. The
   // explicit integrators do not: it needs K v, the stiffness matrix they are meant to avoid.

@@ -140,9 +140,10 @@ class LinearSolver {
   // the default answer for the lower triangle is no, so a solver that reads whole rows (a user's
   // own, registered with register_linear_solver) is always given the whole matrix. Every
   // built-in solver says yes (cholmod and pcg-factor expand the matrix for the in-place
-  // modification of their factor at a cut, which reads whole rows). The linearised backward Euler step
-  // asks, and assembles only the lower triangle (half the memory, 78 of 144 entries per tet
-  // scattered) for a solver that says yes.
+  // modification of their factor at a cut, which reads whole rows). Every implicit integrator
+  // (backward-euler, backward-euler-newton, quasi-static, sundials-arkode) asks, and assembles
+  // only the lower triangle (half the memory, 78 of 144 entries per tet scattered) for a solver
+  // that says yes.
   virtual bool accepts(SymmetricStorage storage) const { return storage == SymmetricStorage::full; }
   // setup() for a symmetric matrix of which `lower` stores the lower triangle (rows hold their
   // columns <= row, sorted, the diagonal last). Same contract as setup(); the default throws
