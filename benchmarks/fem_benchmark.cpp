@@ -1,5 +1,5 @@
-// FEM benchmarks (issue 3): element kernel ns/tet, global assembly ms, and one backward Euler
-// step per linear solver; and (issue 4) the local update after a cut step against a rebuild,
+// FEM benchmarks (issue 3): element kernel ns/tet, global assembly ms, one backward Euler step
+// per linear solver, and Newton and ARKODE steps; and (issue 4) the local update after a cut step against a rebuild,
 // and the linear solver's factor after a cut step, modified in place or refactorised (see the
 // last two sections). Issue 3's are on make_beam_mesh(n) cantilevers: n = 4, 8, 12 give 3840, 30720 and
 // 103680 tets (the issue's ~3.4k / 25k / 100k). Setup as in the issue: E = 1e4 Pa, nu = 0.45,
@@ -195,24 +195,36 @@ BENCHMARK(BM_AssembleWeightedTangentAndKvLowerTriangle)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-// One linearised backward Euler step (assembly on 2 threads + one solve) per linear solver.
-void backward_euler_step(benchmark::State& state, const std::string& solver) {
+// One step of an implicit integrator (assembly on 2 threads, its linear solves) per linear
+// solver: `backward-euler` (linearised, one solve), `backward-euler-newton` (Newton to 1e-8, one
+// solve per iteration) and `sundials-arkode` (ARKODE's adaptive DIRK from its defaults, one
+// solve per Newton iteration of each internal step). The beam falls under gravity from rest, the
+// same sequence of states in every build. Counters per step: linear_iterations (PCG), and
+// newton_iterations (Newton, ARKODE).
+void implicit_step(benchmark::State& state, const std::string& integrator_name, const std::string& solver) {
   const TetMesh mesh = make_beam_mesh(static_cast<int>(state.range(0)));
   FemSystem system(mesh, benchmarks::issue_system_options());
   benchmarks::fix_beam_end(system, mesh);
-  auto integrator = make_integrator("backward-euler", benchmarks::issue_integrator_options(solver));
+  auto integrator = make_integrator(integrator_name, benchmarks::issue_integrator_options(solver));
   FemState fem_state = make_rest_state(mesh);
   integrator->step(system, fem_state, 0.01);  // symbolic analysis, first preconditioner
-  int linear_iterations = 0;
-  for (auto _ : state) linear_iterations += integrator->step(system, fem_state, 0.01).linear_iterations;
+  int linear_iterations = 0, newton_iterations = 0;
+  for (auto _ : state) {
+    const StepReport report = integrator->step(system, fem_state, 0.01);
+    linear_iterations += report.linear_iterations;
+    newton_iterations += report.newton_iterations;
+  }
   set_per_tet_counter(state, mesh.num_tets());
-  state.counters["linear_iterations"] =
-      benchmark::Counter(linear_iterations, benchmark::Counter::kAvgIterations);
+  state.counters["linear_iterations"] = benchmark::Counter(linear_iterations, benchmark::Counter::kAvgIterations);
+  state.counters["newton_iterations"] = benchmark::Counter(newton_iterations, benchmark::Counter::kAvgIterations);
+}
+void backward_euler_step(benchmark::State& state, const std::string& solver) {
+  implicit_step(state, "backward-euler", solver);
 }
 // The same step with the solver given the full matrix: a wrapper that, like a user's solver,
 // does not say it accepts the lower triangle (LinearSolver::accepts), so the step assembles and
 // passes both triangles, as before the lower-triangle storage. In the same binary as
-// backward_euler_step, for an A/B of the storage on a busy machine (alternate the two).
+// implicit_step, for an A/B of the storage on a busy machine (alternate the two).
 class FullStorageSolver final : public LinearSolver {
  public:
   FullStorageSolver(const std::string& inner, const LinearSolverOptions& options)
@@ -228,11 +240,15 @@ class FullStorageSolver final : public LinearSolver {
   std::unique_ptr<LinearSolver> inner_;
 };
 
-void backward_euler_step_full_storage(benchmark::State& state, const std::string& solver) {
+void implicit_step_full_storage(benchmark::State& state, const std::string& integrator_name,
+                                const std::string& solver) {
   register_linear_solver("full-storage-" + solver, [solver](const LinearSolverOptions& options) {
     return std::make_unique<FullStorageSolver>(solver, options);
   });
-  backward_euler_step(state, "full-storage-" + solver);
+  implicit_step(state, integrator_name, "full-storage-" + solver);
+}
+void backward_euler_step_full_storage(benchmark::State& state, const std::string& solver) {
+  implicit_step_full_storage(state, "backward-euler", solver);
 }
 BENCHMARK_CAPTURE(backward_euler_step_full_storage, pcg_jacobi, std::string("pcg-jacobi"))
     ->Arg(4)->Arg(8)->Arg(12)->ArgName("n")->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -248,6 +264,25 @@ BENCHMARK_CAPTURE(backward_euler_step, pcg_ic, std::string("pcg-ic"))
     ->Arg(4)->Arg(8)->Arg(12)->ArgName("n")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(backward_euler_step, pcg_factor, std::string("pcg-factor"))
     ->Arg(4)->Arg(8)->Arg(12)->ArgName("n")->Unit(benchmark::kMillisecond)->UseRealTime();
+// Newton and ARKODE steps with the direct solver and Jacobi PCG, each also with full storage:
+// implicit_step/<integrator>/<solver>/n:<n> and implicit_step_full_storage/... .
+const bool kNewtonAndArkodeStepsRegistered = [] {
+  for (const std::string integrator : {"backward-euler-newton", "sundials-arkode"})
+    for (const std::string solver : {"cholmod", "pcg-jacobi"})
+      for (const bool full_storage : {false, true}) {
+        const std::string name = std::string(full_storage ? "implicit_step_full_storage/" : "implicit_step/") +
+                                 integrator + "/" + solver;
+        benchmark::RegisterBenchmark(name.c_str(),
+                                     [=](benchmark::State& state) {
+                                       if (full_storage)
+                                         implicit_step_full_storage(state, integrator, solver);
+                                       else
+                                         implicit_step(state, integrator, solver);
+                                     })
+            ->Arg(8)->Arg(12)->ArgName("n")->Unit(benchmark::kMillisecond)->UseRealTime();
+      }
+  return true;
+}();
 
 // ---- Local update after a cut vs a rebuild (issue 4) ----
 // Box meshes of about 10k, 50k and 200k tets (cells^2 x (cells + 1) cubes of 6 tets). The "cut

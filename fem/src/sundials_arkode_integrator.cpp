@@ -268,7 +268,10 @@ class ArkodeIntegrator final : public Integrator {
     // A = M + gamma D + gamma^2 K = (1 + gamma alpha) M + W, W = (gamma beta + gamma^2) K.
     const double alpha = system.damping().mass_coefficient;
     const double beta = system.damping().stiffness_coefficient;
-    const double stiffness_weight = gamma * beta + gamma * gamma;  // > 0: ARKODE's gamma > 0
+    const double stiffness_weight = gamma * beta + gamma * gamma;
+    if (!(stiffness_weight > 0.0))  // ARKODE's gamma (h times a DIRK diagonal coefficient) is > 0
+      throw std::runtime_error("sundials-arkode: gamma beta + gamma^2 = " + std::to_string(stiffness_weight) +
+                               " is not positive (gamma = " + std::to_string(gamma) + ")");
     system.assembler().assemble_weighted_tangent(positions, rhs_x, system.stiffness_mode(), stiffness_weight,
                                                  forces_, storage, matrix, weighted_stiffness_times_rhs_x_);
     add_mass(system, 1.0 + gamma * alpha, matrix, storage);
