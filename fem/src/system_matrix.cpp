@@ -39,11 +39,11 @@ void SolverSystemMatrix::set_up(LinearSolver& solver) {
 
 const SparseMatrix* SolverSystemMatrix::full() const {
   if (pattern_ == nullptr || matrix_.rows() == 0) return nullptr;
+  if (pattern_->pattern_id() != pattern_id_)
+    throw std::logic_error("last_system_matrix: the stiffness pattern changed since the last step "
+                           "(notify_topology_change() was not called)");
   if (storage_ == SymmetricStorage::full) return &matrix_;
   if (!expanded_valid_) {
-    if (pattern_->pattern_id() != pattern_id_)
-      throw std::logic_error("last_system_matrix: the stiffness pattern changed since the last step "
-                             "(notify_topology_change() was not called)");
     if (expanded_.rows() == 0) expanded_ = pattern_->make_matrix();
     pattern_->expand_lower_triangle(matrix_, expanded_);
     expanded_valid_ = true;

@@ -34,7 +34,8 @@ class SolverSystemMatrix {
   // stored one, or its lower triangle expanded by StiffnessPattern::expand_lower_triangle on the
   // first call after set_up() (a copy kept until the next set_up()). Null before the first
   // prepare() and after reset(). The pattern of the last prepare() must still exist; throws
-  // std::logic_error if it has changed since (notify_topology_change() should have reset).
+  // std::logic_error, in either storage, if it has changed since (the integrator's
+  // notify_topology_change() resets).
   const SparseMatrix* full() const;
 
  private:

@@ -17,11 +17,14 @@
 
 #include "softcut/fem/corotational_assembler.h"
 #include "softcut/fem/dirichlet_constraints.h"
+#include "softcut/fem/edge_bisection.h"
 #include "softcut/fem/fem_state.h"
 #include "softcut/fem/fem_system.h"
 #include "softcut/fem/integrator.h"
 #include "softcut/fem/linear_solver.h"
 #include "softcut/fem/mesh_generators.h"
+#include "softcut/fem/mesh_keys.h"
+#include "softcut/fem/topology_change.h"
 
 namespace softcut::fem {
 namespace {
@@ -378,6 +381,46 @@ INSTANTIATE_TEST_SUITE_P(
       std::replace(name.begin(), name.end(), '-', '_');
       return name;
     });
+
+// last_system_matrix() is in the pattern of the last step (and a lower triangle is expanded by
+// it): once the system's pattern has changed (a cut), it is null after notify_topology_change()
+// and the new pattern's full matrix after the next step; asked without the notification (the
+// pattern is no longer the matrix's), it throws, in either storage, rather than give a matrix of
+// the old layout.
+TEST(SymmetricStorage, LastSystemMatrixFollowsThePatternOfTheLastStep) {
+  register_linear_solver("full-rows-cholmod", [](const LinearSolverOptions& options) {
+    return std::make_unique<FullRowsSolver>("cholmod", options);
+  });
+  for (const std::string integrator_name : {"backward-euler", "backward-euler-newton", "sundials-arkode"}) {
+    for (const std::string solver : {"cholmod", "full-rows-cholmod"}) {
+      SCOPED_TRACE(integrator_name + ", " + solver);
+      TetMesh mesh = make_box_mesh(BoxMeshSpec{.min_corner = Vec3(0, 0, 0), .max_corner = Vec3(1.0, 0.25, 0.25),
+                                               .cells = {6, 2, 2}});
+      const auto system = make_constrained_beam(mesh, 1, MassModel::lumped);
+      IntegratorOptions options;
+      options.linear_solver = solver;
+      const auto integrator = make_integrator(integrator_name, options);
+      FemState state = make_rest_state(mesh);
+      integrator->step(*system, state, 0.01);
+      ASSERT_NE(integrator->last_system_matrix(), nullptr);
+      EXPECT_EQ(integrator->last_system_matrix()->nonZeros(), system->assembler().pattern().num_entries());
+
+      const TopologyChange change = bisect_edge(mesh, edge_key_of(mesh.tet(0), 0), 0.5);
+      const TopologyUpdateReport report = system->apply_topology_change(change);
+      ASSERT_TRUE(report.pattern_changed);
+      EXPECT_THROW(integrator->last_system_matrix(), std::logic_error);
+      integrator->notify_topology_change(report.pattern_changed);
+      EXPECT_EQ(integrator->last_system_matrix(), nullptr);
+
+      carry_node_vector(change, state.positions);
+      carry_node_vector(change, state.velocities);
+      integrator->step(*system, state, 0.01);
+      ASSERT_NE(integrator->last_system_matrix(), nullptr);
+      EXPECT_EQ(integrator->last_system_matrix()->rows(), static_cast<Eigen::Index>(3 * mesh.num_nodes()));
+      EXPECT_EQ(integrator->last_system_matrix()->nonZeros(), system->assembler().pattern().num_entries());
+    }
+  }
+}
 
 }  // namespace
 }  // namespace softcut::fem

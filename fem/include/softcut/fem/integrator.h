@@ -71,7 +71,8 @@ class Integrator {
   // probes; nullptr for explicit integrators, before the first step and after
   // notify_topology_change() until the next step. Stored in full in the stiffness pattern's
   // layout even when the solver was given the lower triangle (then expanded by the pattern on
-  // the first call after a step), so the system of the last step must still exist.
+  // the first call after a step), so the system of the last step must still exist. Throws
+  // std::logic_error if its stiffness pattern changed (a cut) without notify_topology_change().
   virtual const SparseMatrix* last_system_matrix() const { return nullptr; }
   // Whether step() accepts a system with stiffness-proportional (Rayleigh beta) damping. The
   // explicit integrators do not: it needs K v, the stiffness matrix they are meant to avoid.
