@@ -14,6 +14,16 @@
 // backward Euler step), so gamma K bx = gamma / (gamma beta + gamma^2) W bx needs no product
 // with a matrix, and W goes straight into the system matrix, stored as its lower triangle when
 // the solver accepts it (SolverSystemMatrix).
+//
+// Modified Newton: the matrix is assembled and the solver set up (factorised, or its
+// preconditioner built) only when needed, with ARKODE's own rule for matrix-based solvers (which
+// it does not apply to a matrix-embedded one: its lsetup returns at once): at the first solve,
+// when gamma has changed by more than 20 % since the setup, every 20 steps, and after a Newton
+// convergence failure (needs_setup). Each solve uses that matrix:
+//   (M + gamma_s D_s + gamma_s^2 K_s) dv = M bv - gamma K_s bx,   dx = bx + gamma dv,
+// with K_s the stiffness of the setup (kept as W_s = (gamma_s beta + gamma_s^2) K_s). A step then
+// costs a few factorisations instead of one per Newton iteration; Newton converges linearly
+// instead of quadratically, and a failure sets up afresh.
 
 #include <arkode/arkode_arkstep.h>
 #include <nvector/nvector_serial.h>
@@ -27,6 +37,7 @@
 #include <string>
 
 #include "integrator_backends.h"
+#include "linear_solver_backends.h"
 #include "topology_change_forwarder.h"
 #include "softcut/fem/stability_probes.h"
 #include "system_matrix.h"
@@ -55,6 +66,7 @@ class ArkodeIntegrator final : public Integrator {
     topology_changes_.note(pattern_changed);  // reaches the solver with its rows at the next setup
     release();
     system_matrix_.reset();
+    setup_stiffness_ = SparseMatrix();
     damping_stiffness_ = SparseMatrix();
     damping_pattern_id_ = 0;
     warm_start_.resize(0);
@@ -143,6 +155,7 @@ class ArkodeIntegrator final : public Integrator {
 
   void start(const FemState& state) {
     release();
+    setup_stiffness_ = SparseMatrix();  // ARKODE's counters start again: so does the setup rule
     const auto n = static_cast<sunindextype>(state.positions.size());
     state_vector_size_ = 2 * n;
     y_ = N_VNew_Serial(2 * n, context_);
@@ -164,6 +177,8 @@ class ArkodeIntegrator final : public Integrator {
     linear_solver_->content = this;
     linear_solver_->ops->gettype = [](SUNLinearSolver) { return SUNLINEARSOLVER_MATRIX_EMBEDDED; };
     linear_solver_->ops->getid = [](SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; };
+    // ARKODE never calls the setup of a matrix-embedded solver (arkLsSetup returns at once): the
+    // solve decides when to set up (needs_setup).
     linear_solver_->ops->setup = [](SUNLinearSolver, SUNMatrix) { return SUNLS_SUCCESS; };
     linear_solver_->ops->solve = &ArkodeIntegrator::linear_solve;
     linear_solver_->ops->lastflag = [](SUNLinearSolver solver) {
@@ -246,41 +261,87 @@ class ArkodeIntegrator final : public Integrator {
     return self->last_linear_flag_;
   }
 
+  // ARKODE's time, gamma and current Newton iterate.
+  struct NewtonData {
+    double t = 0.0;
+    double gamma = 0.0;
+    N_Vector iterate = nullptr;
+  };
+  NewtonData newton_data() const {
+    NewtonData data;
+    N_Vector predicted = nullptr, stage_rhs = nullptr, stage_data = nullptr;
+    void* user_data = nullptr;
+    if (ARKStepGetNonlinearSystemData(memory_, &data.t, &predicted, &data.iterate, &stage_rhs, &data.gamma,
+                                      &stage_data, &user_data) != 0)
+      throw std::runtime_error("sundials-arkode: ARKStepGetNonlinearSystemData failed");
+    return data;
+  }
+
+  // ARKODE's rule for a matrix-based solver (arkode_ls.c, ARKLS_MSBJ = 20 steps, dgmax 0.2).
+  bool needs_setup(double gamma) const {
+    if (setup_stiffness_.rows() == 0) return true;
+    long steps = 0, convergence_failures = 0;
+    ARKStepGetNumSteps(memory_, &steps);
+    ARKStepGetNumNonlinSolvConvFails(memory_, &convergence_failures);
+    return std::abs(gamma / setup_gamma_ - 1.0) > kMaxGammaChange || steps >= setup_step_ + kMaxStepsBetweenSetups ||
+           convergence_failures > setup_convergence_failures_;
+  }
+  static constexpr double kMaxGammaChange = 0.2;
+  static constexpr long kMaxStepsBetweenSetups = 20;
+
+  // A = M + gamma D + gamma^2 K = (1 + gamma alpha) M + W, W = (gamma beta + gamma^2) K, at the
+  // current iterate, set up in the solver; W kept for the solves' gamma K bx.
+  void set_up_newton_matrix() {
+    const FemSystem& system = *system_;
+    const auto& pattern = system.assembler().pattern();
+    const NewtonData data = newton_data();
+    const auto n = static_cast<Eigen::Index>(system.num_dofs());
+    const Eigen::VectorXd positions = Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer_Serial(data.iterate), n);
+    system_matrix_.prepare(pattern, *solver_);
+    const SymmetricStorage storage = system_matrix_.storage();
+    SparseMatrix& matrix = system_matrix_.matrix();
+    const double alpha = system.damping().mass_coefficient;
+    const double beta = system.damping().stiffness_coefficient;
+    const double stiffness_weight = data.gamma * beta + data.gamma * data.gamma;
+    if (!(stiffness_weight > 0.0))  // ARKODE's gamma (h times a DIRK diagonal coefficient) is > 0
+      throw std::runtime_error("sundials-arkode: gamma beta + gamma^2 = " + std::to_string(stiffness_weight) +
+                               " is not positive (gamma = " + std::to_string(data.gamma) + ")");
+    if (unit_velocity_.size() != n) unit_velocity_.setZero(n);  // W 0: the product is not needed here
+    system.assembler().assemble_weighted_tangent(positions, unit_velocity_, system.stiffness_mode(), stiffness_weight,
+                                                 forces_, storage, matrix, weighted_stiffness_times_rhs_x_);
+    setup_stiffness_ = matrix;  // W_s, before the mass and the constraints
+    setup_stiffness_weight_ = stiffness_weight;
+    setup_gamma_ = data.gamma;
+    ARKStepGetNumSteps(memory_, &setup_step_);
+    ARKStepGetNumNonlinSolvConvFails(memory_, &setup_convergence_failures_);
+    add_mass(system, 1.0 + data.gamma * alpha, matrix, storage);
+    Eigen::VectorXd unused_rhs = Eigen::VectorXd::Zero(n);
+    const std::vector<int> constrained = system.constraints().constrained_dofs();
+    impose_dirichlet(pattern, constrained, Eigen::VectorXd::Zero(n), matrix, unused_rhs, storage);
+    pin_isolated_dofs(pattern, matrix, unused_rhs, storage);
+    topology_changes_.forward(system, constrained, *solver_);
+    system_matrix_.set_up(*solver_);
+  }
+
   void solve_newton_system(N_Vector solution_vector, N_Vector rhs_vector) {
     const FemSystem& system = *system_;
     const auto& pattern = system.assembler().pattern();
-    double t = 0.0, gamma = 0.0;
-    N_Vector predicted = nullptr, iterate = nullptr, stage_rhs = nullptr, stage_data = nullptr;
-    void* user_data = nullptr;
-    if (ARKStepGetNonlinearSystemData(memory_, &t, &predicted, &iterate, &stage_rhs, &gamma, &stage_data,
-                                      &user_data) != 0)
-      throw std::runtime_error("sundials-arkode: ARKStepGetNonlinearSystemData failed");
+    const NewtonData data = newton_data();
     const auto n = static_cast<Eigen::Index>(system.num_dofs());
-    const Eigen::VectorXd positions = Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer_Serial(iterate), n);
     const Eigen::Map<const Eigen::VectorXd> rhs_x(N_VGetArrayPointer_Serial(rhs_vector), n);
     const Eigen::Map<const Eigen::VectorXd> rhs_v(N_VGetArrayPointer_Serial(rhs_vector) + n, n);
     Eigen::Map<Eigen::VectorXd> delta_x(N_VGetArrayPointer_Serial(solution_vector), n);
     Eigen::Map<Eigen::VectorXd> delta_v(N_VGetArrayPointer_Serial(solution_vector) + n, n);
-
-    system_matrix_.prepare(pattern, *solver_);
+    if (needs_setup(data.gamma)) set_up_newton_matrix();
     const SymmetricStorage storage = system_matrix_.storage();
+    // b = M bv - gamma K_s bx = M bv - gamma / w_s W_s bx.
+    Eigen::VectorXd b = system.mass().apply(rhs_v) -
+                        (data.gamma / setup_stiffness_weight_) * symmetric_product(setup_stiffness_, storage, Eigen::VectorXd(rhs_x));
+    // The constraints on b as at the setup (the matrix has them already: imposing again leaves it).
     SparseMatrix& matrix = system_matrix_.matrix();
-    // A = M + gamma D + gamma^2 K = (1 + gamma alpha) M + W, W = (gamma beta + gamma^2) K.
-    const double alpha = system.damping().mass_coefficient;
-    const double beta = system.damping().stiffness_coefficient;
-    const double stiffness_weight = gamma * beta + gamma * gamma;
-    if (!(stiffness_weight > 0.0))  // ARKODE's gamma (h times a DIRK diagonal coefficient) is > 0
-      throw std::runtime_error("sundials-arkode: gamma beta + gamma^2 = " + std::to_string(stiffness_weight) +
-                               " is not positive (gamma = " + std::to_string(gamma) + ")");
-    system.assembler().assemble_weighted_tangent(positions, rhs_x, system.stiffness_mode(), stiffness_weight,
-                                                 forces_, storage, matrix, weighted_stiffness_times_rhs_x_);
-    add_mass(system, 1.0 + gamma * alpha, matrix, storage);
-    Eigen::VectorXd b = system.mass().apply(rhs_v) - (gamma / stiffness_weight) * weighted_stiffness_times_rhs_x_;
     const std::vector<int> constrained = system.constraints().constrained_dofs();
     impose_dirichlet(pattern, constrained, Eigen::VectorXd::Zero(n), matrix, b, storage);
     pin_isolated_dofs(pattern, matrix, b, storage);
-    topology_changes_.forward(system, constrained, *solver_);
-    system_matrix_.set_up(*solver_);
     if (warm_start_.size() != n) warm_start_.setZero(n);
     const LinearSolveReport solve = solver_->solve(b, warm_start_);
     if (step_report_ != nullptr) {
@@ -289,7 +350,7 @@ class ArkodeIntegrator final : public Integrator {
       step_report_->converged = step_report_->converged && solve.converged;
     }
     delta_v = warm_start_;
-    delta_x = rhs_x + gamma * delta_v;
+    delta_x = rhs_x + data.gamma * delta_v;
     // Constrained rows of I - gamma J are the identity.
     for (int dof : constrained) {
       delta_x(dof) = rhs_x(dof);
@@ -311,7 +372,13 @@ class ArkodeIntegrator final : public Integrator {
   std::string arkode_message_;
   int last_linear_flag_ = SUNLS_SUCCESS;
   SolverSystemMatrix system_matrix_;                // A
-  Eigen::VectorXd weighted_stiffness_times_rhs_x_;  // W bx
+  Eigen::VectorXd weighted_stiffness_times_rhs_x_;  // W 0 (the assembly's product, unused)
+  Eigen::VectorXd unit_velocity_;                   // zeros
+  SparseMatrix setup_stiffness_;                    // W_s of the last setup
+  double setup_stiffness_weight_ = 1.0;             // its gamma_s beta + gamma_s^2
+  double setup_gamma_ = 1.0;                        // gamma_s
+  long setup_step_ = 0;                             // ARKODE's step count at the setup
+  long setup_convergence_failures_ = 0;             // and its Newton convergence failures
   SparseMatrix damping_stiffness_;                  // beta K(x) of the rhs, lower triangle
   std::uint64_t damping_pattern_id_ = 0;            // pattern damping_stiffness_ was made for
   Eigen::VectorXd damping_force_;                   // beta K(x) v

@@ -205,6 +205,31 @@ TEST(NewtonIntegrators, ReportTheirIterationCap) {
   }
 }
 
+// ARKODE's Newton reuses the factor of its last setup (modified Newton, SUNDIALS's rule for a
+// matrix-based solver): over a run under gravity it factorises far less often than it iterates,
+// and every step still converges.
+TEST(SundialsArkode, FactorisesOnlyWhenItsSetupRuleAsks) {
+  const TetMesh mesh = tiny_beam();
+  FemSystemOptions options = beam_options();
+  options.loads.gravity = Vec3(0, 0, -9.81);
+  const auto system = testing::make_clamped_system(mesh, options);
+  IntegratorOptions integrator_options;
+  integrator_options.linear_solver = "cholmod";
+  auto integrator = make_integrator("sundials-arkode", integrator_options);
+  FemState state = make_rest_state(mesh);
+  int newton_iterations = 0;
+  for (int step = 0; step < 10; ++step) {
+    const StepReport report = integrator->step(*system, state, 0.01);
+    EXPECT_TRUE(report.converged) << "step " << step;
+    newton_iterations += report.newton_iterations;
+  }
+  const long factorisations = integrator->linear_solver()->counters().numeric_factorizations;
+  RecordProperty("newton_iterations", newton_iterations);
+  RecordProperty("factorisations", static_cast<int>(factorisations));
+  EXPECT_GT(factorisations, 0);
+  EXPECT_LT(2 * factorisations, newton_iterations);
+}
+
 // Power iteration against a dense generalised eigensolver on a tiny system: lambda_max of
 // M^-1 K on the free dofs to 1e-4 (the iteration stops at a 1e-6 relative change of the Rayleigh
 // quotient, which converges from below).
