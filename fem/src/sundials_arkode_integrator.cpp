@@ -9,11 +9,9 @@
 // Eliminating dx = bx + gamma dv gives the SPD system (the Schur complement; notes 5.3):
 //   (M + gamma D + gamma^2 K) dv = M bv - gamma K bx,
 // which the softcut LinearSolver solves. The SUNDIALS solver is MATRIX_EMBEDDED (it builds its
-// own matrix, with K at the current Newton iterate, so Newton is exact), attached with A = NULL.
-// The assembly writes W = (gamma beta + gamma^2) K and W bx in one pass (as in the linearised
-// backward Euler step), so gamma K bx = gamma / (gamma beta + gamma^2) W bx needs no product
-// with a matrix, and W goes straight into the system matrix, stored as its lower triangle when
-// the solver accepts it (SolverSystemMatrix).
+// own matrix), attached with A = NULL. The assembly writes W = (gamma beta + gamma^2) K straight
+// into the system matrix, stored as its lower triangle when the solver accepts it
+// (SolverSystemMatrix), and a copy of W is kept for gamma K bx = gamma / (gamma beta + gamma^2) W bx.
 //
 // Modified Newton: the matrix is assembled and the solver set up (factorised, or its
 // preconditioner built) only when needed, with ARKODE's own rule for matrix-based solvers (which
