@@ -182,11 +182,16 @@ TEST(MassModels, ImplicitIntegratorsUseConsistentMassExplicitOnesRefuseIt) {
 
 // The Newton cap is reported: one iteration is not enough for a large load, so converged is
 // false and newton_iterations equals the cap; with the default cap it converges.
+// The tiny beam clamped at one end under gravity g (downwards, m/s^2).
+auto clamped_tiny_beam_under_gravity(const TetMesh& mesh, double g) {
+  FemSystemOptions options = beam_options();
+  options.loads.gravity = Vec3(0, 0, -g);
+  return testing::make_clamped_system(mesh, options);
+}
+
 TEST(NewtonIntegrators, ReportTheirIterationCap) {
   const TetMesh mesh = tiny_beam();
-  FemSystemOptions options = beam_options();
-  options.loads.gravity = Vec3(0, 0, -50.0);
-  const auto system = testing::make_clamped_system(mesh, options);
+  const auto system = clamped_tiny_beam_under_gravity(mesh, 50.0);
   IntegratorOptions capped_options;
   capped_options.max_newton_iterations = 1;
   for (const char* name : {"backward-euler-newton", "quasi-static"}) {
@@ -210,9 +215,7 @@ TEST(NewtonIntegrators, ReportTheirIterationCap) {
 // and every step still converges.
 TEST(SundialsArkode, FactorisesOnlyWhenItsSetupRuleAsks) {
   const TetMesh mesh = tiny_beam();
-  FemSystemOptions options = beam_options();
-  options.loads.gravity = Vec3(0, 0, -9.81);
-  const auto system = testing::make_clamped_system(mesh, options);
+  const auto system = clamped_tiny_beam_under_gravity(mesh, 9.81);
   IntegratorOptions integrator_options;
   integrator_options.linear_solver = "cholmod";
   auto integrator = make_integrator("sundials-arkode", integrator_options);
