@@ -42,15 +42,16 @@ void DerivedNodes::forget(fem::NodeId node) {
 void DerivedNodes::release_centres(const fem::TetNodes& tet) {
   fem::TetNodes sorted = tet;
   std::sort(sorted.begin(), sorted.end());
-  for (auto at = node_of_.begin(); at != node_of_.end();) {
-    if (at->first.kind == PatternNodeKind::centre && at->first.tet == sorted) {
-      forget(at->second);
-      spare_centres_[sorted].push_back(at->second);
-      at = node_of_.erase(at);
-    } else {
-      ++at;
-    }
+  const auto centres = centres_of_tet_.find(sorted);
+  if (centres == centres_of_tet_.end()) return;
+  for (const MeshPatternNode& key : centres->second) {
+    const auto found = node_of_.find(key);
+    if (found == node_of_.end()) continue;
+    forget(found->second);
+    spare_centres_[sorted].push_back(found->second);
+    node_of_.erase(found);
   }
+  centres_of_tet_.erase(centres);
 }
 
 fem::NodeId DerivedNodes::make(const MeshPatternNode& key, const std::vector<fem::NodeId>& parents,
@@ -63,6 +64,7 @@ fem::NodeId DerivedNodes::make(const MeshPatternNode& key, const std::vector<fem
   if (const auto found = node_of_.find(key); found != node_of_.end()) {
     forget(found->second);
     node_of_.erase(found);
+    if (key.kind == PatternNodeKind::centre) std::erase(centres_of_tet_[key.tet], key);
   }
   const Derivation derivation{parents, key.kind, key.vertex};
   fem::Vec3 rest, current;
@@ -88,7 +90,8 @@ fem::NodeId DerivedNodes::make(const MeshPatternNode& key, const std::vector<fem
     change.new_nodes.push_back(record);
   }
   if (spare.empty() && key.kind == PatternNodeKind::centre) spare_centres_.erase(key.tet);
-  node_of_.emplace(key, record.node);
+  if (node_of_.emplace(key, record.node).second && key.kind == PatternNodeKind::centre)
+    centres_of_tet_[key.tet].push_back(key);
   for (fem::NodeId parent : parents) derived_from_.emplace(parent, record.node);
   derivation_.emplace(record.node, derivation);
   return record.node;

@@ -67,6 +67,7 @@ class DerivedNodes {
   std::map<MeshPatternNode, fem::NodeId> node_of_;
   std::unordered_map<fem::NodeId, Derivation> derivation_;
   std::unordered_multimap<fem::NodeId, fem::NodeId> derived_from_;  // parent -> derived node
+  std::map<fem::TetNodes, std::vector<MeshPatternNode>> centres_of_tet_;  // keys in node_of_
   std::map<fem::TetNodes, std::vector<fem::NodeId>> spare_centres_;  // released, by sorted tet
   std::vector<fem::NodeId> no_spare_;                                 // (midpoints take none)
 };
