@@ -346,25 +346,19 @@ TEST(RealMeshCutSweeps, FacePlaneSweepsKeepTheirTemporarySubTetsPositive) {
 // 2 boundary points": the two long triangles of a twisted quad fold by as much as the twist, and
 // the surface crossed edges back and forth). The long census counts the rare refusals left.
 TEST(RealMeshCutSweeps, BendingAndTwistingBladesCutWithoutRefusal) {
-  const CutterVariant variants[] = {CutterVariant::mes, CutterVariant::hybrid, CutterVariant::progressive_ss,
-                                    CutterVariant::progressive_ss_shortcut};
-  const double thresholds[] = {0.0, 0.05, 0.15, 0.3};
   SweepTotals totals;
-  for (const char* file : {"sofa/liver2.msh", "ipc/bar-2523.msh"}) {
-    const std::filesystem::path path = ::softcut::testing::external_mesh(file);
-    if (path.empty()) continue;
-    const fem::TetMesh original = scenes::read_mesh(path).mesh;
+  for_each_sweep_mesh([&](const std::string& file, const fem::TetMesh& original) {
     for (unsigned seed = 0; seed < 8; ++seed) {
       const BendingBladeSweep sweep(bounds_of(original), seed, true, true, true);
-      const CutterVariant variant = variants[seed % 4];
-      const double snap = thresholds[(seed / 2) % 4];
+      const CutterVariant variant = kSweepVariants[seed % 4];
+      const double snap = kSweepSnapThresholds[(seed / 2) % 4];
       fem::TetMesh mesh = original;
       run_checked_sweep(mesh, sweep.poses(), variant, snap,
-                        std::string(file) + " bending seed " + std::to_string(seed) + " " +
-                            std::string(to_string(variant)) + " snap " + std::to_string(snap),
+                        file + " bending seed " + std::to_string(seed) + " " + std::string(to_string(variant)) +
+                            " snap " + std::to_string(snap),
                         totals);
     }
-  }
+  });
   RecordProperty("steps_checked", totals.steps_checked);
 }
 
@@ -389,28 +383,22 @@ TEST(RealMeshCutSweeps, ABentCutThatPassesAVertexOnBothSidesIsReconciled) {
 // CuttingDirection; without it 3 of these 16 sweeps were refused, and 90 of 400 in fuzzing were
 // refused or left the mesh invalid).
 TEST(RealMeshCutSweeps, BladesThatStepBackAlongTheirCutCutWithoutRefusal) {
-  const CutterVariant variants[] = {CutterVariant::mes, CutterVariant::hybrid, CutterVariant::progressive_ss,
-                                    CutterVariant::progressive_ss_shortcut};
-  const double thresholds[] = {0.0, 0.05, 0.15, 0.3};
   SweepTotals totals;
   int retractions = 0;
-  for (const char* file : {"sofa/liver2.msh", "ipc/bar-2523.msh"}) {
-    const std::filesystem::path path = ::softcut::testing::external_mesh(file);
-    if (path.empty()) continue;
-    const fem::TetMesh original = scenes::read_mesh(path).mesh;
+  for_each_sweep_mesh([&](const std::string& file, const fem::TetMesh& original) {
     for (unsigned seed = 0; seed < 8; ++seed) {
       const bool bending = seed % 2 == 1;
       const BendingBladeSweep sweep(bounds_of(original), seed, bending, bending, true, true);
-      const CutterVariant variant = variants[(seed / 2) % 4];
-      const double snap = thresholds[seed % 4];
+      const CutterVariant variant = kSweepVariants[(seed / 2) % 4];
+      const double snap = kSweepSnapThresholds[seed % 4];
       fem::TetMesh mesh = original;
-      const std::string context = std::string(file) + " step-back seed " + std::to_string(seed) + " " +
+      const std::string context = file + " step-back seed " + std::to_string(seed) + " " +
                                   std::string(to_string(variant)) + " snap " + std::to_string(snap);
       run_checked_sweep(mesh, sweep.poses(), variant, snap, context, totals);
       for (std::size_t k = 1; k < sweep.progress.size(); ++k)
         retractions += sweep.progress[k] < sweep.progress[k - 1] ? 1 : 0;
     }
-  }
+  });
   EXPECT_GT(retractions, 0);  // the sweeps did step back
   RecordProperty("steps_checked", totals.steps_checked);
 }
@@ -422,21 +410,15 @@ TEST(RealMeshCutSweeps, BladesThatStepBackAlongTheirCutCutWithoutRefusal) {
 // vertices). Before the trail every such sweep whose
 // tip met the tissue was refused ("front points must number 0 or 2"): 202 of 480 in fuzzing.
 TEST(RealMeshCutSweeps, ShortBladesCutWithTheirTipInsideTheTissue) {
-  const CutterVariant variants[] = {CutterVariant::mes, CutterVariant::hybrid, CutterVariant::progressive_ss,
-                                    CutterVariant::progressive_ss_shortcut};
-  const double thresholds[] = {0.0, 0.05, 0.15, 0.3};
   SweepTotals totals;
-  for (const char* file : {"sofa/liver2.msh", "ipc/bar-2523.msh"}) {
-    const std::filesystem::path path = ::softcut::testing::external_mesh(file);
-    if (path.empty()) continue;
-    const fem::TetMesh original = scenes::read_mesh(path).mesh;
+  for_each_sweep_mesh([&](const std::string& file, const fem::TetMesh& original) {
     for (unsigned seed = 0; seed < 8; ++seed) {
       const bool bending = seed % 2 == 1;
       const BendingBladeSweep sweep(bounds_of(original), seed, bending, bending, true, false, true);
-      const CutterVariant variant = variants[(seed / 2) % 4];
-      const double snap = thresholds[seed % 4];
+      const CutterVariant variant = kSweepVariants[(seed / 2) % 4];
+      const double snap = kSweepSnapThresholds[seed % 4];
       fem::TetMesh mesh = original;
-      const std::string context = std::string(file) + " short-blade seed " + std::to_string(seed) + " " +
+      const std::string context = file + " short-blade seed " + std::to_string(seed) + " " +
                                   std::string(to_string(variant)) + " snap " + std::to_string(snap);
       run_checked_sweep(mesh, sweep.poses(), variant, snap, context, totals);
       // A sweep through the mesh passes its middle: it cut (a sweep that stops may stop short).
@@ -444,7 +426,7 @@ TEST(RealMeshCutSweeps, ShortBladesCutWithTheirTipInsideTheTissue) {
         EXPECT_GT(mesh.num_nodes(), original.num_nodes()) << context << ": nothing was cut";
       }
     }
-  }
+  });
   RecordProperty("steps_checked", totals.steps_checked);
 }
 

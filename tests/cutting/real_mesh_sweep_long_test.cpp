@@ -46,10 +46,7 @@ TEST(RealMeshCutSweepsLong, FacePlaneSweepsCensusOfNearCoplanarFailures) {
   for (const auto& [variant, worst] : measured)
     for (const double snap : {0.0, 0.15}) {
       int failed = 0, runs = 0;
-      for (const char* file : {"sofa/liver2.msh", "ipc/bar-2523.msh"}) {
-        const std::filesystem::path path = ::softcut::testing::external_mesh(file);
-        if (path.empty()) continue;
-        const fem::TetMesh original = scenes::read_mesh(path).mesh;
+      for_each_sweep_mesh([&](const std::string& file, const fem::TetMesh& original) {
         for (unsigned seed = 1; seed <= 24; ++seed) {
           FacePlaneSweep sweep(original, bounds_of(original), seed);
           fem::TetMesh mesh = original;
@@ -58,12 +55,12 @@ TEST(RealMeshCutSweepsLong, FacePlaneSweepsCensusOfNearCoplanarFailures) {
           {
             const ::testing::ScopedFakeTestPartResultReporter count_only(
                 ::testing::ScopedFakeTestPartResultReporter::INTERCEPT_ONLY_CURRENT_THREAD, &failures);
-            run_checked_sweep(mesh, sweep.poses(), variant, snap, std::string(file), totals);
+            run_checked_sweep(mesh, sweep.poses(), variant, snap, file, totals);
           }
           ++runs;
           failed += failures.size() > 0;
         }
-      }
+      });
       std::printf("face-plane sweeps, %s, snap %.2f: %d of %d with a violation or refusal\n",
                   std::string(to_string(variant)).c_str(), snap, failed, runs);
       EXPECT_LE(failed, worst) << to_string(variant) << " snap " << snap;
@@ -81,49 +78,28 @@ TEST(RealMeshCutSweepsLong, FacePlaneSweepsCensusOfNearCoplanarFailures) {
 // cut them into pieces), 129 with the reconciliation alone. Fails if any is refused.
 TEST(RealMeshCutSweepsLong, BendingBladeSweepsCensusOfRefusals) {
   constexpr int kMeasuredRefusals = 0;
-  const CutterVariant variants[] = {CutterVariant::mes, CutterVariant::hybrid, CutterVariant::progressive_ss,
-                                    CutterVariant::progressive_ss_shortcut};
-  const double thresholds[] = {0.0, 0.05, 0.15, 0.3};
-  int refused = 0, runs = 0, invalid = 0, reconciled = 0;
-  for (const char* file : {"sofa/liver2.msh", "ipc/bar-2523.msh"}) {
-    const std::filesystem::path path = ::softcut::testing::external_mesh(file);
-    if (path.empty()) continue;
-    const fem::TetMesh original = scenes::read_mesh(path).mesh;
+  int refused = 0, runs = 0, invalid = 0;
+  SweepTotals totals;
+  for_each_sweep_mesh([&](const std::string& file, const fem::TetMesh& original) {
     const Eigen::AlignedBox3d bounds = bounds_of(original);
     for (const auto& [bowed, twisted] : {std::pair{true, false}, std::pair{false, true}, std::pair{true, true}})
       for (unsigned seed = 0; seed < 200; ++seed) {
         const BendingBladeSweep sweep(bounds, seed, bowed, twisted, true);
-        const CutterVariant variant = variants[seed % 4];
-        const double snap = thresholds[(seed / 4) % 4];
+        const CutterVariant variant = kSweepVariants[seed % 4];
+        const double snap = kSweepSnapThresholds[(seed / 4) % 4];
         fem::TetMesh mesh = original;
-        Cutter cutter(variant, mesh, {}, snap);
-        const std::vector<BladePose> poses = sweep.poses();
+        const std::string context = file + " seed " + std::to_string(seed) + " bow " + std::to_string(bowed) +
+                                    " twist " + std::to_string(twisted) + " " + std::string(to_string(variant)) +
+                                    " snap " + std::to_string(snap);
         ++runs;
-        try {
-          for (std::size_t k = 0; k + 1 < poses.size(); ++k) {
-            cutter.step(poses[k], poses[k + 1]);
-            const auto violations = mesh.validate();
-            if (!violations.empty()) {
-              ++invalid;
-              ADD_FAILURE() << file << " seed " << seed << " bow " << bowed << " twist " << twisted << " "
-                            << to_string(variant) << " snap " << snap << " step " << k << ": "
-                            << violations.front().message;
-              break;
-            }
-          }
-        } catch (const std::runtime_error& error) {
-          ++refused;
-          std::printf("refused: %s seed %u bow %d twist %d %s snap %.2f: %s\n", file, seed, bowed, twisted,
-                      std::string(to_string(variant)).c_str(), snap, error.what());
-        }
-        reconciled += cutter.totals().crossings_reconciled;
+        invalid += run_checked_sweep(mesh, sweep.poses(), variant, snap, context, totals, &refused) ? 0 : 1;
       }
-  }
+  });
   std::printf("bending-blade sweeps: %d of %d refused, %d left the mesh invalid, %d crossings reconciled\n",
-              refused, runs, invalid, reconciled);
+              refused, runs, invalid, totals.crossings_reconciled);
   EXPECT_EQ(invalid, 0);
   EXPECT_LE(refused, kMeasuredRefusals);
-  EXPECT_GT(reconciled, 0);  // the reconciliation of bent crossings ran
+  EXPECT_GT(totals.crossings_reconciled, 0);  // the reconciliation of bent crossings ran
 }
 
 // Blades shorter than the tissue, 200 seeds x {straight, bowed and turning} x {liver2, bar-2523},
@@ -133,52 +109,22 @@ TEST(RealMeshCutSweepsLong, BendingBladeSweepsCensusOfRefusals) {
 // sweep whose tip met the tissue before the trail of cut_trail.h). Fails if any is refused.
 TEST(RealMeshCutSweepsLong, ShortBladeSweepsCensusOfRefusals) {
   constexpr int kMeasuredRefusals = 0;
-  const CutterVariant variants[] = {CutterVariant::mes, CutterVariant::hybrid, CutterVariant::progressive_ss,
-                                    CutterVariant::progressive_ss_shortcut};
-  const double thresholds[] = {0.0, 0.05, 0.15, 0.3};
   int refused = 0, runs = 0, invalid = 0;
-  for (const char* file : {"sofa/liver2.msh", "ipc/bar-2523.msh"}) {
-    const std::filesystem::path path = ::softcut::testing::external_mesh(file);
-    if (path.empty()) continue;
-    const fem::TetMesh original = scenes::read_mesh(path).mesh;
+  SweepTotals totals;
+  for_each_sweep_mesh([&](const std::string& file, const fem::TetMesh& original) {
     const Eigen::AlignedBox3d bounds = bounds_of(original);
     for (const bool bending : {false, true})
       for (unsigned seed = 0; seed < 200; ++seed) {
         const BendingBladeSweep sweep(bounds, seed, bending, bending, true, false, true);
-        const CutterVariant variant = variants[seed % 4];
-        const double snap = thresholds[(seed / 4) % 4];
+        const CutterVariant variant = kSweepVariants[seed % 4];
+        const double snap = kSweepSnapThresholds[(seed / 4) % 4];
         fem::TetMesh mesh = original;
-        Cutter cutter(variant, mesh, {}, snap);
-        const std::vector<BladePose> poses = sweep.poses();
+        const std::string context = file + " seed " + std::to_string(seed) + " bending " + std::to_string(bending) +
+                                    " " + std::string(to_string(variant)) + " snap " + std::to_string(snap);
         ++runs;
-        try {
-          bool valid = true;
-          for (std::size_t k = 0; k + 1 < poses.size() && valid; ++k) {
-            cutter.step(poses[k], poses[k + 1]);
-            const auto violations = mesh.validate();
-            if (!violations.empty()) {
-              ++invalid;
-              valid = false;
-              ADD_FAILURE() << file << " seed " << seed << " bending " << bending << " "
-                            << to_string(variant) << " snap " << snap << " step " << k << ": "
-                            << violations.front().message;
-            }
-          }
-          if (valid) {
-            cutter.withdraw();
-            const auto violations = mesh.validate();
-            if (!violations.empty()) {
-              ++invalid;
-              ADD_FAILURE() << file << " seed " << seed << " withdrawn: " << violations.front().message;
-            }
-          }
-        } catch (const std::runtime_error& error) {
-          ++refused;
-          std::printf("refused: %s seed %u bending %d %s snap %.2f: %s\n", file, seed, bending,
-                      std::string(to_string(variant)).c_str(), snap, error.what());
-        }
+        invalid += run_checked_sweep(mesh, sweep.poses(), variant, snap, context, totals, &refused) ? 0 : 1;
       }
-  }
+  });
   std::printf("short-blade sweeps: %d of %d refused, %d left the mesh invalid\n", refused, runs, invalid);
   EXPECT_EQ(invalid, 0);
   EXPECT_LE(refused, kMeasuredRefusals);

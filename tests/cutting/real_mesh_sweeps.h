@@ -9,7 +9,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <optional>
@@ -34,12 +36,31 @@ struct SweepTotals {
   int excursions_deferred = 0;
 };
 
+// Every variant, and the snap thresholds, that the mixed sweeps cycle through.
+inline constexpr std::array<CutterVariant, 4> kSweepVariants{
+    CutterVariant::mes, CutterVariant::hybrid, CutterVariant::progressive_ss, CutterVariant::progressive_ss_shortcut};
+inline constexpr std::array<double, 4> kSweepSnapThresholds{0.0, 0.05, 0.15, 0.3};
+
+// The real meshes of the sweeps (liver2, bar-2523), each read once and handed to
+// visit(file, mesh). A file missing while SOFTCUT_EXTERNAL_DATA is set is a recorded failure
+// (external_mesh); without the variable none is visited.
+template <class Visit>
+void for_each_sweep_mesh(Visit&& visit) {
+  for (const char* file : {"sofa/liver2.msh", "ipc/bar-2523.msh"}) {
+    const std::filesystem::path path = ::softcut::testing::external_mesh(file);
+    if (path.empty()) continue;
+    const fem::TetMesh original = scenes::read_mesh(path).mesh;
+    visit(std::string(file), original);
+  }
+}
+
 // Cuts `mesh` through `poses` (step k from pose k to pose k + 1) with the variant, then withdraws:
 // validate() clean after every step and after the withdrawal, no step refused. Returns false
-// (after recording the failure) on the first violation.
+// (after recording the failure) on the first violation. With `refusals` (a census) a refused
+// step is counted there and printed instead of recorded as a failure.
 inline bool run_checked_sweep(fem::TetMesh& mesh, const std::vector<BladePose>& poses,
                               CutterVariant variant, double snap_threshold, const std::string& context,
-                              SweepTotals& totals) {
+                              SweepTotals& totals, int* refusals = nullptr) {
   Cutter cutter(variant, mesh, {}, snap_threshold);
   try {
     for (std::size_t k = 0; k + 1 < poses.size(); ++k) {
@@ -52,6 +73,11 @@ inline bool run_checked_sweep(fem::TetMesh& mesh, const std::vector<BladePose>& 
       ++totals.steps_checked;
     }
   } catch (const std::runtime_error& error) {
+    if (refusals != nullptr) {
+      ++*refusals;
+      std::printf("refused: %s: %s\n", context.c_str(), error.what());
+      return true;
+    }
     // No step may be refused: exact contacts are decided by the symbolic perturbation.
     ADD_FAILURE() << context << ": refused: " << error.what();
     return true;  // the mesh's other seeds still run
@@ -126,24 +152,20 @@ inline Eigen::AlignedBox3d bounds_of(const fem::TetMesh& mesh) {
 inline SweepTotals check_random_non_progressive_sweeps(
     unsigned seeds_per_mesh, const std::vector<CutterVariant>& variants = {CutterVariant::hybrid, CutterVariant::mes}) {
   SweepTotals totals;
-  for (const char* file : {"sofa/liver2.msh", "ipc/bar-2523.msh"}) {
-    // A missing file is a recorded failure when SOFTCUT_EXTERNAL_DATA is set; otherwise skipped.
-    const std::filesystem::path path = ::softcut::testing::external_mesh(file);
-    if (path.empty()) continue;
-    const fem::TetMesh original = scenes::read_mesh(path).mesh;
+  for_each_sweep_mesh([&](const std::string& file, const fem::TetMesh& original) {
     const Eigen::AlignedBox3d bounds = bounds_of(original);
     for (unsigned seed = 1; seed <= seeds_per_mesh; ++seed) {
       const RandomPlanarSweep sweep(bounds, seed);
       const CutterVariant variant = variants[seed % variants.size()];
       const double snap_threshold = seed % 4 < 2 ? 0.0 : 0.15;
       fem::TetMesh mesh = original;
-      const std::string context = std::string(file) + " seed " + std::to_string(seed) + " (" +
+      const std::string context = file + " seed " + std::to_string(seed) + " (" +
                                   std::string(to_string(variant)) + ", snap " +
                                   std::to_string(snap_threshold) + ")";
       // The first failure on a mesh ends that mesh's seeds.
       if (!run_checked_sweep(mesh, sweep.poses(), variant, snap_threshold, context, totals)) break;
     }
-  }
+  });
   return totals;
 }
 
