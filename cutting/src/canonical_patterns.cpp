@@ -344,14 +344,19 @@ std::optional<FaceChord> chord_of(const CanonicalBuilder& b, const CutState& sta
   return std::nullopt;
 }
 
+// The chord's two midpoints: each the mean of its side's copies of the edge points.
+void derive_midpoints(CanonicalBuilder& b, const FaceChord& chord) {
+  b.derive(chord.near_midpoint, {chord.near_copies[0], chord.near_copies[1]});
+  b.derive(chord.far_midpoint, {chord.far_copies[0], chord.far_copies[1]});
+}
+
 // MES under FaceRule::chord_midpoint: every chord bisected on both sides (the face rule of an SS
 // neighbour; the interior stays minimal).
 void bisect_chords(CanonicalBuilder& b, const CutState& state) {
   for (int f = 0; f < kTetFaceCount; ++f) {
     const auto chord = chord_of(b, state, f);
     if (!chord) continue;
-    b.derive(chord->near_midpoint, {chord->near_copies[0], chord->near_copies[1]});
-    b.derive(chord->far_midpoint, {chord->far_copies[0], chord->far_copies[1]});
+    derive_midpoints(b, *chord);
     b.bisect(chord->near_copies[0], chord->near_copies[1], chord->near_midpoint);
     b.bisect(chord->far_copies[0], chord->far_copies[1], chord->far_midpoint);
   }
@@ -382,9 +387,8 @@ std::vector<SidedTriangle> symmetric_face(CanonicalBuilder& b, const CutState& s
       return {{{p, V(u), X(u, w)}, u}, {{p, X(w, u), V(w)}, w}, {{p, V(w), V(o)}, w}, {{p, V(o), V(u)}, u}};
     }
   }
-  if (const auto chord = chord_of(b, state, f); chord && cut == 2) {
-    b.derive(chord->near_midpoint, {chord->near_copies[0], chord->near_copies[1]});
-    b.derive(chord->far_midpoint, {chord->far_copies[0], chord->far_copies[1]});
+  if (const auto chord = chord_of(b, state, f)) {  // two cut edges and no front point
+    derive_midpoints(b, *chord);
     const int a = chord->corner;
     const auto [p, q] = chord->far_vertices;
     std::vector<SidedTriangle> result{{{V(a), chord->near_copies[0], chord->near_midpoint}, a},

@@ -54,6 +54,22 @@ void DerivedNodes::release_centres(const fem::TetNodes& tet) {
   centres_of_tet_.erase(centres);
 }
 
+fem::NodeId DerivedNodes::take_spare_centre(const fem::TetNodes& sorted_tet, const TopologyChange& change) {
+  const auto spare = spare_centres_.find(sorted_tet);
+  if (spare == spare_centres_.end()) return fem::kInvalidNode;
+  std::vector<fem::NodeId>& nodes = spare->second;
+  // Not one made in this change: a new node's parents must be older than it.
+  const auto reusable = std::find_if(nodes.begin(), nodes.end(), [&](fem::NodeId node) {
+    return std::none_of(change.new_nodes.begin(), change.new_nodes.end(),
+                        [&](const CutNode& n) { return n.node == node; });
+  });
+  if (reusable == nodes.end()) return fem::kInvalidNode;
+  const fem::NodeId node = *reusable;
+  nodes.erase(reusable);
+  if (nodes.empty()) spare_centres_.erase(spare);
+  return node;
+}
+
 fem::NodeId DerivedNodes::make(const MeshPatternNode& key, const std::vector<fem::NodeId>& parents,
                                fem::TetMesh& mesh, TrackingGrid& grid, TopologyChange& change) {
   if (key.kind != PatternNodeKind::face_midpoint && key.kind != PatternNodeKind::centre)
@@ -67,44 +83,41 @@ fem::NodeId DerivedNodes::make(const MeshPatternNode& key, const std::vector<fem
     if (key.kind == PatternNodeKind::centre) std::erase(centres_of_tet_[key.tet], key);
   }
   const Derivation derivation{parents, key.kind, key.vertex};
-  fem::Vec3 rest, current;
-  CutNode record = placed(fem::kInvalidNode, derivation, mesh, grid.positions(), rest, current);
-  // A centre the tet had before (released): moved to its new parents' mean, listed as moved (a
+  // A centre the tet had before (released): moved to its new parents' mean and listed as moved (a
   // moved node may name any existing node), instead of staying behind as a node no tet uses.
-  // Not one made in this change: a new node's parents must be older than it.
-  auto& spare = key.kind == PatternNodeKind::centre ? spare_centres_[key.tet] : no_spare_;
-  const auto reusable = std::find_if(spare.begin(), spare.end(), [&](fem::NodeId node) {
-    return std::none_of(change.new_nodes.begin(), change.new_nodes.end(),
-                        [&](const CutNode& n) { return n.node == node; });
-  });
-  if (reusable != spare.end()) {
-    record.node = *reusable;
-    spare.erase(reusable);
-    mesh.set_rest_position(record.node, rest);
-    grid.move_node(mesh, record.node, current);
-    std::erase_if(change.moved_nodes, [&](const CutNode& n) { return n.node == record.node; });
+  fem::NodeId node = key.kind == PatternNodeKind::centre ? take_spare_centre(key.tet, change) : fem::kInvalidNode;
+  if (node != fem::kInvalidNode) {
+    derivation_.emplace(node, derivation);
+    const CutNode record = place(node, mesh, grid);
+    std::erase_if(change.moved_nodes, [&](const CutNode& n) { return n.node == node; });
     change.moved_nodes.push_back(record);
   } else {
-    record.node = mesh.add_node(rest);
+    fem::Vec3 rest, current;
+    CutNode record = placed(fem::kInvalidNode, derivation, mesh, grid.positions(), rest, current);
+    node = record.node = mesh.add_node(rest);
     grid.add_node(current);
     change.new_nodes.push_back(record);
+    derivation_.emplace(node, derivation);
   }
-  if (spare.empty() && key.kind == PatternNodeKind::centre) spare_centres_.erase(key.tet);
-  if (node_of_.emplace(key, record.node).second && key.kind == PatternNodeKind::centre)
+  if (node_of_.emplace(key, node).second && key.kind == PatternNodeKind::centre)
     centres_of_tet_[key.tet].push_back(key);
-  for (fem::NodeId parent : parents) derived_from_.emplace(parent, record.node);
-  derivation_.emplace(record.node, derivation);
-  return record.node;
+  for (fem::NodeId parent : parents) derived_from_.emplace(parent, node);
+  return node;
+}
+
+CutNode DerivedNodes::place(fem::NodeId node, fem::TetMesh& mesh, TrackingGrid& grid) const {
+  fem::Vec3 rest, current;
+  const CutNode record = placed(node, derivation_.at(node), mesh, grid.positions(), rest, current);
+  if (mesh.rest_position(node) != rest) mesh.set_rest_position(node, rest);
+  if (grid.positions()[static_cast<std::size_t>(node)] != current) grid.move_node(mesh, node, current);
+  return record;
 }
 
 std::vector<fem::NodeId> DerivedNodes::follow(fem::NodeId parent, fem::TetMesh& mesh,
                                               TrackingGrid& grid) const {
   std::vector<fem::NodeId> moved;
   for (auto [at, end] = derived_from_.equal_range(parent); at != end; ++at) {
-    fem::Vec3 rest, current;
-    placed(at->second, derivation_.at(at->second), mesh, grid.positions(), rest, current);
-    mesh.set_rest_position(at->second, rest);
-    grid.move_node(mesh, at->second, current);
+    place(at->second, mesh, grid);
     moved.push_back(at->second);
   }
   return moved;
@@ -127,13 +140,9 @@ void DerivedNodes::follow_change(TopologyChange& change, fem::TetMesh& mesh, Tra
     for (fem::NodeId parent : *changed)
       for (auto [at, end] = derived_from_.equal_range(parent); at != end; ++at) followers.insert(at->second);
   for (fem::NodeId node : followers) {
-    const Derivation& derivation = derivation_.at(node);
-    fem::Vec3 rest, current;
-    const CutNode entry = placed(node, derivation, mesh, grid.positions(), rest, current);
-    if (mesh.rest_position(node) != rest) mesh.set_rest_position(node, rest);
-    if (grid.positions()[static_cast<std::size_t>(node)] != current) grid.move_node(mesh, node, current);
+    const CutNode entry = place(node, mesh, grid);
     bool parent_moves = false;
-    for (fem::NodeId parent : derivation.parents) parent_moves = parent_moves || moved.count(parent) > 0;
+    for (fem::NodeId parent : derivation_.at(node).parents) parent_moves = parent_moves || moved.count(parent) > 0;
     if (record && (!made.count(node) || parent_moves)) {
       // After its parents' moves: an earlier entry (a centre moved to new parents) goes.
       std::erase_if(change.moved_nodes, [&](const CutNode& n) { return n.node == node; });

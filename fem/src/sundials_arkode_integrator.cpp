@@ -304,8 +304,8 @@ class ArkodeIntegrator final : public Integrator {
     if (!(stiffness_weight > 0.0))  // ARKODE's gamma (h times a DIRK diagonal coefficient) is > 0
       throw std::runtime_error("sundials-arkode: gamma beta + gamma^2 = " + std::to_string(stiffness_weight) +
                                " is not positive (gamma = " + std::to_string(data.gamma) + ")");
-    if (unit_velocity_.size() != n) unit_velocity_.setZero(n);  // W 0: the product is not needed here
-    system.assembler().assemble_weighted_tangent(positions, unit_velocity_, system.stiffness_mode(), stiffness_weight,
+    if (zero_velocity_.size() != n) zero_velocity_.setZero(n);  // W 0: the product is not needed here
+    system.assembler().assemble_weighted_tangent(positions, zero_velocity_, system.stiffness_mode(), stiffness_weight,
                                                  forces_, storage, matrix, weighted_stiffness_times_rhs_x_);
     setup_stiffness_ = matrix;  // W_s, before the mass and the constraints
     setup_stiffness_weight_ = stiffness_weight;
@@ -371,7 +371,7 @@ class ArkodeIntegrator final : public Integrator {
   int last_linear_flag_ = SUNLS_SUCCESS;
   SolverSystemMatrix system_matrix_;                // A
   Eigen::VectorXd weighted_stiffness_times_rhs_x_;  // W 0 (the assembly's product, unused)
-  Eigen::VectorXd unit_velocity_;                   // zeros
+  Eigen::VectorXd zero_velocity_;                   // zeros
   SparseMatrix setup_stiffness_;                    // W_s of the last setup
   double setup_stiffness_weight_ = 1.0;             // its gamma_s beta + gamma_s^2
   double setup_gamma_ = 1.0;                        // gamma_s

@@ -63,13 +63,16 @@ class DerivedNodes {
   CutNode placed(fem::NodeId node, const Derivation& derivation, const fem::TetMesh& mesh,
                  std::span<const fem::Vec3> current, fem::Vec3& rest_out, fem::Vec3& current_out) const;
   void forget(fem::NodeId node);
+  // Places `node` at its parents' mean (rest and current shape, only what changed); its record.
+  CutNode place(fem::NodeId node, fem::TetMesh& mesh, TrackingGrid& grid) const;
+  // A centre `sorted_tet` released that this change did not make, or kInvalidNode.
+  fem::NodeId take_spare_centre(const fem::TetNodes& sorted_tet, const TopologyChange& change);
 
   std::map<MeshPatternNode, fem::NodeId> node_of_;
   std::unordered_map<fem::NodeId, Derivation> derivation_;
   std::unordered_multimap<fem::NodeId, fem::NodeId> derived_from_;  // parent -> derived node
   std::map<fem::TetNodes, std::vector<MeshPatternNode>> centres_of_tet_;  // keys in node_of_
   std::map<fem::TetNodes, std::vector<fem::NodeId>> spare_centres_;  // released, by sorted tet
-  std::vector<fem::NodeId> no_spare_;                                 // (midpoints take none)
 };
 
 }  // namespace softcut::cutting
