@@ -350,10 +350,11 @@ void derive_midpoints(CanonicalBuilder& b, const FaceChord& chord) {
   b.derive(chord.far_midpoint, {chord.far_copies[0], chord.far_copies[1]});
 }
 
-// MES under FaceRule::chord_midpoint: every chord bisected on both sides (the face rule of an SS
-// neighbour; the interior stays minimal).
-void bisect_chords(CanonicalBuilder& b, const CutState& state) {
+// MES under FaceRule::chord_midpoint: the chords of the bisected faces bisected on both sides (the
+// face rule of an SS neighbour; the interior stays minimal).
+void bisect_chords(CanonicalBuilder& b, const CutState& state, std::uint8_t bisected_faces) {
   for (int f = 0; f < kTetFaceCount; ++f) {
+    if ((bisected_faces >> f & 1u) == 0) continue;
     const auto chord = chord_of(b, state, f);
     if (!chord) continue;
     derive_midpoints(b, *chord);
@@ -368,9 +369,9 @@ struct SidedTriangle {
   int side_vertex = -1;
 };
 
-// Face f triangulated by its own cut data (subdivision_pattern.h, the face rule with chord
-// midpoints); declares the midpoints it uses.
-std::vector<SidedTriangle> symmetric_face(CanonicalBuilder& b, const CutState& state, int f) {
+// Face f triangulated by its own cut data (subdivision_pattern.h: a chord bisected if `bisect`, else
+// the quad-diagonal rule alone); declares the midpoints it uses.
+std::vector<SidedTriangle> symmetric_face(CanonicalBuilder& b, const CutState& state, int f, bool bisect) {
   const auto& v = fem::kLocalFaceVertices[static_cast<std::size_t>(f)];
   const int fronts = state.front_points[static_cast<std::size_t>(f)];
   int cut = 0;
@@ -388,14 +389,16 @@ std::vector<SidedTriangle> symmetric_face(CanonicalBuilder& b, const CutState& s
     }
   }
   if (const auto chord = chord_of(b, state, f)) {  // two cut edges and no front point
-    derive_midpoints(b, *chord);
     const int a = chord->corner;
     const auto [p, q] = chord->far_vertices;
+    const std::vector<Triangle> quad = b.face_quad(p, chord->far_copies[0], q, chord->far_copies[1]);
+    if (!bisect)
+      return {{{V(a), chord->near_copies[0], chord->near_copies[1]}, a}, {quad[0], p}, {quad[1], p}};
+    derive_midpoints(b, *chord);
     std::vector<SidedTriangle> result{{{V(a), chord->near_copies[0], chord->near_midpoint}, a},
                                       {{V(a), chord->near_midpoint, chord->near_copies[1]}, a}};
     // The quad split by the lower-id diagonal (face_quad: its second triangle holds the chord),
     // then the chord bisected.
-    const std::vector<Triangle> quad = b.face_quad(p, chord->far_copies[0], q, chord->far_copies[1]);
     result.push_back({quad[0], p});
     Triangle on_chord = quad[1];
     for (const PatternNode& end : chord->far_copies) {
@@ -410,10 +413,10 @@ std::vector<SidedTriangle> symmetric_face(CanonicalBuilder& b, const CutState& s
 }
 
 // Symmetric subdivision of a canonical state: its faces coned from the centre.
-void symmetric_pattern(CanonicalBuilder& b, const CutState& state) {
+void symmetric_pattern(CanonicalBuilder& b, const CutState& state, std::uint8_t bisected_faces) {
   std::vector<SidedTriangle> boundary;
   for (int f = 0; f < kTetFaceCount; ++f) {
-    const auto face = symmetric_face(b, state, f);
+    const auto face = symmetric_face(b, state, f, (bisected_faces >> f & 1u) != 0);
     boundary.insert(boundary.end(), face.begin(), face.end());
   }
   if (state.front_point_count() > 0) {
@@ -492,8 +495,12 @@ void expect_canonical(const CutState& state, std::uint8_t cut_edges,
 }  // namespace
 
 SubdivisionPattern canonical_pattern(PatternFamily family, const CutState& canonical_state,
-                                     const std::array<int, 4>& vertex_rank, FaceRule faces) {
+                                     const std::array<int, 4>& vertex_rank, FaceRule faces,
+                                     std::uint8_t bisected_faces) {
   check_rank(vertex_rank);
+  if ((bisected_faces & ~kAllFaces) != 0)
+    throw std::invalid_argument("canonical_pattern: bisected faces " + std::to_string(bisected_faces) +
+                                " name a face beyond the tet's four");
   if (const CutDefect defect = find_defect(canonical_state); defect != CutDefect::none)
     throw std::invalid_argument("canonical_pattern: state " + to_string(canonical_state) +
                                 " is invalid (" + std::string(to_string(defect)) + ")");
@@ -510,7 +517,7 @@ SubdivisionPattern canonical_pattern(PatternFamily family, const CutState& canon
 
   CanonicalBuilder b(reference_for(canonical_state), vertex_rank);
   if (family == PatternFamily::ss && faces == FaceRule::chord_midpoint) {
-    symmetric_pattern(b, canonical_state);
+    symmetric_pattern(b, canonical_state, bisected_faces);
     return b.take();
   }
   // The minimal patterns; the minimal SS patterns share the MES topology of the class the state
@@ -540,7 +547,7 @@ SubdivisionPattern canonical_pattern(PatternFamily family, const CutState& canon
     default:
       throw std::logic_error("canonical_pattern: no template for " + to_string(canonical_state));
   }
-  if (faces == FaceRule::chord_midpoint) bisect_chords(b, canonical_state);
+  if (faces == FaceRule::chord_midpoint) bisect_chords(b, canonical_state, bisected_faces);
   return b.take();
 }
 

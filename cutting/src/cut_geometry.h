@@ -3,6 +3,7 @@
 // cutting/src). Decisions are exact and symbolically perturbed (segment_triangle.h,
 // symbolic_perturbation.h); positions are rounded constructions.
 
+#include <algorithm>
 #include <array>
 #include <optional>
 #include <span>
@@ -70,5 +71,27 @@ std::vector<fem::Vec3> current_positions_or_rest(const fem::TetMesh& mesh,
 // Barycentric weights of x (in the triangle's plane up to rounding) in the triangle abc.
 std::array<double, 3> barycentric(const fem::Vec3& x, const fem::Vec3& a, const fem::Vec3& b,
                                   const fem::Vec3& c);
+
+// Splits every tet of `tets` holding both a and b in two at `middle`, one half with a replaced by
+// it and one with b: where `middle` lies on the segment a b, both keep the tet's orientation.
+// Corners are node ids or positions.
+template <class Corner>
+void bisect_tets(std::vector<std::array<Corner, 4>>& tets, const Corner& a, const Corner& b, const Corner& middle) {
+  std::vector<std::array<Corner, 4>> before;
+  before.swap(tets);
+  for (const auto& tet : before) {
+    const auto* at_a = std::find(tet.begin(), tet.end(), a);
+    const auto* at_b = std::find(tet.begin(), tet.end(), b);
+    if (at_a == tet.end() || at_b == tet.end()) {
+      tets.push_back(tet);
+      continue;
+    }
+    for (const auto* replaced : {at_a, at_b}) {
+      std::array<Corner, 4> half = tet;
+      half[static_cast<std::size_t>(replaced - tet.begin())] = middle;
+      tets.push_back(half);
+    }
+  }
+}
 
 }  // namespace softcut::cutting::detail

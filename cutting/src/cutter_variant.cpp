@@ -39,6 +39,7 @@ std::vector<CutterVariant> all_cutter_variants() {
 }
 
 FaceRule Cutter::default_face_rule(CutterVariant variant, double snap_threshold) {
+  if (variant == CutterVariant::hybrid) return FaceRule::chord_midpoint;
   const bool progressive =
       variant == CutterVariant::progressive_ss || variant == CutterVariant::progressive_ss_shortcut;
   return progressive && snap_threshold == 0.0 ? FaceRule::chord_midpoint : FaceRule::quad_diagonal;
@@ -57,7 +58,8 @@ Cutter::Cutter(CutterVariant variant, fem::TetMesh& mesh,
     throw std::invalid_argument("cutter variant '" + std::string(to_string(variant)) +
                                 "' with snap threshold " + std::to_string(snap_threshold) +
                                 " has no symmetric subdivision (face rule chord-midpoint is built for "
-                                "progressive-ss and progressive-ss-shortcut without snapping); use quad-diagonal");
+                                "progressive-ss and progressive-ss-shortcut without snapping, and for hybrid); "
+                                "use quad-diagonal");
   switch (variant) {
     case CutterVariant::progressive_ss:
     case CutterVariant::progressive_ss_shortcut: {
@@ -73,7 +75,7 @@ Cutter::Cutter(CutterVariant variant, fem::TetMesh& mesh,
     }
     case CutterVariant::hybrid:
       cutter_ = std::make_unique<NonProgressiveCutter>(mesh, current_positions, snap_threshold,
-                                                       HullCutting::progressive);
+                                                       HullCutting::progressive, ShortcutMode::on, face_rule);
       return;
     case CutterVariant::mes:
       cutter_ = std::make_unique<NonProgressiveCutter>(mesh, current_positions, snap_threshold);

@@ -7,8 +7,31 @@
 
 namespace softcut::cutting {
 
-fem::NodeId DerivedNodes::find(const MeshPatternNode& key) const {
-  const auto found = node_of_.find(key);
+DerivedNodes::Key DerivedNodes::key_of(const MeshPatternNode& node, std::span<const fem::NodeId> parents) {
+  if (node.kind != PatternNodeKind::face_midpoint && node.kind != PatternNodeKind::centre)
+    throw std::invalid_argument("DerivedNodes: only face midpoints and centres are derived");
+  if (parents.size() < 2 || parents.size() > 3)
+    throw std::invalid_argument("DerivedNodes: " + std::to_string(parents.size()) +
+                                " parents (a derived node has 2 or 3)");
+  Key key;
+  key.kind = node.kind;
+  if (node.kind == PatternNodeKind::face_midpoint)
+    key.face = node.face;
+  else
+    key.tet = node.tet;
+  key.parents = parent_key(parents);
+  return key;
+}
+
+std::array<fem::NodeId, 3> DerivedNodes::parent_key(std::span<const fem::NodeId> parents) {
+  std::array<fem::NodeId, 3> key{fem::kInvalidNode, fem::kInvalidNode, fem::kInvalidNode};
+  std::copy_n(parents.begin(), std::min<std::size_t>(parents.size(), key.size()), key.begin());
+  std::sort(key.begin(), key.end());  // the padding sorts too: still one key per set of parents
+  return key;
+}
+
+fem::NodeId DerivedNodes::find(const MeshPatternNode& key, std::span<const fem::NodeId> parents) const {
+  const auto found = node_of_.find(key_of(key, parents));
   return found == node_of_.end() ? fem::kInvalidNode : found->second;
 }
 
@@ -44,7 +67,7 @@ void DerivedNodes::release_centres(const fem::TetNodes& tet) {
   std::sort(sorted.begin(), sorted.end());
   const auto centres = centres_of_tet_.find(sorted);
   if (centres == centres_of_tet_.end()) return;
-  for (const MeshPatternNode& key : centres->second) {
+  for (const Key& key : centres->second) {
     const auto found = node_of_.find(key);
     if (found == node_of_.end()) continue;
     forget(found->second);
@@ -70,19 +93,11 @@ fem::NodeId DerivedNodes::take_spare_centre(const fem::TetNodes& sorted_tet, con
   return node;
 }
 
-fem::NodeId DerivedNodes::make(const MeshPatternNode& key, const std::vector<fem::NodeId>& parents,
+fem::NodeId DerivedNodes::make(const MeshPatternNode& node_key, std::span<const fem::NodeId> parents,
                                fem::TetMesh& mesh, TrackingGrid& grid, TopologyChange& change) {
-  if (key.kind != PatternNodeKind::face_midpoint && key.kind != PatternNodeKind::centre)
-    throw std::invalid_argument("DerivedNodes::make: only face midpoints and centres are derived");
-  if (parents.size() < 2 || parents.size() > 3)
-    throw std::invalid_argument("DerivedNodes::make: " + std::to_string(parents.size()) +
-                                " parents (a derived node has 2 or 3)");
-  if (const auto found = node_of_.find(key); found != node_of_.end()) {
-    forget(found->second);
-    node_of_.erase(found);
-    if (key.kind == PatternNodeKind::centre) std::erase(centres_of_tet_[key.tet], key);
-  }
-  const Derivation derivation{parents, key.kind, key.vertex};
+  const Key key = key_of(node_key, parents);
+  if (const auto found = node_of_.find(key); found != node_of_.end()) return found->second;
+  const Derivation derivation{{parents.begin(), parents.end()}, key.kind, node_key.vertex};
   // A centre the tet had before (released): moved to its new parents' mean and listed as moved (a
   // moved node may name any existing node), instead of staying behind as a node no tet uses.
   fem::NodeId node = key.kind == PatternNodeKind::centre ? take_spare_centre(key.tet, change) : fem::kInvalidNode;
@@ -99,8 +114,8 @@ fem::NodeId DerivedNodes::make(const MeshPatternNode& key, const std::vector<fem
     change.new_nodes.push_back(record);
     derivation_.emplace(node, derivation);
   }
-  if (node_of_.emplace(key, node).second && key.kind == PatternNodeKind::centre)
-    centres_of_tet_[key.tet].push_back(key);
+  node_of_.emplace(key, node);
+  if (key.kind == PatternNodeKind::centre) centres_of_tet_[key.tet].push_back(key);
   for (fem::NodeId parent : parents) derived_from_.emplace(parent, node);
   return node;
 }

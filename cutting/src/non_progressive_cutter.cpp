@@ -19,7 +19,7 @@ namespace softcut::cutting {
 NonProgressiveCutter::NonProgressiveCutter(fem::TetMesh& mesh,
                                            std::span<const fem::Vec3> current_positions,
                                            double snap_threshold, HullCutting hull,
-                                           ShortcutMode shortcuts)
+                                           ShortcutMode shortcuts, FaceRule faces)
     : mesh_(mesh),
       grid_(mesh, current_positions.empty() ? mesh.rest_positions() : current_positions),
       grid_at_rest_(current_positions.empty()),
@@ -27,10 +27,16 @@ NonProgressiveCutter::NonProgressiveCutter(fem::TetMesh& mesh,
       original_surface_(mesh.surface_node_flags()),
       snap_threshold_(snap_threshold),
       hull_cutting_(hull),
-      shortcuts_(shortcuts) {
+      shortcuts_(shortcuts),
+      faces_(faces) {
   if (!(snap_threshold >= 0.0 && snap_threshold < 0.5))
     throw std::invalid_argument("NonProgressiveCutter: snap threshold " +
                                 std::to_string(snap_threshold) + " is not in [0, 0.5)");
+  // Everywhere-progressive cutting would put midpoints on faces without a vertex on the surface,
+  // which core tets and snapped patterns share: not built.
+  if (faces == FaceRule::chord_midpoint && hull != HullCutting::progressive)
+    throw std::invalid_argument(
+        "NonProgressiveCutter: face rule chord-midpoint is built for the hybrid's progressive hull only");
 }
 
 std::vector<EdgeCrossing> NonProgressiveCutter::crossings() const {
@@ -203,10 +209,13 @@ void NonProgressiveCutter::apply(const std::vector<Plan>& plans, CutStepReport& 
       continue;
     }
     std::vector<fem::TetId> pieces{plan.ordinary};
+    // A symmetric hull tet ends with its SS pattern, unless it was a shortcut.
+    PatternFamily family = PatternFamily::mes;
     if (plan.waiting >= 0) {
       const WaitingTet& tet = waiting_.at(plan.waiting);
       if (tet.progressive && catalog.at(plan.from).state.cut_edges != 0)
         ++counters.temporary_deletions;  // its temporary SS sub-tets give way to the end pattern
+      if (tet.progressive && is_symmetric(plan.nodes)) family = PatternFamily::ss;
       pieces = tet.pieces;
       for (fem::TetId t : pieces) waiting_of_piece_.erase(t);
       waiting_.erase(plan.waiting);
@@ -214,12 +223,14 @@ void NonProgressiveCutter::apply(const std::vector<Plan>& plans, CutStepReport& 
     if (phase == CutPhase::start) continue;  // withdrawn before any edge was cut: still whole
     if (plan.waiting < 0 && is_progressive(plan.nodes)) {
       // A progressive tet from start to end within one step: MES at once.
-      if (shortcuts_ == ShortcutMode::on)
+      if (shortcuts_ == ShortcutMode::on) {
         ++counters.shortcuts;
-      else
+      } else {
         counters.transitions += static_cast<int>(machine_.shortest_transitions(plan.from, plan.to)->size());
+        if (is_symmetric(plan.nodes)) family = PatternFamily::ss;
+      }
     }
-    cut_now.push_back({plan.nodes, plan.to, pieces});
+    cut_now.push_back({plan.nodes, plan.to, pieces, family});
   }
 
   // 1b. A crack through a face between two progressive tets must open there: a core tet holding
@@ -299,25 +310,22 @@ void NonProgressiveCutter::apply(const std::vector<Plan>& plans, CutStepReport& 
   for (int key : relabel) {
     CutTet tet = unopened_.at(key);
     unopened_.erase(key);
-    tet.pieces = replace(tet.pieces, mes_pieces(tet.nodes, tet.state, report), report);
+    tet.pieces = replace(tet.pieces, cut_pieces(tet, report), report);
     keep_if_unopened(tet);
   }
   // 4. The tets the blade has left: their MES pattern (points joined where a tet still waits).
   for (CutTet& tet : cut_now) {
-    tet.pieces = replace(tet.pieces, mes_pieces(tet.nodes, tet.state, report), report);
+    tet.pieces = replace(tet.pieces, cut_pieces(tet, report), report);
     keep_if_unopened(tet);
   }
   // 5. Hull tets of the hybrid under a new SS pattern, then waiting core tets split where cut
   // neighbours split their edges and hull neighbours their faces.
   for (int key : hull_rebuild) {
     WaitingTet& tet = waiting_.at(key);
-    const SubdivisionPattern& pattern = ss_pattern(catalog.at(tet.state).state, tet.nodes);
-    std::vector<fem::TetNodes> pieces;
-    for (const auto& sub_tet : pattern.tets) {
-      fem::TetNodes ids{};
-      for (std::size_t k = 0; k < 4; ++k) ids[k] = node_for(mesh_node(sub_tet[k], tet.nodes), report);
-      pieces.push_back(ids);
-    }
+    derived_.release_centres(tet.nodes);
+    const auto node_of = [&](const MeshPatternNode& node) { return node_for(node, report); };
+    const std::vector<fem::TetNodes> pieces =
+        derived_.sub_tets(progressive_pattern(tet.nodes, tet.state), tet.nodes, node_of, mesh_, grid_, report.change);
     if (pieces.size() == 1 && pieces.front() == tet.nodes && tet.pieces.size() == 1 &&
         mesh_.tet(tet.pieces.front()) == tet.nodes)
       continue;  // still whole (a notch within one face)
@@ -326,9 +334,14 @@ void NonProgressiveCutter::apply(const std::vector<Plan>& plans, CutStepReport& 
   }
   refine_waiting_tets(report);
   release_finished_tets();
-  report.counters.points_moved_inside = detail::keep_front_tets_positive(mesh_, grid_, front_nodes_, report);
-  report.counters.points_moved_inside +=
-      detail::keep_edge_point_tets_positive(mesh_, grid_, edge_parameter_, edge_copies_, &joined_, report);
+  // The centres with the fronts before positivity is judged; the placement repairs move derived
+  // nodes with the points they move.
+  derived_.follow_change(report.change, mesh_, grid_, false);
+  report.counters.points_moved_inside =
+      detail::keep_front_tets_positive(mesh_, grid_, front_nodes_, report, &derived_);
+  report.counters.points_moved_inside += detail::keep_edge_point_tets_positive(
+      mesh_, grid_, edge_parameter_, edge_copies_, &joined_, report, &derived_);
+  derived_.follow_change(report.change, mesh_, grid_, true);
 
   report.counters.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
@@ -383,15 +396,43 @@ bool NonProgressiveCutter::is_progressive(std::span<const fem::NodeId> nodes) co
          (hull_cutting_ == HullCutting::progressive && is_hull(nodes));
 }
 
+bool NonProgressiveCutter::is_symmetric(const fem::TetNodes& nodes) const {
+  return faces_ == FaceRule::chord_midpoint && is_hull(nodes);
+}
+
+std::uint8_t NonProgressiveCutter::bisected_faces(const fem::TetNodes& nodes) const {
+  std::uint8_t faces = 0;
+  for (int v = 0; v < 4; ++v)
+    if (is_hull(std::span(&nodes[static_cast<std::size_t>(v)], 1)))
+      faces = static_cast<std::uint8_t>(faces | (kAllFaces & ~(1u << v)));  // every face but v's opposite
+  return faces;
+}
+
+const SubdivisionPattern& NonProgressiveCutter::progressive_pattern(const fem::TetNodes& nodes,
+                                                                     StateId state) const {
+  const CutState& cut = machine_.catalog().at(state).state;
+  if (is_symmetric(nodes)) return ss_pattern(cut, nodes, FaceRule::chord_midpoint, bisected_faces(nodes));
+  return ss_pattern(cut, nodes);
+}
+
+const SubdivisionPattern& NonProgressiveCutter::end_pattern(const fem::TetNodes& nodes, StateId end_state,
+                                                             PatternFamily family) const {
+  const CutState& cut = machine_.catalog().at(end_state).state;
+  if (is_symmetric(nodes)) return pattern(family, cut, nodes, FaceRule::chord_midpoint, bisected_faces(nodes));
+  if (family != PatternFamily::mes)
+    throw std::logic_error("NonProgressiveCutter: an SS end pattern for " + detail::tet_text(nodes) +
+                           ", which is not a symmetric hull tet");
+  return mes_pattern(cut, nodes);
+}
+
 // The front nodes the hull tets' SS patterns use: made where new, moved with the blade where they
 // exist, dropped where no hull tet uses them any more (left unused, as ProgressiveCutter does).
 void NonProgressiveCutter::update_hull_fronts(const std::map<fem::FaceKey, detail::FrontPoint>& fronts,
                                               CutStepReport& report) {
-  const StateCatalog& catalog = machine_.catalog();
   std::set<fem::FaceKey> needed;
   for (const auto& [key, tet] : waiting_) {
     if (!tet.progressive) continue;
-    for (const auto& sub_tet : ss_pattern(catalog.at(tet.state).state, tet.nodes).tets)
+    for (const auto& sub_tet : progressive_pattern(tet.nodes, tet.state).tets)
       for (const PatternNode& node : sub_tet)
         if (node.kind == PatternNodeKind::face_point) needed.insert(mesh_node(node, tet.nodes).face);
   }
@@ -627,22 +668,22 @@ void NonProgressiveCutter::decide_snaps(const std::vector<CutTet>& cut_now,
 
     // The tets around z: cut ones (records of this cut and tets cut now) get the snapped
     // pattern, the others keep their nodes with z moved.
-    std::vector<std::pair<fem::TetNodes, bool>> around;  // nodes, cut
+    std::vector<std::pair<fem::TetNodes, const CutTet*>> around;  // nodes, the cut tet (or null)
     std::vector<OpeningPrediction::TrackedTet> cut_around;  // the cut ones, for the manifold check
     std::set<fem::TetId> pieces_of_cut;
     const auto note_cut = [&](const CutTet& tet) {
       if (!std::count(tet.nodes.begin(), tet.nodes.end(), z)) return;
-      around.emplace_back(tet.nodes, true);
-      cut_around.push_back({tet.nodes, tet.state, OpeningPrediction::Pattern::cut, tet.pieces});
+      around.emplace_back(tet.nodes, &tet);
+      cut_around.push_back({tet.nodes, tet.state, OpeningPrediction::Pattern::cut, tet.pieces, tet.family});
       pieces_of_cut.insert(tet.pieces.begin(), tet.pieces.end());
     };
     for (const auto& [key, tet] : unopened_) note_cut(tet);
     for (const CutTet& tet : cut_now) note_cut(tet);
     for (fem::TetId t : mesh_.tets_of_node(z))
-      if (!pieces_of_cut.count(t)) around.emplace_back(mesh_.tet(t), false);
+      if (!pieces_of_cut.count(t)) around.emplace_back(mesh_.tet(t), nullptr);
     // A cut tet whose other three vertices are on the cut already would be flat with z there.
     const bool flattens = std::any_of(around.begin(), around.end(), [&](const auto& tet) {
-      return tet.second && std::count_if(tet.first.begin(), tet.first.end(), [&](fem::NodeId n) {
+      return tet.second != nullptr && std::count_if(tet.first.begin(), tet.first.end(), [&](fem::NodeId n) {
                              return n != z && snapped_.count(n) > 0;
                            }) == 3;
     });
@@ -664,7 +705,7 @@ void NonProgressiveCutter::decide_snaps(const std::vector<CutTet>& cut_now,
         const auto positions = pattern_positions(nodes, shape, edge_parameter_, moved, moved_to);
         const fem::TetQuality whole = fem::tet_quality(positions[0], positions[1], positions[2], positions[3]);
         double sub_volume = 0.0;
-        for (const auto& c : cut ? sub_tet_corners(nodes, positions)
+        for (const auto& c : cut ? sub_tet_corners(*cut, positions)
                                  : std::vector<std::array<fem::Vec3, 4>>{
                                        {positions[0], positions[1], positions[2], positions[3]}}) {
           const fem::TetQuality q = fem::tet_quality(c[0], c[1], c[2], c[3]);
@@ -728,10 +769,9 @@ void NonProgressiveCutter::decide_snaps(const std::vector<CutTet>& cut_now,
   }
 }
 
-// The corners of the sub-tets a cut tet gets (snapped pattern if a vertex is snapped, else its MES
-// pattern), at `positions` (pattern_positions' layout).
 std::vector<std::array<fem::Vec3, 4>> NonProgressiveCutter::sub_tet_corners(
-    const fem::TetNodes& nodes, const std::array<fem::Vec3, 10>& positions) const {
+    const CutTet& tet, const std::array<fem::Vec3, 10>& positions) const {
+  const fem::TetNodes& nodes = tet.nodes;
   std::vector<std::array<fem::Vec3, 4>> tets;
   const bool snapped = std::any_of(nodes.begin(), nodes.end(), [&](fem::NodeId n) { return snapped_.count(n); });
   if (snapped) {
@@ -747,76 +787,134 @@ std::vector<std::array<fem::Vec3, 4>> NonProgressiveCutter::sub_tet_corners(
       }
       tets.push_back(corners);
     }
+    // The chords a symmetric hull tet bisects (cut_pieces), by position: both sides' copies of an
+    // edge point lie at one place, and a sub-tet holds one side's.
+    for (const ChordHalf& half : snapped_chord_halves(nodes)) {
+      const auto place = [&](const MeshPatternNode& end) {
+        const auto [a, b] = end.edge.nodes;
+        const int la = static_cast<int>(std::find(nodes.begin(), nodes.end(), a) - nodes.begin());
+        const int lb = static_cast<int>(std::find(nodes.begin(), nodes.end(), b) - nodes.begin());
+        return positions[static_cast<std::size_t>(4 + local_edge(la, lb))];
+      };
+      const fem::Vec3 a = place(half.ends[0]), b = place(half.ends[1]);
+      detail::bisect_tets(tets, a, b, fem::Vec3(0.5 * (a + b)));
+    }
     return tets;
   }
-  CutState cut;
-  for (int e = 0; e < 6; ++e)
-    if (edge_parameter_.count(fem::edge_key_of(nodes, e)))
-      cut.cut_edges = static_cast<std::uint8_t>(cut.cut_edges | 1u << e);
-  for (const auto& sub_tet : mes_pattern(cut, nodes).tets) {
+  // Its end pattern; face midpoints and centres at the mean of their parents (edge points).
+  const SubdivisionPattern& pattern = end_pattern(nodes, tet.state, tet.family);
+  const auto cut_point = [&](const PatternNode& node) -> fem::Vec3 {
+    if (node.kind == PatternNodeKind::vertex) return positions[static_cast<std::size_t>(node.a)];
+    if (node.kind == PatternNodeKind::edge_point) return positions[static_cast<std::size_t>(4 + node.edge())];
+    // A face point: a partial cut does not snap.
+    throw std::logic_error("NonProgressiveCutter::sub_tet_corners: no place for " + to_string(node));
+  };
+  const auto place = [&](const PatternNode& node) -> fem::Vec3 {
+    for (const DerivedNode& derived : pattern.derived)
+      if (derived.node == node) {
+        fem::Vec3 mean = fem::Vec3::Zero();
+        for (const PatternNode& parent : derived.parents) mean += cut_point(parent);
+        return mean / static_cast<double>(derived.parents.size());
+      }
+    return cut_point(node);
+  };
+  for (const auto& sub_tet : pattern.tets) {
     std::array<fem::Vec3, 4> corners;
-    for (std::size_t k = 0; k < 4; ++k) {
-      const PatternNode& node = sub_tet[k];
-      corners[k] = node.kind == PatternNodeKind::edge_point
-                       ? positions[static_cast<std::size_t>(4 + node.edge())]
-                       : positions[static_cast<std::size_t>(node.a)];
-    }
+    for (std::size_t k = 0; k < 4; ++k) corners[k] = place(sub_tet[k]);
     tets.push_back(corners);
   }
   return tets;
 }
 
-std::vector<std::array<MeshPatternNode, 4>> NonProgressiveCutter::cut_pattern(
-    const fem::TetNodes& nodes, StateId end_state) const {
+bool NonProgressiveCutter::has_snapped_vertex(const fem::TetNodes& nodes) const {
+  return std::any_of(nodes.begin(), nodes.end(), [&](fem::NodeId n) { return snapped_.count(n) > 0; });
+}
+
+std::vector<std::array<MeshPatternNode, 4>> NonProgressiveCutter::snapped_pattern(const fem::TetNodes& nodes) const {
   std::vector<std::array<MeshPatternNode, 4>> tets;
-  if (std::any_of(nodes.begin(), nodes.end(), [&](fem::NodeId n) { return snapped_.count(n); })) {
-    const auto positions = pattern_positions(nodes, mesh_.rest_positions(), edge_parameter_,
-                                             fem::kInvalidNode, fem::Vec3::Zero());
-    const SnappedCutPattern pattern =
-        snapped_cut_pattern(nodes, sides_of(nodes), std::span<const fem::Vec3, 10>(positions));
-    for (const auto& sub_tet : pattern.tets) {
-      std::array<MeshPatternNode, 4> named;
-      for (std::size_t k = 0; k < 4; ++k) {
-        const SnappedNode& node = sub_tet[k];
-        const fem::NodeId a = nodes[static_cast<std::size_t>(node.a)];
-        switch (node.kind) {
-          case SnappedNodeKind::vertex:
-            named[k] = {PatternNodeKind::vertex, a, {}, {}};
-            break;
-          case SnappedNodeKind::vertex_on_cut:
-            // The copy for the side its crossed edges lead to; z itself on its own side.
-            named[k] = {PatternNodeKind::vertex,
-                        is_crossed(a, nodes[static_cast<std::size_t>(node.b)]) ? snapped_copy_.at(a) : a,
-                        {}, {}};
-            break;
-          case SnappedNodeKind::edge_point:
-            named[k] = {PatternNodeKind::edge_point, a,
-                        fem::make_edge_key(a, nodes[static_cast<std::size_t>(node.b)]), {}};
-            break;
-        }
-      }
-      tets.push_back(named);
-    }
-    return tets;
-  }
-  for (const auto& sub_tet : mes_pattern(machine_.catalog().at(end_state).state, nodes).tets) {
+  const auto positions = pattern_positions(nodes, mesh_.rest_positions(), edge_parameter_,
+                                           fem::kInvalidNode, fem::Vec3::Zero());
+  const SnappedCutPattern pattern =
+      snapped_cut_pattern(nodes, sides_of(nodes), std::span<const fem::Vec3, 10>(positions));
+  for (const auto& sub_tet : pattern.tets) {
     std::array<MeshPatternNode, 4> named;
-    for (std::size_t k = 0; k < 4; ++k) named[k] = mesh_node(sub_tet[k], nodes);
+    for (std::size_t k = 0; k < 4; ++k) {
+      const SnappedNode& node = sub_tet[k];
+      const fem::NodeId a = nodes[static_cast<std::size_t>(node.a)];
+      switch (node.kind) {
+        case SnappedNodeKind::vertex:
+          named[k] = {PatternNodeKind::vertex, a, {}, {}};
+          break;
+        case SnappedNodeKind::vertex_on_cut:
+          // The copy for the side its crossed edges lead to; z itself on its own side.
+          named[k] = {PatternNodeKind::vertex,
+                      is_crossed(a, nodes[static_cast<std::size_t>(node.b)]) ? snapped_copy_.at(a) : a,
+                      {}, {}};
+          break;
+        case SnappedNodeKind::edge_point:
+          named[k] = {PatternNodeKind::edge_point, a,
+                      fem::make_edge_key(a, nodes[static_cast<std::size_t>(node.b)]), {}};
+          break;
+      }
+    }
     tets.push_back(named);
   }
   return tets;
 }
 
-std::vector<fem::TetNodes> NonProgressiveCutter::mes_pieces(const fem::TetNodes& nodes,
-                                                            StateId end_state,
-                                                            CutStepReport& report) {
-  std::vector<fem::TetNodes> pieces;
-  for (const auto& sub_tet : cut_pattern(nodes, end_state)) {
-    fem::TetNodes ids{};
-    for (std::size_t k = 0; k < 4; ++k) ids[k] = node_for(sub_tet[k], report);
-    pieces.push_back(ids);
+std::vector<NonProgressiveCutter::ChordHalf> NonProgressiveCutter::snapped_chord_halves(
+    const fem::TetNodes& nodes) const {
+  std::vector<ChordHalf> halves;
+  if (!is_symmetric(nodes)) return halves;
+  const std::uint8_t bisected = bisected_faces(nodes);
+  const auto has_point = [&](int a, int b) {
+    const fem::EdgeKey edge = fem::make_edge_key(nodes[static_cast<std::size_t>(a)], nodes[static_cast<std::size_t>(b)]);
+    return edge_parameter_.count(edge) > 0 && !cut_at_vertex_.count(edge);
+  };
+  for (int f = 0; f < 4; ++f) {
+    if ((bisected >> f & 1u) == 0) continue;
+    std::array<int, 3> face{};
+    for (int v = 0, k = 0; v < 4; ++v)
+      if (v != f) face[static_cast<std::size_t>(k++)] = v;
+    for (int k = 0; k < 3; ++k) {
+      const int c = face[static_cast<std::size_t>(k)], p = face[static_cast<std::size_t>((k + 1) % 3)],
+                q = face[static_cast<std::size_t>((k + 2) % 3)];
+      if (!has_point(c, p) || !has_point(c, q) || has_point(p, q)) continue;
+      const auto id = [&](int v) { return nodes[static_cast<std::size_t>(v)]; };
+      const fem::FaceKey key = fem::face_key_of(nodes, f);
+      const fem::EdgeKey cp = fem::make_edge_key(id(c), id(p)), cq = fem::make_edge_key(id(c), id(q));
+      const auto copy = [&](int side, const fem::EdgeKey& edge) {
+        return MeshPatternNode{PatternNodeKind::edge_point, id(side), edge, {}};
+      };
+      const auto midpoint = [&](fem::NodeId side) {
+        return MeshPatternNode{PatternNodeKind::face_midpoint, side, {}, key};
+      };
+      halves.push_back({{copy(c, cp), copy(c, cq)}, midpoint(id(c))});
+      halves.push_back({{copy(p, cp), copy(q, cq)}, midpoint(std::min(id(p), id(q)))});
+    }
   }
-  return pieces;
+  return halves;
+}
+
+std::vector<fem::TetNodes> NonProgressiveCutter::cut_pieces(const CutTet& tet, CutStepReport& report) {
+  std::vector<fem::TetNodes> pieces;
+  derived_.release_centres(tet.nodes);  // its old pattern's, if it had any
+  if (has_snapped_vertex(tet.nodes)) {
+    for (const auto& sub_tet : snapped_pattern(tet.nodes)) {
+      fem::TetNodes ids{};
+      for (std::size_t k = 0; k < 4; ++k) ids[k] = node_for(sub_tet[k], report);
+      pieces.push_back(ids);
+    }
+    // A symmetric hull tet bisects its bisected faces' chords as its neighbours there do.
+    for (const ChordHalf& half : snapped_chord_halves(tet.nodes)) {
+      const std::array<fem::NodeId, 2> ends{node_for(half.ends[0], report), node_for(half.ends[1], report)};
+      detail::bisect_tets(pieces, ends[0], ends[1], derived_.make(half.midpoint, ends, mesh_, grid_, report.change));
+    }
+    return pieces;
+  }
+  const auto node_of = [&](const MeshPatternNode& node) { return node_for(node, report); };
+  return derived_.sub_tets(end_pattern(tet.nodes, tet.state, tet.family), tet.nodes, node_of, mesh_, grid_,
+                           report.change);
 }
 
 std::vector<fem::TetId> NonProgressiveCutter::replace(const std::vector<fem::TetId>& old_pieces,
@@ -861,10 +959,7 @@ fem::NodeId NonProgressiveCutter::node_for(const MeshPatternNode& node, CutStepR
       break;
     case PatternNodeKind::face_midpoint:
     case PatternNodeKind::centre:
-      // Its patterns use FaceRule::quad_diagonal (cutter_variant.h): no symmetric subdivision.
-      throw std::logic_error("NonProgressiveCutter: no symmetric-subdivision node (" +
-                             std::string(node.kind == PatternNodeKind::centre ? "centre" : "face midpoint") +
-                             ") in its patterns");
+      throw std::logic_error("NonProgressiveCutter::node_for: derived nodes are named by DerivedNodes::sub_tets");
   }
   const bool opened = opened_.count(node.edge) > 0;
   if (opened) {

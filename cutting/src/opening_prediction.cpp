@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "cut_geometry.h"
 #include "softcut/cutting/edge_refinement.h"
 #include "softcut/cutting/subdivision_pattern.h"
 
@@ -38,9 +39,9 @@ NonProgressiveCutter::OpeningPrediction::OpeningPrediction(const NonProgressiveC
   };
   std::vector<TrackedTet> tracked;
   for (const CutTet& tet : cut_now)
-    if (is_near(tet.nodes)) tracked.push_back({tet.nodes, tet.state, Pattern::cut, tet.pieces});
+    if (is_near(tet.nodes)) tracked.push_back({tet.nodes, tet.state, Pattern::cut, tet.pieces, tet.family});
   for (const auto& [key, tet] : cutter.unopened_)
-    if (is_near(tet.nodes)) tracked.push_back({tet.nodes, tet.state, Pattern::cut, tet.pieces});
+    if (is_near(tet.nodes)) tracked.push_back({tet.nodes, tet.state, Pattern::cut, tet.pieces, tet.family});
   for (const auto& [key, tet] : cutter.waiting_)
     if (is_near(tet.nodes))
       tracked.push_back({tet.nodes, tet.state, tet.progressive ? Pattern::progressive : Pattern::waiting_core,
@@ -79,9 +80,9 @@ bool NonProgressiveCutter::OpeningPrediction::in_mesh(fem::NodeId node) const {
   return node < static_cast<fem::NodeId>(cutter_.mesh_.num_nodes());
 }
 
-fem::NodeId NonProgressiveCutter::OpeningPrediction::new_id(const fem::EdgeKey& edge) {
-  const fem::NodeId id = first_new_id_ + static_cast<fem::NodeId>(new_edge_of_.size());
-  new_edge_of_.push_back(edge);
+fem::NodeId NonProgressiveCutter::OpeningPrediction::new_id(const NewNodePlace& place) {
+  const fem::NodeId id = first_new_id_ + static_cast<fem::NodeId>(new_node_places_.size());
+  new_node_places_.push_back(place);
   return id;
 }
 
@@ -96,10 +97,7 @@ fem::NodeId NonProgressiveCutter::OpeningPrediction::node_of(const MeshPatternNo
       break;
     case PatternNodeKind::face_midpoint:
     case PatternNodeKind::centre:
-      // Its patterns use FaceRule::quad_diagonal (cutter_variant.h): no symmetric subdivision.
-      throw std::logic_error("NonProgressiveCutter: no symmetric-subdivision node (" +
-                             std::string(node.kind == PatternNodeKind::centre ? "centre" : "face midpoint") +
-                             ") in its patterns");
+      throw std::logic_error("OpeningPrediction::node_of: derived nodes are named by resolve()");
   }
   const fem::EdgeKey& edge = node.edge;
   if (!cutter_.opened_.count(edge) && !trial.opening.count(edge)) return joined_node(edge, trial);
@@ -109,15 +107,62 @@ fem::NodeId NonProgressiveCutter::OpeningPrediction::node_of(const MeshPatternNo
   if (const auto joined = cutter_.joined_.find(edge); joined != cutter_.joined_.end() && node.vertex == edge.nodes[0])
     return joined->second;
   const auto [it, made] = trial.new_copies.try_emplace({edge, node.vertex}, 0);
-  if (made) it->second = new_id(edge);
+  if (made) it->second = new_id({edge});
   return it->second;
 }
 
 fem::NodeId NonProgressiveCutter::OpeningPrediction::joined_node(const fem::EdgeKey& edge, Trial& trial) {
   if (const auto joined = cutter_.joined_.find(edge); joined != cutter_.joined_.end()) return joined->second;
   const auto [it, made] = trial.new_joined.try_emplace(edge, 0);
-  if (made) it->second = new_id(edge);
+  if (made) it->second = new_id({edge});
   return it->second;
+}
+
+// A derived node is the one the cutter has over the same parents, or a new one (a provisional id
+// per name).
+fem::NodeId NonProgressiveCutter::OpeningPrediction::derived_node(const MeshPatternNode& key,
+                                                                  std::span<const fem::NodeId> parents, int index,
+                                                                  Trial& trial) {
+  if (const fem::NodeId id = cutter_.derived_.find(key, parents); id != fem::kInvalidNode) return id;
+  const bool midpoint = key.kind == PatternNodeKind::face_midpoint;
+  const DerivedName name{key.kind, midpoint ? key.face : fem::FaceKey{}, midpoint ? fem::TetNodes{} : key.tet,
+                         DerivedNodes::parent_key(parents)};
+  const auto [it, made] = trial.new_derived.try_emplace(name, 0);
+  if (made) {
+    NewNodePlace place;
+    if (midpoint)
+      place.face = key.face;
+    else
+      place.tracked = index;
+    it->second = new_id(place);
+  }
+  return it->second;
+}
+
+// As DerivedNodes::sub_tets.
+std::vector<fem::TetNodes> NonProgressiveCutter::OpeningPrediction::resolve(const SubdivisionPattern& pattern,
+                                                                            int index, Trial& trial) {
+  const fem::TetNodes& tet = tets_[static_cast<std::size_t>(index)].nodes;
+  std::vector<std::pair<PatternNode, fem::NodeId>> derived;
+  std::vector<fem::NodeId> parents;
+  for (const DerivedNode& node : pattern.derived) {
+    parents.clear();
+    for (const PatternNode& parent : node.parents) parents.push_back(node_of(mesh_node(parent, tet), trial));
+    derived.emplace_back(node.node, derived_node(mesh_node(node.node, tet), parents, index, trial));
+  }
+  std::vector<fem::TetNodes> pieces;
+  for (const auto& sub_tet : pattern.tets) {
+    fem::TetNodes ids{};
+    for (std::size_t k = 0; k < 4; ++k) {
+      const PatternNode& corner = sub_tet[k];
+      if (corner.kind == PatternNodeKind::face_midpoint || corner.kind == PatternNodeKind::centre)
+        ids[k] = std::find_if(derived.begin(), derived.end(), [&](const auto& d) { return d.first == corner; })->second;
+      else
+        ids[k] = node_of(mesh_node(corner, tet), trial);
+    }
+    pieces.push_back(ids);
+  }
+  return pieces;
 }
 
 // A waiting core tet is refined at the joined points of its cut edges that exist after the step
@@ -133,18 +178,22 @@ const std::vector<fem::TetNodes>& NonProgressiveCutter::OpeningPrediction::piece
   const CutState& state = cutter_.machine_.catalog().at(tet.state).state;
   switch (tet.pattern) {
     case Pattern::cut:
-      for (const auto& sub_tet : cutter_.cut_pattern(tet.nodes, tet.state)) {
+      if (!cutter_.has_snapped_vertex(tet.nodes)) {
+        pieces = resolve(cutter_.end_pattern(tet.nodes, tet.state, tet.family), index, trial);
+        break;
+      }
+      for (const auto& sub_tet : cutter_.snapped_pattern(tet.nodes)) {
         fem::TetNodes ids{};
         for (std::size_t k = 0; k < 4; ++k) ids[k] = node_of(sub_tet[k], trial);
         pieces.push_back(ids);
       }
+      for (const ChordHalf& half : cutter_.snapped_chord_halves(tet.nodes)) {
+        const std::array<fem::NodeId, 2> ends{node_of(half.ends[0], trial), node_of(half.ends[1], trial)};
+        detail::bisect_tets(pieces, ends[0], ends[1], derived_node(half.midpoint, ends, index, trial));
+      }
       break;
     case Pattern::progressive:
-      for (const auto& sub_tet : ss_pattern(state, tet.nodes).tets) {
-        fem::TetNodes ids{};
-        for (std::size_t k = 0; k < 4; ++k) ids[k] = node_of(mesh_node(sub_tet[k], tet.nodes), trial);
-        pieces.push_back(ids);
-      }
+      pieces = resolve(cutter_.progressive_pattern(tet.nodes, tet.state), index, trial);
       break;
     case Pattern::waiting_core: {
       std::vector<EdgeSplit> splits;
@@ -173,7 +222,13 @@ std::vector<int> NonProgressiveCutter::OpeningPrediction::tracked_around(fem::No
       around.insert(around.end(), found->second.begin(), found->second.end());
   };
   if (node >= first_new_id_) {
-    add_all(tets_of_edge_, new_edge_of_[static_cast<std::size_t>(node - first_new_id_)]);
+    const NewNodePlace& place = new_node_places_[static_cast<std::size_t>(node - first_new_id_)];
+    if (place.tracked >= 0)
+      around.push_back(place.tracked);
+    else if (place.face.nodes[0] != fem::kInvalidNode)
+      add_all(tets_of_face_, place.face);
+    else
+      add_all(tets_of_edge_, place.edge);
   } else if (node == provisional_copy_) {
     add_all(tets_of_vertex_, snapping_);
   } else {
@@ -251,7 +306,7 @@ int NonProgressiveCutter::OpeningPrediction::defects_at(fem::NodeId node, Trial&
 
 int NonProgressiveCutter::OpeningPrediction::defects(const std::set<fem::EdgeKey>& opening,
                                                      const std::set<fem::EdgeKey>& region) {
-  Trial trial{opening, {}, {}, {}};
+  Trial trial{opening, {}, {}, {}, {}};
   std::vector<fem::NodeId> nodes;
   for (const fem::EdgeKey& edge : region) {
     const auto around = tets_of_edge_.find(edge);
@@ -270,7 +325,7 @@ int NonProgressiveCutter::OpeningPrediction::defects(const std::set<fem::EdgeKey
 
 int NonProgressiveCutter::OpeningPrediction::defects_at_nodes(const std::set<fem::EdgeKey>& opening,
                                                               const std::vector<fem::NodeId>& nodes) {
-  Trial trial{opening, {}, {}, {}};
+  Trial trial{opening, {}, {}, {}, {}};
   int count = 0;
   for (fem::NodeId node : nodes) count += defects_at(node, trial);
   return count;

@@ -17,6 +17,8 @@
 #include <array>
 #include <map>
 #include <set>
+#include <span>
+#include <tuple>
 #include <unordered_map>
 #include <unordered_set>
 #include <vector>
@@ -33,6 +35,7 @@ class NonProgressiveCutter::OpeningPrediction {
     StateId state = -1;
     Pattern pattern = Pattern::cut;
     std::vector<fem::TetId> pieces;  // in the mesh now
+    PatternFamily family = PatternFamily::mes;  // of a cut tet's end pattern (CutTet::family)
   };
 
   // The tets the step tracks (the tets cut now, the cut tets with points still joined, and the
@@ -54,19 +57,35 @@ class NonProgressiveCutter::OpeningPrediction {
   int defects_at_nodes(const std::set<fem::EdgeKey>& opening, const std::vector<fem::NodeId>& nodes);
 
  private:
+  // A derived node by what names it in DerivedNodes: kind, face (midpoint) or sorted tet (centre),
+  // sorted parents.
+  using DerivedName = std::tuple<PatternNodeKind, fem::FaceKey, fem::TetNodes, std::array<fem::NodeId, 3>>;
   // One prediction: the openings tried, the provisional ids of the nodes they would create, and
   // the sub-tets built so far.
   struct Trial {
     const std::set<fem::EdgeKey>& opening;
     std::map<std::pair<fem::EdgeKey, fem::NodeId>, fem::NodeId> new_copies;
     std::map<fem::EdgeKey, fem::NodeId> new_joined;
+    std::map<DerivedName, fem::NodeId> new_derived;
     std::unordered_map<int, std::vector<fem::TetNodes>> pieces;  // per tracked tet
+  };
+  // Where a node the edit would create lies, to find the tracked tets around it: on an edge (an
+  // edge point), a face (a face midpoint) or inside one tracked tet (a centre).
+  struct NewNodePlace {
+    fem::EdgeKey edge{{fem::kInvalidNode, fem::kInvalidNode}};
+    fem::FaceKey face{{fem::kInvalidNode, fem::kInvalidNode, fem::kInvalidNode}};
+    int tracked = -1;
   };
 
   void index(std::vector<TrackedTet> tracked);
   bool in_mesh(fem::NodeId node) const;
-  fem::NodeId new_id(const fem::EdgeKey& edge);
+  fem::NodeId new_id(const NewNodePlace& place);
   fem::NodeId node_of(const MeshPatternNode& node, Trial& trial);
+  // The derived node `key` over `parents` in tracked tet `index`'s prediction.
+  fem::NodeId derived_node(const MeshPatternNode& key, std::span<const fem::NodeId> parents, int index,
+                           Trial& trial);
+  // `pattern`'s sub-tets on tracked tet `index` in predicted node ids, derived nodes included.
+  std::vector<fem::TetNodes> resolve(const SubdivisionPattern& pattern, int index, Trial& trial);
   fem::NodeId joined_node(const fem::EdgeKey& edge, Trial& trial);
   bool has_joined_point_after(const fem::EdgeKey& edge) const;
   const std::vector<fem::TetNodes>& pieces_of(int tracked, Trial& trial);
@@ -83,7 +102,7 @@ class NonProgressiveCutter::OpeningPrediction {
   std::unordered_map<fem::EdgeKey, std::vector<int>, fem::EdgeKeyHash> tets_of_edge_;
   std::unordered_map<fem::FaceKey, std::vector<int>, fem::FaceKeyHash> tets_of_face_;
   std::unordered_map<fem::NodeId, fem::FaceKey> face_of_front_;
-  std::vector<fem::EdgeKey> new_edge_of_;  // of the provisional ids, from first_new_id_ on
+  std::vector<NewNodePlace> new_node_places_;  // of the provisional ids, from first_new_id_ on
   fem::NodeId snapping_ = fem::kInvalidNode;
   fem::NodeId provisional_copy_ = fem::kInvalidNode;
 };

@@ -207,7 +207,7 @@ fem::NodeId ProgressiveCutter::node_for(const MeshPatternNode& node, CutStepRepo
       return front_nodes_.at(node.face);
     case PatternNodeKind::face_midpoint:
     case PatternNodeKind::centre:
-      return derived_.find(node);  // made by make_derived_nodes before the sub-tets
+      throw std::logic_error("ProgressiveCutter::node_for: derived nodes are named by DerivedNodes::sub_tets");
     case PatternNodeKind::edge_point:
       break;
   }
@@ -226,18 +226,6 @@ fem::NodeId ProgressiveCutter::node_for(const MeshPatternNode& node, CutStepRepo
                                      {1 - t, t, 0.0},
                                      node.vertex});
   return id;
-}
-
-void ProgressiveCutter::make_derived_nodes(const SubdivisionPattern& pattern, const fem::TetNodes& tet,
-                                           CutStepReport& report) {
-  for (const DerivedNode& derived : pattern.derived) {
-    const MeshPatternNode key = mesh_node(derived.node, tet);
-    // A face midpoint is shared with the face's other tet; a centre is new with each subdivision.
-    if (key.kind == PatternNodeKind::face_midpoint && derived_.find(key) != fem::kInvalidNode) continue;
-    std::vector<fem::NodeId> parents;
-    for (const PatternNode& parent : derived.parents) parents.push_back(node_for(mesh_node(parent, tet), report));
-    derived_.make(key, parents, mesh_, grid_, report.change);
-  }
 }
 
 void ProgressiveCutter::apply(const std::vector<Change>& changes, CutStepReport& report,
@@ -284,11 +272,8 @@ void ProgressiveCutter::apply(const std::vector<Change>& changes, CutStepReport&
         ++counters.tets_removed;
       }
       derived_.release_centres(change.nodes);
-      make_derived_nodes(next, change.nodes, report);
-      for (const auto& sub_tet : next.tets) {
-        fem::TetNodes ids{};
-        for (std::size_t k = 0; k < 4; ++k)
-          ids[k] = node_for(mesh_node(sub_tet[k], change.nodes), report);
+      const auto node_of = [&](const MeshPatternNode& node) { return node_for(node, report); };
+      for (const fem::TetNodes& ids : derived_.sub_tets(next, change.nodes, node_of, mesh_, grid_, report.change)) {
         const fem::TetId added = mesh_.add_tet(ids);
         grid_.insert(added, ids);
         report.change.added_tets.push_back(added);

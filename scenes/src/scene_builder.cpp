@@ -162,7 +162,8 @@ std::unique_ptr<coupling::Simulation> build_simulation(const Scene& scene) {
             cutting::FaceRule::chord_midpoint)
       throw InputError(source_of(scene), "cutter.face_rule",
                        "the symmetric patterns (chord-midpoint) are built only for progressive-ss and "
-                       "progressive-ss-shortcut without snapping, not for '" + variant + "' with snap threshold " +
+                       "progressive-ss-shortcut without snapping and for hybrid, not for '" + variant +
+                           "' with snap threshold " +
                            std::to_string(spec.snap_threshold) + "; use quad-diagonal (e.g. --set cutter.face_rule=quad-diagonal)");
     coupling::CutterSetup cutter;
     cutter.variant = variant;

@@ -161,7 +161,7 @@ TEST_F(RunCommand, SnappingForAVariantThatCannotSnapIsBadInputNamingIt) {
 }
 
 TEST_F(RunCommand, SymmetricPatternsForAVariantWithoutThemAreBadInputNamingTheKey) {
-  expect_kidney_run_refused("--set cutter.face_rule=chord-midpoint",
+  expect_kidney_run_refused("--set cutter.variant=mes --set cutter.face_rule=chord-midpoint",
                             "cutter.face_rule: the symmetric patterns (chord-midpoint) are built only for");
   expect_kidney_run_refused("--set cutter.face_rule=midpoints", "cutter.face_rule");
 }

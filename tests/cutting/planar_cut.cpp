@@ -109,7 +109,7 @@ SubdividedMesh subdivide(const fem::TetMesh& mesh, const std::vector<fem::TetId>
                          const PlanarCutData& data, PatternFamily family, bool tool_inside,
                          FaceRule faces) {
   return subdivide(mesh, tets, data,
-                   std::vector<TetTreatment>(tets.size(), {family, tool_inside, faces}));
+                   std::vector<TetTreatment>(tets.size(), {family, tool_inside, faces, kAllFaces}));
 }
 
 SubdividedMesh subdivide(const fem::TetMesh& mesh, const std::vector<fem::TetId>& tets,
@@ -157,7 +157,7 @@ SubdividedMesh subdivide(const fem::TetMesh& mesh, const std::vector<fem::TetId>
   });
   for (std::size_t i = 0; i < tets.size(); ++i) {
     const fem::TetNodes& nodes = mesh.tet(tets[i]);
-    const auto [family, tool_inside, faces] = treatments[i];
+    const auto [family, tool_inside, faces, bisected_faces] = treatments[i];
     const CutState state = labelled_state(nodes, data, tool_inside);
     result.states.push_back(state);
     if (phase_of(state) ==
@@ -166,7 +166,7 @@ SubdividedMesh subdivide(const fem::TetMesh& mesh, const std::vector<fem::TetId>
       result.sub_tet_counts.push_back(1);
       continue;
     }
-    const SubdivisionPattern& sub = cutting::pattern(family, state, nodes, faces);
+    const SubdivisionPattern& sub = cutting::pattern(family, state, nodes, faces, bisected_faces);
     for (const DerivedNode& derived : sub.derived) {
       const MeshPatternNode key = mesh_node(derived.node, nodes);
       if (derived_nodes.count(key)) continue;  // a midpoint the face's other tet made

@@ -73,6 +73,7 @@ struct TetTreatment {
   PatternFamily family = PatternFamily::mes;
   bool tool_inside = false;
   FaceRule faces = FaceRule::quad_diagonal;
+  std::uint8_t bisected_faces = kAllFaces;  // local faces bisecting their chords (chord_midpoint)
 };
 SubdividedMesh subdivide(const fem::TetMesh& mesh, const std::vector<fem::TetId>& tets,
                          const PlanarCutData& data, const std::vector<TetTreatment>& treatments);

@@ -217,26 +217,31 @@ std::set<std::array<MeshPatternNode, 3>> triangles_on_face(const SubdivisionPatt
 
 TEST(SubdivisionPattern, FaceSplitDependsOnlyOnTheFaceForEveryStatePairIdOrderAndFaceRule) {
   const StateCatalog catalog;
-  // Key: face rule, global face data (sorted ids, cut edges as global keys, front point
-  // present); value: the triangles seen for it. Every tet of every state, family and id order
-  // must agree (MES and SS tets under one rule conform).
-  std::map<std::tuple<FaceRule, fem::FaceKey, std::set<fem::EdgeKey>, bool>,
+  // Key: face rule, whether the face bisects its chord, global face data (sorted ids, cut edges
+  // as global keys, front point present); value: the triangles seen for it. Every tet of every
+  // state, family, id order and set of bisected faces (the other faces' choice) must agree (MES
+  // and SS tets under one rule conform, also where a cutter bisects some faces only: the hybrid).
+  std::map<std::tuple<FaceRule, bool, fem::FaceKey, std::set<fem::EdgeKey>, bool>,
            std::set<std::array<MeshPatternNode, 3>>>
       split_of_face;
+  std::vector<std::pair<FaceRule, std::uint8_t>> rules{{FaceRule::quad_diagonal, 0}};
+  for (std::uint8_t bisected = 0; bisected <= kAllFaces; ++bisected)
+    rules.emplace_back(FaceRule::chord_midpoint, bisected);
   int comparisons = 0;
   for (const LabelledState& labelled : catalog.states()) {
     if (phase_of(labelled.state) == CutPhase::start) continue;
     if (labelled.state.cut_edge_count() == 0) continue;  // 0x01 keeps the tet whole
     for (const fem::TetNodes& ids : all_id_orders())
-      for (const FaceRule faces : kFaceRules)
+      for (const auto& [faces, bisected_faces] : rules)
       for (PatternFamily family : {PatternFamily::mes, PatternFamily::ss}) {
         if (family == PatternFamily::mes && phase_of(labelled.state) == CutPhase::cutting) continue;
-        const SubdivisionPattern p = pattern(family, labelled.state, ids, faces);
+        const SubdivisionPattern& p = pattern(family, labelled.state, ids, faces, bisected_faces);
         for (int f = 0; f < kTetFaceCount; ++f) {
           std::set<fem::EdgeKey> cut;
           for (int e : edges_of_face(f))
             if (labelled.state.edge_is_cut(e)) cut.insert(fem::edge_key_of(ids, e));
-          const auto key = std::tuple(faces, fem::face_key_of(ids, f), cut,
+          const bool bisected = faces == FaceRule::chord_midpoint && (bisected_faces >> f & 1u) != 0;
+          const auto key = std::tuple(faces, bisected, fem::face_key_of(ids, f), cut,
                                       labelled.state.front_points[static_cast<std::size_t>(f)] > 0);
           const auto triangles = triangles_on_face(p, ids, f);
           const auto [it, inserted] = split_of_face.emplace(key, triangles);
@@ -245,14 +250,14 @@ TEST(SubdivisionPattern, FaceSplitDependsOnlyOnTheFaceForEveryStatePairIdOrderAn
             ASSERT_EQ(it->second, triangles) << "face " << f << " of " << to_string(labelled.state);
           }
           // Whole; a triangle and a quad (its chord bisected: 2 + 3); a fan of 4.
-          const std::size_t chord = faces == FaceRule::chord_midpoint ? 5 : 3;
+          const std::size_t chord = bisected ? 5 : 3;
           const std::size_t expected = cut.empty() ? 1 : cut.size() == 2 ? chord : 4;
           EXPECT_EQ(triangles.size(), expected)
               << "face " << f << " of " << to_string(labelled.state);
         }
       }
   }
-  EXPECT_GT(comparisons, 2000);
+  EXPECT_GT(comparisons, 30000);
 }
 
 // Nodes added in a shuffled order, so the global ids rank the corners in every possible way.
@@ -389,6 +394,32 @@ TEST(SubdivisionPattern, FaceSharingPairPlanarCutsConform) {
         const SubdividedMesh result = testing::subdivide(mesh, both, data, treatments);
         expect_valid_subdivision(mesh, result, "mixed " + to_string(faces) + " trial " + std::to_string(trial));
       }
+    // The hybrid's interface (NonProgressiveCutter): a random set of the five nodes is on the
+    // original surface; a tet holding one is a hull tet (symmetric SS with the blade inside or at
+    // its end, or an MES shortcut) bisecting the faces that hold one, a tet holding none is a core
+    // tet (MES, nothing bisected).
+    const int surface = std::uniform_int_distribution<int>(0, 31)(random);
+    const auto on_surface = [&](fem::NodeId n) { return (surface >> n & 1) != 0; };
+    for (const auto& [hull_family, hull_inside] :
+         {std::pair{PatternFamily::ss, true}, std::pair{PatternFamily::ss, false},
+          std::pair{PatternFamily::mes, false}}) {
+      std::vector<testing::TetTreatment> treatments;
+      std::string context = "hybrid surface " + std::to_string(surface) + " hull " + to_string(hull_family) +
+                            (hull_inside ? " inside" : "") + " trial " + std::to_string(trial);
+      for (fem::TetId t : both) {
+        const fem::TetNodes& nodes = mesh.tet(t);
+        std::uint8_t bisected = 0;
+        for (int f = 0; f < kTetFaceCount; ++f)
+          for (int k = 0; k < 4; ++k)
+            if (k != f && on_surface(nodes[static_cast<std::size_t>(k)])) bisected = static_cast<std::uint8_t>(bisected | 1u << f);
+        if (bisected == 0)
+          treatments.push_back({PatternFamily::mes, false, FaceRule::chord_midpoint, 0});
+        else
+          treatments.push_back({hull_family, hull_inside, FaceRule::chord_midpoint, bisected});
+        context += " mask " + std::to_string(bisected);
+      }
+      expect_valid_subdivision(mesh, testing::subdivide(mesh, both, data, treatments), context);
+    }
   }
   RecordProperty("samples", samples);
   EXPECT_GE(samples, 3000);
@@ -414,6 +445,14 @@ TEST(SubdivisionPattern, BadInputIsRejectedWithAMessage) {
   EXPECT_EQ(parse_face_rule(to_string(FaceRule::chord_midpoint)), FaceRule::chord_midpoint);
   EXPECT_THROW(PatternNode::face_midpoint(2, 2), std::invalid_argument);  // vertex 2 is off face 2
   EXPECT_EQ(quad_diagonal_vertex(9, 4), 4);
+  // A tet has four faces: a fifth bit is no set of bisected faces.
+  const CutState corner{0b000111, {}, false};
+  EXPECT_THROW(mes_pattern(corner, ids, FaceRule::chord_midpoint, 0b10000), std::invalid_argument);
+  EXPECT_THROW(canonical_pattern(PatternFamily::ss, corner, {0, 1, 2, 3}, FaceRule::chord_midpoint, 0x20),
+               std::invalid_argument);
+  // No face bisected: symmetric SS still cones from its centres, MES is the minimal pattern.
+  EXPECT_EQ(mes_pattern(corner, ids, FaceRule::chord_midpoint, 0).tets, mes_pattern(corner, ids).tets);
+  EXPECT_GT(ss_pattern(corner, ids, FaceRule::chord_midpoint, 0).tets.size(), mes_pattern(corner, ids).tets.size());
 }
 
 }  // namespace

@@ -6,8 +6,8 @@
 //   progressive-ss           ProgressiveCutter, shortcuts off
 //   progressive-ss-shortcut  ProgressiveCutter, shortcuts on
 //   hybrid                   NonProgressiveCutter with HullCutting::progressive: the paper's
-//                            hybrid, the hull progressive, the core non-progressive (README
-//                            "Hybrid"); snapping in the core
+//                            hybrid, the hull progressive (symmetric SS), the core
+//                            non-progressive (README "Hybrid"); snapping in the core
 //   mes                      NonProgressiveCutter: every tet cut once with its MES pattern after
 //                            the blade has left it (README "Non-progressive")
 //   element-deletion         ElementDeletionCutter (the baseline)
@@ -51,9 +51,9 @@ class Cutter {
   // a threshold outside [0, 0.5).
   //
   // `faces` chooses the patterns (subdivision_pattern.h, FaceRule): chord_midpoint is the paper's
-  // symmetric subdivision, built for the progressive variants without snapping, and their default;
-  // quad_diagonal the minimal patterns, every other variant's only rule. std::invalid_argument for
-  // chord_midpoint elsewhere.
+  // symmetric subdivision, built for the progressive variants without snapping and for the
+  // hybrid's hull, and their default; quad_diagonal the minimal patterns, every other variant's
+  // only rule. std::invalid_argument for chord_midpoint elsewhere.
   Cutter(CutterVariant variant, fem::TetMesh& mesh,
          std::span<const fem::Vec3> current_positions = {}, double snap_threshold = 0.0,
          std::optional<FaceRule> faces = std::nullopt);

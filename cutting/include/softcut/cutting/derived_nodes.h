@@ -9,12 +9,16 @@
 // No derived node is a parent: a midpoint is the mean of two edge-point copies, a centre of two
 // front nodes or of edge-point copies, so one pass in id order places them all.
 
+#include <algorithm>
+#include <array>
 #include <map>
 #include <span>
+#include <stdexcept>
 #include <unordered_map>
 #include <vector>
 
 #include "softcut/cutting/pattern_node.h"
+#include "softcut/cutting/subdivision_pattern.h"
 #include "softcut/cutting/topology_change.h"
 #include "softcut/cutting/tracking_grid.h"
 #include "softcut/fem/tet_mesh.h"
@@ -23,17 +27,30 @@ namespace softcut::cutting {
 
 class DerivedNodes {
  public:
-  // The node made for `key` (a face midpoint or a centre), or fem::kInvalidNode.
-  fem::NodeId find(const MeshPatternNode& key) const;
+  // The node of `key` (a face midpoint or a centre, its face or tet; the side in key.vertex is not
+  // part of the name) over `parents`, or fem::kInvalidNode. A derived node is named by where it
+  // lies and by its parents' node ids, not by its side: where the parents of two sides are the
+  // same nodes (edge points the non-progressive cutter keeps joined while a tet around their edge
+  // waits) the two sides share one node, and it parts when a parent is duplicated, as the edge
+  // points do.
+  fem::NodeId find(const MeshPatternNode& key, std::span<const fem::NodeId> parents) const;
 
-  // Makes `key`'s node at the mean of `parents` (2 or 3 existing nodes) in the rest shape of
-  // `mesh` and the current shape of `grid`, listed in change.new_nodes. A centre takes, where it
-  // can, a node its tet released (release_centres): that node moves to the new mean and is listed
-  // in change.moved_nodes, so a tet subdivided again leaves no unused centre behind (not a node
-  // made in this change: a new node's parents must be older). Throws std::invalid_argument for a
-  // key of another kind or a wrong parent count.
-  fem::NodeId make(const MeshPatternNode& key, const std::vector<fem::NodeId>& parents,
+  // The node of `key` over `parents` (2 or 3 existing nodes): found, or made at their mean in the
+  // rest shape of `mesh` and the current shape of `grid` and listed in change.new_nodes. A new
+  // centre takes, where it can, a node its tet released (release_centres): that node moves to the
+  // new mean and is listed in change.moved_nodes, so a tet subdivided again leaves no unused
+  // centre behind (not a node made in this change: a new node's parents must be older). Throws
+  // std::invalid_argument for a key of another kind or a wrong parent count.
+  fem::NodeId make(const MeshPatternNode& key, std::span<const fem::NodeId> parents,
                    fem::TetMesh& mesh, TrackingGrid& grid, TopologyChange& change);
+
+  // The sub-tets of `pattern` on `tet` in mesh nodes: its derived nodes first (make, over parents
+  // named by `node_for`), then every other corner through `node_for` (a callable taking a
+  // MeshPatternNode of kind vertex, edge point or face point and returning its node).
+  template <class NodeFor>
+  std::vector<fem::TetNodes> sub_tets(const SubdivisionPattern& pattern, const fem::TetNodes& tet,
+                                      NodeFor&& node_for, fem::TetMesh& mesh, TrackingGrid& grid,
+                                      TopologyChange& change);
 
   // The tet (its nodes, any order) is subdivided again: its centres, whose sub-tets are gone,
   // follow nothing any more and may be taken by the next centres made for it.
@@ -53,12 +70,26 @@ class DerivedNodes {
 
   bool empty() const { return derivation_.empty(); }
 
+  // The parents (at most 3) as they enter a derived node's name: sorted, padded with kInvalidNode.
+  static std::array<fem::NodeId, 3> parent_key(std::span<const fem::NodeId> parents);
+
  private:
+  // Kind, face (midpoint) or sorted tet (centre), sorted parents padded with kInvalidNode.
+  struct Key {
+    PatternNodeKind kind = PatternNodeKind::centre;
+    fem::FaceKey face{{fem::kInvalidNode, fem::kInvalidNode, fem::kInvalidNode}};
+    fem::TetNodes tet{fem::kInvalidNode, fem::kInvalidNode, fem::kInvalidNode, fem::kInvalidNode};
+    std::array<fem::NodeId, 3> parents{fem::kInvalidNode, fem::kInvalidNode, fem::kInvalidNode};
+
+    friend auto operator<=>(const Key&, const Key&) = default;
+  };
   struct Derivation {
     std::vector<fem::NodeId> parents;
     PatternNodeKind kind = PatternNodeKind::centre;
     fem::NodeId side = fem::kInvalidNode;
   };
+  // Throws std::invalid_argument for a key of another kind or a wrong parent count.
+  static Key key_of(const MeshPatternNode& node, std::span<const fem::NodeId> parents);
   // The node's place and its CutNode record (equal weights over its parents).
   CutNode placed(fem::NodeId node, const Derivation& derivation, const fem::TetMesh& mesh,
                  std::span<const fem::Vec3> current, fem::Vec3& rest_out, fem::Vec3& current_out) const;
@@ -68,11 +99,44 @@ class DerivedNodes {
   // A centre `sorted_tet` released that this change did not make, or kInvalidNode.
   fem::NodeId take_spare_centre(const fem::TetNodes& sorted_tet, const TopologyChange& change);
 
-  std::map<MeshPatternNode, fem::NodeId> node_of_;
+  std::map<Key, fem::NodeId> node_of_;
   std::unordered_map<fem::NodeId, Derivation> derivation_;
   std::unordered_multimap<fem::NodeId, fem::NodeId> derived_from_;  // parent -> derived node
-  std::map<fem::TetNodes, std::vector<MeshPatternNode>> centres_of_tet_;  // keys in node_of_
+  std::map<fem::TetNodes, std::vector<Key>> centres_of_tet_;  // keys in node_of_
   std::map<fem::TetNodes, std::vector<fem::NodeId>> spare_centres_;  // released, by sorted tet
 };
+
+template <class NodeFor>
+std::vector<fem::TetNodes> DerivedNodes::sub_tets(const SubdivisionPattern& pattern, const fem::TetNodes& tet,
+                                                  NodeFor&& node_for, fem::TetMesh& mesh, TrackingGrid& grid,
+                                                  TopologyChange& change) {
+  std::vector<std::pair<PatternNode, fem::NodeId>> derived;  // a handful: a linear search
+  std::vector<fem::NodeId> parents;
+  for (const DerivedNode& node : pattern.derived) {
+    parents.clear();
+    for (const PatternNode& parent : node.parents) parents.push_back(node_for(mesh_node(parent, tet)));
+    derived.emplace_back(node.node, make(mesh_node(node.node, tet), parents, mesh, grid, change));
+  }
+  std::vector<fem::TetNodes> result;
+  result.reserve(pattern.tets.size());
+  for (const auto& sub_tet : pattern.tets) {
+    fem::TetNodes ids{};
+    for (std::size_t k = 0; k < 4; ++k) {
+      const PatternNode& corner = sub_tet[k];
+      if (corner.kind == PatternNodeKind::face_midpoint || corner.kind == PatternNodeKind::centre) {
+        const auto found = std::find_if(derived.begin(), derived.end(),
+                                        [&](const auto& made) { return made.first == corner; });
+        if (found == derived.end())
+          throw std::logic_error("DerivedNodes::sub_tets: the pattern uses " + to_string(corner) +
+                                 " without deriving it");
+        ids[k] = found->second;
+      } else {
+        ids[k] = node_for(mesh_node(corner, tet));
+      }
+    }
+    result.push_back(ids);
+  }
+  return result;
+}
 
 }  // namespace softcut::cutting

@@ -35,6 +35,16 @@
 // A blade that later comes back into a tet around a snapped, duplicated vertex is refused
 // (std::runtime_error, mesh untouched): a monotone blade path never does.
 //
+// Symmetric subdivision in the hybrid's hull (FaceRule::chord_midpoint, subdivision_pattern.h;
+// README "Hybrid"): a hull tet takes the symmetric SS patterns, while the blade is in it and at its
+// end (an MES pattern with bisected chords if it was a shortcut), and bisects the chords of its
+// faces with a vertex on the original surface only. Only hull tets hold such faces, so a core tet
+// never meets a face midpoint and its MES, its waiting refinement and its snapping stay as they
+// are; a hull tet around a snapped core vertex takes the snapped pattern with the chords of its
+// bisected faces bisected (snapped_chord_halves), as the tets beyond them split them. Face midpoints and centres are derived nodes
+// (derived_nodes.h) named by their parents' node ids: over joined edge points a midpoint or centre
+// is one node for both sides, and it parts when they open.
+//
 // Limits: as ProgressiveCutter (a tet left in a state no pattern has is refused with
 // std::runtime_error and the mesh untouched; the tip of a short blade cuts down to its path,
 // cut_trail.h, and tets along that path wait until withdraw()), and a blade crossing a cut whose
@@ -50,9 +60,11 @@
 
 #include "softcut/cutting/blade.h"
 #include "softcut/cutting/cut_trail.h"
+#include "softcut/cutting/derived_nodes.h"
 #include "softcut/cutting/incision.h"
 #include "softcut/cutting/progressive_cutter.h"
 #include "softcut/cutting/state_machine.h"
+#include "softcut/cutting/subdivision_pattern.h"
 #include "softcut/cutting/topology_change.h"
 #include "softcut/cutting/tracking_grid.h"
 #include "softcut/fem/tet_mesh.h"
@@ -82,11 +94,14 @@ class NonProgressiveCutter {
   // Throws std::invalid_argument for a snap threshold outside [0, 0.5).
   // `shortcuts`: how a progressive tet cut from start to end within one step is counted (a
   // shortcut, or the transitions of its shortest path); its pattern is the end's MES either way.
+  // `faces`: chord_midpoint is built for HullCutting::progressive (the hybrid's hull in symmetric
+  // subdivision); std::invalid_argument otherwise.
   explicit NonProgressiveCutter(fem::TetMesh& mesh,
                                 std::span<const fem::Vec3> current_positions = {},
                                 double snap_threshold = 0.0,
                                 HullCutting hull = HullCutting::non_progressive,
-                                ShortcutMode shortcuts = ShortcutMode::on);
+                                ShortcutMode shortcuts = ShortcutMode::on,
+                                FaceRule faces = FaceRule::quad_diagonal);
 
   // Mean ratio below which a snap may not push a tet (unless it was already lower): Sandia's
   // krino uses 0.2 for the same decision.
@@ -128,6 +143,9 @@ class NonProgressiveCutter {
     fem::TetNodes nodes{};
     StateId state = -1;  // an end state
     std::vector<fem::TetId> pieces;
+    // Its end pattern: ss for a symmetric hull tet that got there through transitions (its SS end
+    // pattern), mes otherwise.
+    PatternFamily family = PatternFamily::mes;
   };
 
   // What a step (or withdraw) does to one original tet, decided before any edit.
@@ -159,12 +177,23 @@ class NonProgressiveCutter {
   std::vector<fem::TetId> replace(const std::vector<fem::TetId>& old_pieces,
                                   const std::vector<fem::TetNodes>& new_pieces,
                                   CutStepReport& report);
-  std::vector<fem::TetNodes> mes_pieces(const fem::TetNodes& nodes, StateId end_state,
-                                        CutStepReport& report);
-  // The sub-tets a cut tet gets, named by mesh data (edge points not yet resolved to nodes): the
-  // snapped pattern if one of its vertices snapped, else the MES pattern of its end state.
-  std::vector<std::array<MeshPatternNode, 4>> cut_pattern(const fem::TetNodes& nodes,
-                                                          StateId end_state) const;
+  // The sub-tets a cut tet gets in mesh nodes (made where new): the snapped pattern if one of its
+  // vertices snapped, else its end pattern.
+  std::vector<fem::TetNodes> cut_pieces(const CutTet& tet, CutStepReport& report);
+  // Whether a vertex of the tet snapped (its cut takes snapped_cut_pattern.h).
+  bool has_snapped_vertex(const fem::TetNodes& nodes) const;
+  // The snapped pattern of a cut tet, named by mesh data (edge points not yet resolved to nodes).
+  std::vector<std::array<MeshPatternNode, 4>> snapped_pattern(const fem::TetNodes& nodes) const;
+  // The end pattern of a cut tet without a snapped vertex: `family`'s pattern of its end state
+  // under the tet's face rule.
+  const SubdivisionPattern& end_pattern(const fem::TetNodes& nodes, StateId end_state,
+                                        PatternFamily family) const;
+  // The SS pattern of a progressive tet the blade is in.
+  const SubdivisionPattern& progressive_pattern(const fem::TetNodes& nodes, StateId state) const;
+  // A hull tet under symmetric subdivision (FaceRule::chord_midpoint).
+  bool is_symmetric(const fem::TetNodes& nodes) const;
+  // Its local faces with a vertex on the original surface: those that bisect their chords.
+  std::uint8_t bisected_faces(const fem::TetNodes& nodes) const;
   // Of the edge points that may open this step, those that open now: all of them unless that
   // would pinch the crack (opening_order.cpp; README "Non-progressive").
   std::set<fem::EdgeKey> manifold_openings(const std::set<fem::EdgeKey>& candidates,
@@ -172,9 +201,19 @@ class NonProgressiveCutter {
                                            CutStepReport& report) const;
   bool has_joined_edge(const fem::TetNodes& nodes, StateId state) const;
   bool is_crossed(fem::NodeId a, fem::NodeId b) const;
-  std::vector<std::array<fem::Vec3, 4>> sub_tet_corners(
-      const fem::TetNodes& nodes, const std::array<fem::Vec3, 10>& positions) const;
+  // The corners of the sub-tets a cut tet gets (snapped pattern if a vertex is snapped, else its
+  // end pattern), at `positions` (pattern_positions' layout).
+  std::vector<std::array<fem::Vec3, 4>> sub_tet_corners(const CutTet& tet,
+                                                        const std::array<fem::Vec3, 10>& positions) const;
   std::array<int, 4> sides_of(const fem::TetNodes& nodes) const;
+  // One side of a chord a symmetric hull tet bisects: its two edge-point copies and the midpoint.
+  struct ChordHalf {
+    std::array<MeshPatternNode, 2> ends;
+    MeshPatternNode midpoint;
+  };
+  // The chords of the bisected faces of a symmetric hull tet with a snapped vertex: the snapped
+  // pattern (no face midpoints of its own) is bisected there as the tets beyond those faces are.
+  std::vector<ChordHalf> snapped_chord_halves(const fem::TetNodes& nodes) const;
   void decide_snaps(const std::vector<CutTet>& cut_now, const std::set<fem::EdgeKey>& opening,
                     std::set<int>& relabel, CutStepReport& report);
   void keep_if_unopened(const CutTet& tet);
@@ -205,6 +244,8 @@ class NonProgressiveCutter {
   double snap_threshold_ = 0.0;
   HullCutting hull_cutting_ = HullCutting::non_progressive;
   ShortcutMode shortcuts_ = ShortcutMode::on;
+  FaceRule faces_ = FaceRule::quad_diagonal;
+  DerivedNodes derived_;  // face midpoints and centres of the symmetric hull tets
   // Snap candidates: vertex -> crossed edges at it and the crossing's distance from it (fraction).
   std::map<fem::NodeId, std::vector<std::pair<fem::EdgeKey, double>>> snap_candidates_;
   std::set<fem::NodeId> snapped_;                  // vertices on the cut

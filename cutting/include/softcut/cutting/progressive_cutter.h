@@ -151,11 +151,8 @@ class ProgressiveCutter {
   bool is_hull(std::span<const fem::NodeId> nodes) const;
   void apply(const std::vector<Change>& changes, CutStepReport& report,
              std::chrono::steady_clock::time_point start_time);
+  // A vertex, edge-point copy or front node (derived nodes: DerivedNodes::sub_tets).
   fem::NodeId node_for(const MeshPatternNode& node, CutStepReport& report);
-  // Makes the pattern's face midpoints (once per face and side) and centres (new for each
-  // subdivision of `tet`), after their parents.
-  void make_derived_nodes(const SubdivisionPattern& pattern, const fem::TetNodes& tet,
-                          CutStepReport& report);
 
   fem::TetMesh& mesh_;
   TrackingGrid grid_;  // over the current positions of the last step

@@ -20,8 +20,11 @@
 //     corner triangle and the quad's triangle on the chord in two;
 //   - a face with one edge point and one face point is a fan of 4 triangles from the face point
 //     (the arc from the edge point to the face point is a slit: the edge point's two copies).
-// Every pattern of one cutter uses the same face rule, so an SS tet (hull) and an MES tet (core,
-// or a shortcut) sharing a face still conform. The lower-id rule also keeps every prism of
+// Under FaceRule::chord_midpoint a tet may bisect the chords of some faces only (`bisected_faces`,
+// bit f for local face f): a cutter that decides it by the face's own nodes (the hybrid bisects
+// the faces with a vertex on the original surface, which only hull tets hold) keeps the two tets
+// of a face agreeing, so an SS tet (hull) and an MES tet (core, or a shortcut) sharing a face
+// still conform. A face whose chord is not bisected is split as under quad_diagonal. The lower-id rule also keeps every prism of
 // patterns A and B splittable into 3 tets: a prism's lowest vertex lies on two of its quads and
 // takes both their diagonals.
 //
@@ -36,6 +39,8 @@
 //                   (of two opposite ones for class B). The centre lies inside the tet, so every
 //                   cone tet is positive whatever the shape of the cut. MES patterns keep their
 //                   minimal interior and only bisect their chords (a shortcut beside SS tets).
+//                   With `bisected_faces` short of all four, the cone takes the other faces'
+//                   quad-diagonal triangles as they are.
 // The exact figures of the paper's SS patterns were not available; this is the reconstruction of
 // cutting/README.md ("Symmetric subdivision").
 
@@ -56,6 +61,9 @@ enum class PatternFamily { mes, ss };
 // How a face crossed by a chord between two edge points is split, and with it the SS topology
 // (see above).
 enum class FaceRule : std::uint8_t { quad_diagonal, chord_midpoint };
+
+// Bit f: local face f bisects its chord (FaceRule::chord_midpoint only).
+inline constexpr std::uint8_t kAllFaces = 0b1111;
 
 // A node placed at the mean of other nodes of the same pattern (face midpoints, centres).
 struct DerivedNode {
@@ -89,7 +97,8 @@ fem::NodeId quad_diagonal_vertex(fem::NodeId a, fem::NodeId b);
 // The three functions below return a reference into the process-wide table of patterns made so
 // far (filled on demand, never emptied): it stays valid for the life of the process.
 const SubdivisionPattern& mes_pattern(const CutState& end_state, const fem::TetNodes& tet,
-                               FaceRule faces = FaceRule::quad_diagonal);
+                                      FaceRule faces = FaceRule::quad_diagonal,
+                                      std::uint8_t bisected_faces = kAllFaces);
 
 // The SS pattern of a progressive state: for a cutting state the temporary sub-tets (the front
 // points move with the blade); for an end state reached through transitions, its final
@@ -98,17 +107,23 @@ const SubdivisionPattern& mes_pattern(const CutState& end_state, const fem::TetN
 // the tet on the other side of that face sees the same notch.
 // Throws std::invalid_argument for an invalid state or repeated ids.
 const SubdivisionPattern& ss_pattern(const CutState& state, const fem::TetNodes& tet,
-                              FaceRule faces = FaceRule::quad_diagonal);
+                                     FaceRule faces = FaceRule::quad_diagonal,
+                                     std::uint8_t bisected_faces = kAllFaces);
 
+// `bisected_faces` is read under FaceRule::chord_midpoint only (bits above the fourth: invalid
+// argument).
 const SubdivisionPattern& pattern(PatternFamily family, const CutState& state, const fem::TetNodes& tet,
-                           FaceRule faces = FaceRule::quad_diagonal);
+                                  FaceRule faces = FaceRule::quad_diagonal,
+                                  std::uint8_t bisected_faces = kAllFaces);
 
 // The pattern on the canonical tet of `canonical_state` (as returned by canonicalize) when the
 // canonical vertices' global ids rank as `vertex_rank` (a permutation of 0..3; lower rank = lower
-// id). This is the table the two functions above read; cutting/README.md prints it.
+// id), and the canonical faces in `bisected_faces` bisect their chords. This is the table the
+// functions above read; cutting/README.md prints it (all faces bisected).
 SubdivisionPattern canonical_pattern(PatternFamily family, const CutState& canonical_state,
                                      const std::array<int, 4>& vertex_rank,
-                                     FaceRule faces = FaceRule::quad_diagonal);
+                                     FaceRule faces = FaceRule::quad_diagonal,
+                                     std::uint8_t bisected_faces = kAllFaces);
 
 std::string to_string(PatternFamily family);
 std::string to_string(FaceRule faces);  // "quad-diagonal", "chord-midpoint"
