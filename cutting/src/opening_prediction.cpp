@@ -249,7 +249,9 @@ std::vector<int> NonProgressiveCutter::OpeningPrediction::tracked_around(fem::No
 // two boundary faces.
 int NonProgressiveCutter::OpeningPrediction::defects_at(fem::NodeId node, Trial& trial) {
   // The faces at `node`, each as its other two nodes (sorted); a boundary face is held once.
-  std::vector<std::pair<fem::NodeId, fem::NodeId>> faces;
+  // (Scratch vectors kept across calls: this runs for every node near the openings each step.)
+  std::vector<std::pair<fem::NodeId, fem::NodeId>>& faces = scratch_.faces;
+  faces.clear();
   const auto add_faces = [&](const fem::TetNodes& tet) {
     if (std::find(tet.begin(), tet.end(), node) == tet.end()) return;
     std::array<fem::NodeId, 3> others{};
@@ -267,7 +269,8 @@ int NonProgressiveCutter::OpeningPrediction::defects_at(fem::NodeId node, Trial&
   for (int index : tracked_around(node))
     for (const fem::TetNodes& piece : pieces_of(index, trial)) add_faces(piece);
   std::sort(faces.begin(), faces.end());
-  std::vector<std::pair<fem::NodeId, fem::NodeId>> link;  // the boundary faces' opposite edges
+  std::vector<std::pair<fem::NodeId, fem::NodeId>>& link = scratch_.link;  // the boundary faces' opposite edges
+  link.clear();
   for (std::size_t i = 0; i < faces.size();) {
     std::size_t j = i;
     while (j < faces.size() && faces[j] == faces[i]) ++j;
@@ -275,7 +278,8 @@ int NonProgressiveCutter::OpeningPrediction::defects_at(fem::NodeId node, Trial&
     i = j;
   }
   // Boundary faces per edge at `node` (= link edges per link node), and link components.
-  std::vector<fem::NodeId> link_nodes;
+  std::vector<fem::NodeId>& link_nodes = scratch_.link_nodes;
+  link_nodes.clear();
   for (const auto& [a, b] : link) link_nodes.insert(link_nodes.end(), {a, b});
   std::sort(link_nodes.begin(), link_nodes.end());
   int count = 0;
@@ -286,7 +290,8 @@ int NonProgressiveCutter::OpeningPrediction::defects_at(fem::NodeId node, Trial&
     i = j;
   }
   link_nodes.erase(std::unique(link_nodes.begin(), link_nodes.end()), link_nodes.end());
-  std::vector<std::size_t> parent(link_nodes.size());
+  std::vector<std::size_t>& parent = scratch_.parent;
+  parent.resize(link_nodes.size());
   for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = i;
   const auto root = [&](fem::NodeId n) {
     std::size_t i = static_cast<std::size_t>(std::lower_bound(link_nodes.begin(), link_nodes.end(), n) - link_nodes.begin());

@@ -103,6 +103,11 @@ class NonProgressiveCutter::OpeningPrediction {
   std::unordered_map<fem::FaceKey, std::vector<int>, fem::FaceKeyHash> tets_of_face_;
   std::unordered_map<fem::NodeId, fem::FaceKey> face_of_front_;
   std::vector<NewNodePlace> new_node_places_;  // of the provisional ids, from first_new_id_ on
+  struct Scratch {  // defects_at's working vectors
+    std::vector<std::pair<fem::NodeId, fem::NodeId>> faces, link;
+    std::vector<fem::NodeId> link_nodes;
+    std::vector<std::size_t> parent;
+  } scratch_;
   fem::NodeId snapping_ = fem::kInvalidNode;
   fem::NodeId provisional_copy_ = fem::kInvalidNode;
 };
