@@ -38,11 +38,10 @@ std::vector<CutterVariant> all_cutter_variants() {
   return variants;
 }
 
-FaceRule Cutter::default_face_rule(CutterVariant variant, double snap_threshold) {
-  if (variant == CutterVariant::hybrid) return FaceRule::chord_midpoint;
-  const bool progressive =
-      variant == CutterVariant::progressive_ss || variant == CutterVariant::progressive_ss_shortcut;
-  return progressive && snap_threshold == 0.0 ? FaceRule::chord_midpoint : FaceRule::quad_diagonal;
+FaceRule Cutter::default_face_rule(CutterVariant variant) {
+  const bool progressive = variant == CutterVariant::progressive_ss ||
+                           variant == CutterVariant::progressive_ss_shortcut || variant == CutterVariant::hybrid;
+  return progressive ? FaceRule::chord_midpoint : FaceRule::quad_diagonal;
 }
 
 Cutter::Cutter(CutterVariant variant, fem::TetMesh& mesh,
@@ -53,13 +52,11 @@ Cutter::Cutter(CutterVariant variant, fem::TetMesh& mesh,
     throw std::invalid_argument("cutter variant '" + std::string(to_string(variant)) +
                                 "' has no snapping (built for mes, hybrid and the progressive variants); "
                                 "snap threshold must be 0");
-  const FaceRule face_rule = faces.value_or(default_face_rule(variant, snap_threshold));
-  if (face_rule == FaceRule::chord_midpoint && default_face_rule(variant, snap_threshold) != face_rule)
+  const FaceRule face_rule = faces.value_or(default_face_rule(variant));
+  if (face_rule == FaceRule::chord_midpoint && default_face_rule(variant) != face_rule)
     throw std::invalid_argument("cutter variant '" + std::string(to_string(variant)) +
-                                "' with snap threshold " + std::to_string(snap_threshold) +
-                                " has no symmetric subdivision (face rule chord-midpoint is built for "
-                                "progressive-ss and progressive-ss-shortcut without snapping, and for hybrid); "
-                                "use quad-diagonal");
+                                "' has no symmetric subdivision (face rule chord-midpoint is built for "
+                                "progressive-ss, progressive-ss-shortcut and hybrid); use quad-diagonal");
   switch (variant) {
     case CutterVariant::progressive_ss:
     case CutterVariant::progressive_ss_shortcut: {
@@ -67,7 +64,7 @@ Cutter::Cutter(CutterVariant variant, fem::TetMesh& mesh,
           variant == CutterVariant::progressive_ss ? ShortcutMode::off : ShortcutMode::on;
       if (snap_threshold > 0.0)  // snapping is built on the non-progressive machinery
         cutter_ = std::make_unique<NonProgressiveCutter>(mesh, current_positions, snap_threshold,
-                                                         HullCutting::everywhere, shortcuts);
+                                                         HullCutting::everywhere, shortcuts, face_rule);
       else
         cutter_ = std::make_unique<ProgressiveCutter>(mesh, shortcuts, current_positions,
                                                       CoreFronts::follow, face_rule);

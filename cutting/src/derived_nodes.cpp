@@ -120,6 +120,14 @@ fem::NodeId DerivedNodes::make(const MeshPatternNode& node_key, std::span<const 
   return node;
 }
 
+void DerivedNodes::forget_all() {
+  node_of_.clear();
+  derivation_.clear();
+  derived_from_.clear();
+  centres_of_tet_.clear();
+  spare_centres_.clear();
+}
+
 CutNode DerivedNodes::place(fem::NodeId node, fem::TetMesh& mesh, TrackingGrid& grid) const {
   fem::Vec3 rest, current;
   const CutNode record = placed(node, derivation_.at(node), mesh, grid.positions(), rest, current);

@@ -32,11 +32,11 @@ NonProgressiveCutter::NonProgressiveCutter(fem::TetMesh& mesh,
   if (!(snap_threshold >= 0.0 && snap_threshold < 0.5))
     throw std::invalid_argument("NonProgressiveCutter: snap threshold " +
                                 std::to_string(snap_threshold) + " is not in [0, 0.5)");
-  // Everywhere-progressive cutting would put midpoints on faces without a vertex on the surface,
-  // which core tets and snapped patterns share: not built.
-  if (faces == FaceRule::chord_midpoint && hull != HullCutting::progressive)
+  // Without a progressive tet there is no SS pattern to make symmetric.
+  if (faces == FaceRule::chord_midpoint && hull == HullCutting::non_progressive)
     throw std::invalid_argument(
-        "NonProgressiveCutter: face rule chord-midpoint is built for the hybrid's progressive hull only");
+        "NonProgressiveCutter: face rule chord-midpoint needs progressive tets (HullCutting::progressive "
+        "or everywhere)");
 }
 
 std::vector<EdgeCrossing> NonProgressiveCutter::crossings() const {
@@ -173,6 +173,9 @@ CutStepReport NonProgressiveCutter::withdraw() {
   apply(plans, report, start_time, nullptr);
   front_nodes_.clear();  // crack tips now, no longer temporary
   last_fronts_.clear();
+  // The cut is finished (withdraw opens every point and decides every snap): its midpoints and
+  // centres are ordinary nodes now.
+  if (unopened_.empty()) derived_.forget_all();
   return report;
 }
 
@@ -397,10 +400,13 @@ bool NonProgressiveCutter::is_progressive(std::span<const fem::NodeId> nodes) co
 }
 
 bool NonProgressiveCutter::is_symmetric(const fem::TetNodes& nodes) const {
-  return faces_ == FaceRule::chord_midpoint && is_hull(nodes);
+  return faces_ == FaceRule::chord_midpoint && is_progressive(nodes);
 }
 
+// The hybrid bisects the faces with a vertex on the original surface (only hull tets have them, so
+// its core keeps MES); cutting every tet progressively bisects them all, as ProgressiveCutter does.
 std::uint8_t NonProgressiveCutter::bisected_faces(const fem::TetNodes& nodes) const {
+  if (hull_cutting_ == HullCutting::everywhere) return kAllFaces;
   std::uint8_t faces = 0;
   for (int v = 0; v < 4; ++v)
     if (is_hull(std::span(&nodes[static_cast<std::size_t>(v)], 1)))

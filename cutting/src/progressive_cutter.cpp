@@ -196,6 +196,7 @@ CutStepReport ProgressiveCutter::withdraw() {
   CutStepReport report;
   apply(changes, report, start_time);
   front_nodes_.clear();  // the front points stay as crack tips, no longer temporary
+  derived_.forget_all();
   return report;
 }
 

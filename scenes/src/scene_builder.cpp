@@ -158,13 +158,12 @@ std::unique_ptr<coupling::Simulation> build_simulation(const Scene& scene) {
       face_rule = *spec.face_rule == CutterFaceRule::chord_midpoint ? cutting::FaceRule::chord_midpoint
                                                                     : cutting::FaceRule::quad_diagonal;
     if (face_rule == cutting::FaceRule::chord_midpoint &&
-        cutting::Cutter::default_face_rule(cutting::parse_cutter_variant(variant), spec.snap_threshold) !=
+        cutting::Cutter::default_face_rule(cutting::parse_cutter_variant(variant)) !=
             cutting::FaceRule::chord_midpoint)
       throw InputError(source_of(scene), "cutter.face_rule",
-                       "the symmetric patterns (chord-midpoint) are built only for progressive-ss and "
-                       "progressive-ss-shortcut without snapping and for hybrid, not for '" + variant +
-                           "' with snap threshold " +
-                           std::to_string(spec.snap_threshold) + "; use quad-diagonal (e.g. --set cutter.face_rule=quad-diagonal)");
+                       "the symmetric patterns (chord-midpoint) are built only for progressive-ss, "
+                       "progressive-ss-shortcut and hybrid, not for '" + variant +
+                           "'; use quad-diagonal (e.g. --set cutter.face_rule=quad-diagonal)");
     coupling::CutterSetup cutter;
     cutter.variant = variant;
     cutter.snap_threshold = spec.snap_threshold;

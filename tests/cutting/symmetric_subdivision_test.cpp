@@ -209,15 +209,14 @@ TEST(DerivedNodes, SidesOverTheSameParentsShareANodeThatPartsWhenAParentIsDuplic
 // patterns; the rule is refused where it is not built (snapping, cutting every tet by the
 // non-progressive machinery).
 TEST(SymmetricSubdivision, TheProgressiveVariantsDefaultToItAndTheOthersRefuseIt) {
-  EXPECT_EQ(Cutter::default_face_rule(CutterVariant::progressive_ss, 0.0), FaceRule::chord_midpoint);
-  EXPECT_EQ(Cutter::default_face_rule(CutterVariant::progressive_ss_shortcut, 0.0), FaceRule::chord_midpoint);
-  EXPECT_EQ(Cutter::default_face_rule(CutterVariant::progressive_ss, 0.05), FaceRule::quad_diagonal);
-  EXPECT_EQ(Cutter::default_face_rule(CutterVariant::hybrid, 0.0), FaceRule::chord_midpoint);
-  EXPECT_EQ(Cutter::default_face_rule(CutterVariant::hybrid, 0.05), FaceRule::chord_midpoint);
-  EXPECT_EQ(Cutter::default_face_rule(CutterVariant::mes, 0.0), FaceRule::quad_diagonal);
+  EXPECT_EQ(Cutter::default_face_rule(CutterVariant::progressive_ss), FaceRule::chord_midpoint);
+  EXPECT_EQ(Cutter::default_face_rule(CutterVariant::progressive_ss_shortcut), FaceRule::chord_midpoint);
+  EXPECT_EQ(Cutter::default_face_rule(CutterVariant::hybrid), FaceRule::chord_midpoint);
+  EXPECT_EQ(Cutter::default_face_rule(CutterVariant::mes), FaceRule::quad_diagonal);
+  EXPECT_EQ(Cutter::default_face_rule(CutterVariant::element_deletion), FaceRule::quad_diagonal);
   fem::TetMesh mesh = box_mesh(2);
   for (const CutterVariant variant : all_cutter_variants()) {
-    const bool built = Cutter::default_face_rule(variant, 0.0) == FaceRule::chord_midpoint;
+    const bool built = Cutter::default_face_rule(variant) == FaceRule::chord_midpoint;
     if (built) {
       EXPECT_NO_THROW(Cutter(variant, mesh, {}, 0.0, FaceRule::chord_midpoint));
     } else {
@@ -226,11 +225,35 @@ TEST(SymmetricSubdivision, TheProgressiveVariantsDefaultToItAndTheOthersRefuseIt
     }
     EXPECT_NO_THROW(Cutter(variant, mesh, {}, 0.0, FaceRule::quad_diagonal)) << to_string(variant);
   }
-  EXPECT_THROW(Cutter(CutterVariant::progressive_ss, mesh, {}, 0.05, FaceRule::chord_midpoint),
-               std::invalid_argument);
+  // With snapping too (the progressive variants then cut on the non-progressive machinery); mes
+  // has no progressive tet to subdivide symmetrically.
+  EXPECT_NO_THROW(Cutter(CutterVariant::progressive_ss, mesh, {}, 0.05, FaceRule::chord_midpoint));
   EXPECT_NO_THROW(Cutter(CutterVariant::hybrid, mesh, {}, 0.05, FaceRule::chord_midpoint));
-  EXPECT_THROW(NonProgressiveCutter(mesh, {}, 0.0, HullCutting::everywhere, ShortcutMode::on, FaceRule::chord_midpoint),
-               std::invalid_argument);
+  EXPECT_THROW(Cutter(CutterVariant::mes, mesh, {}, 0.05, FaceRule::chord_midpoint), std::invalid_argument);
+  EXPECT_THROW(
+      NonProgressiveCutter(mesh, {}, 0.0, HullCutting::non_progressive, ShortcutMode::on, FaceRule::chord_midpoint),
+      std::invalid_argument);
+}
+
+// The progressive variants with snapping run on the non-progressive machinery with every tet
+// progressive; with the symmetric patterns there they bisect every face, as ProgressiveCutter
+// does. With 30 % snapping the sheared box stays valid after every step with every node where the
+// FEM puts it (the snapped tets bisect the chords opposite their snapped vertex), and ends with
+// fewer tets than without snapping and more than the minimal patterns with it.
+TEST(SymmetricSubdivision, ProgressiveVariantsWithSnappingTakeItToo) {
+  const SweepResult plain = cut_sheared_box(CutterVariant::progressive_ss_shortcut, FaceRule::chord_midpoint, 40, 6);
+  const SweepResult snapping =
+      cut_sheared_box(CutterVariant::progressive_ss_shortcut, FaceRule::chord_midpoint, 40, 6, 0.3);
+  const SweepResult minimal_snapping =
+      cut_sheared_box(CutterVariant::progressive_ss_shortcut, FaceRule::quad_diagonal, 40, 6, 0.3);
+  RecordProperty("plain_tets", static_cast<int>(plain.tets));
+  RecordProperty("snap30_tets", static_cast<int>(snapping.tets));
+  RecordProperty("snap30_snapped", snapping.snapped);
+  RecordProperty("minimal_snap30_tets", static_cast<int>(minimal_snapping.tets));
+  EXPECT_GT(snapping.snapped, 0);
+  EXPECT_GT(snapping.midpoints, 0);
+  EXPECT_LT(snapping.tets, plain.tets);
+  EXPECT_GT(snapping.tets, minimal_snapping.tets);
 }
 
 }  // namespace

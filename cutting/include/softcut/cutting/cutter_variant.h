@@ -51,15 +51,15 @@ class Cutter {
   // a threshold outside [0, 0.5).
   //
   // `faces` chooses the patterns (subdivision_pattern.h, FaceRule): chord_midpoint is the paper's
-  // symmetric subdivision, built for the progressive variants without snapping and for the
-  // hybrid's hull, and their default; quad_diagonal the minimal patterns, every other variant's
-  // only rule. std::invalid_argument for chord_midpoint elsewhere.
+  // symmetric subdivision, built for the progressive variants and the hybrid's hull (with or
+  // without snapping), and their default; quad_diagonal the minimal patterns, every other
+  // variant's only rule. std::invalid_argument for chord_midpoint elsewhere.
   Cutter(CutterVariant variant, fem::TetMesh& mesh,
          std::span<const fem::Vec3> current_positions = {}, double snap_threshold = 0.0,
          std::optional<FaceRule> faces = std::nullopt);
 
   // The face rule a variant uses when none is asked for.
-  static FaceRule default_face_rule(CutterVariant variant, double snap_threshold);
+  static FaceRule default_face_rule(CutterVariant variant);
 
   // Whether `variant` supports snapping.
   static bool snaps(CutterVariant variant) {

@@ -70,6 +70,12 @@ class DerivedNodes {
 
   bool empty() const { return derivation_.empty(); }
 
+  // The cut is finished (the blade withdrawn): its derived nodes are ordinary nodes from now on,
+  // which follow nothing. A later cut may move their parents (a snap of a crossing second cut moves
+  // an edge point of the first onto its cut), and the first cut's tets, finished, must not move with
+  // it.
+  void forget_all();
+
   // The parents (at most 3) as they enter a derived node's name: sorted, padded with kInvalidNode.
   static std::array<fem::NodeId, 3> parent_key(std::span<const fem::NodeId> parents);
 

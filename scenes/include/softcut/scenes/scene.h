@@ -42,10 +42,9 @@
 //                               hybrid | element-deletion | nearest-node,
 //                               "snap_threshold": in [0, 0.5) as a fraction of edge length,
 //                               "face_rule": "chord-midpoint" (the paper's symmetric SS patterns;
-//                                         the default of progressive-ss and -shortcut without
-//                                         snapping and of hybrid (its hull), and built only for
-//                                         them) | "quad-diagonal" (the minimal patterns; every
-//                                         other variant's),
+//                                         the default of progressive-ss, -shortcut and hybrid
+//                                         (its hull), and built only for them) | "quad-diagonal"
+//                                         (the minimal patterns; every other variant's),
 //                               "shape": "rest" (default) | "current": the shape the blade cuts,
 //                               "blade"*: {"points"*: [[..], [..], ...]}  the cutting edge, a
 //                                         polyline in the blade frame, no zero-length segment,
