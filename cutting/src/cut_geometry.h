@@ -80,15 +80,15 @@ void bisect_tets(std::vector<std::array<Corner, 4>>& tets, const Corner& a, cons
   std::vector<std::array<Corner, 4>> before;
   before.swap(tets);
   for (const auto& tet : before) {
-    const auto* at_a = std::find(tet.begin(), tet.end(), a);
-    const auto* at_b = std::find(tet.begin(), tet.end(), b);
+    const auto at_a = std::find(tet.begin(), tet.end(), a);
+    const auto at_b = std::find(tet.begin(), tet.end(), b);
     if (at_a == tet.end() || at_b == tet.end()) {
       tets.push_back(tet);
       continue;
     }
-    for (const auto* replaced : {at_a, at_b}) {
+    for (const auto replaced : {at_a, at_b}) {
       std::array<Corner, 4> half = tet;
-      half[static_cast<std::size_t>(replaced - tet.begin())] = middle;
+      half[static_cast<std::size_t>(std::distance(tet.begin(), replaced))] = middle;
       tets.push_back(half);
     }
   }

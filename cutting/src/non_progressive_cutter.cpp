@@ -225,7 +225,8 @@ void NonProgressiveCutter::apply(const std::vector<Plan>& plans, CutStepReport& 
     }
     if (phase == CutPhase::start) continue;  // withdrawn before any edge was cut: still whole
     if (plan.waiting < 0 && is_progressive(plan.nodes)) {
-      // A progressive tet from start to end within one step: MES at once.
+      // A progressive tet from start to end within one step: a shortcut (MES at once), or the
+      // transitions of its shortest path (its SS end pattern if symmetric).
       if (shortcuts_ == ShortcutMode::on) {
         ++counters.shortcuts;
       } else {
@@ -316,7 +317,7 @@ void NonProgressiveCutter::apply(const std::vector<Plan>& plans, CutStepReport& 
     tet.pieces = replace(tet.pieces, cut_pieces(tet, report), report);
     keep_if_unopened(tet);
   }
-  // 4. The tets the blade has left: their MES pattern (points joined where a tet still waits).
+  // 4. The tets the blade has left: their end pattern (points joined where a tet still waits).
   for (CutTet& tet : cut_now) {
     tet.pieces = replace(tet.pieces, cut_pieces(tet, report), report);
     keep_if_unopened(tet);
@@ -779,8 +780,7 @@ std::vector<std::array<fem::Vec3, 4>> NonProgressiveCutter::sub_tet_corners(
     const CutTet& tet, const std::array<fem::Vec3, 10>& positions) const {
   const fem::TetNodes& nodes = tet.nodes;
   std::vector<std::array<fem::Vec3, 4>> tets;
-  const bool snapped = std::any_of(nodes.begin(), nodes.end(), [&](fem::NodeId n) { return snapped_.count(n); });
-  if (snapped) {
+  if (has_snapped_vertex(nodes)) {
     const SnappedCutPattern pattern =
         snapped_cut_pattern(nodes, sides_of(nodes), std::span<const fem::Vec3, 10>(positions));
     for (const auto& sub_tet : pattern.tets) {
@@ -873,9 +873,13 @@ std::vector<NonProgressiveCutter::ChordHalf> NonProgressiveCutter::snapped_chord
   std::vector<ChordHalf> halves;
   if (!is_symmetric(nodes)) return halves;
   const std::uint8_t bisected = bisected_faces(nodes);
+  // An edge at a snapped vertex has no point (also while a snap is tried, before its crossed
+  // edges move to cut_at_vertex_).
   const auto has_point = [&](int a, int b) {
-    const fem::EdgeKey edge = fem::make_edge_key(nodes[static_cast<std::size_t>(a)], nodes[static_cast<std::size_t>(b)]);
-    return edge_parameter_.count(edge) > 0 && !cut_at_vertex_.count(edge);
+    const fem::NodeId na = nodes[static_cast<std::size_t>(a)], nb = nodes[static_cast<std::size_t>(b)];
+    const fem::EdgeKey edge = fem::make_edge_key(na, nb);
+    return edge_parameter_.count(edge) > 0 && !cut_at_vertex_.count(edge) && !snapped_.count(na) &&
+           !snapped_.count(nb);
   };
   for (int f = 0; f < 4; ++f) {
     if ((bisected >> f & 1u) == 0) continue;

@@ -155,9 +155,13 @@ std::vector<fem::TetNodes> NonProgressiveCutter::OpeningPrediction::resolve(cons
     fem::TetNodes ids{};
     for (std::size_t k = 0; k < 4; ++k) {
       const PatternNode& corner = sub_tet[k];
-      if (corner.kind == PatternNodeKind::face_midpoint || corner.kind == PatternNodeKind::centre)
-        ids[k] = std::find_if(derived.begin(), derived.end(), [&](const auto& d) { return d.first == corner; })->second;
-      else
+      if (corner.kind == PatternNodeKind::face_midpoint || corner.kind == PatternNodeKind::centre) {
+        const auto found = std::find_if(derived.begin(), derived.end(), [&](const auto& d) { return d.first == corner; });
+        if (found == derived.end())
+          throw std::logic_error("OpeningPrediction::resolve: the pattern uses " + to_string(corner) +
+                                 " without deriving it");
+        ids[k] = found->second;
+      } else
         ids[k] = node_of(mesh_node(corner, tet), trial);
     }
     pieces.push_back(ids);

@@ -206,8 +206,7 @@ TEST(DerivedNodes, SidesOverTheSameParentsShareANodeThatPartsWhenAParentIsDuplic
 }
 
 // The variants choose the rule: the progressive ones and the hybrid default to the paper's
-// patterns; the rule is refused where it is not built (snapping, cutting every tet by the
-// non-progressive machinery).
+// patterns, with or without snapping; the rule is refused where no tet is cut progressively.
 TEST(SymmetricSubdivision, TheProgressiveVariantsDefaultToItAndTheOthersRefuseIt) {
   EXPECT_EQ(Cutter::default_face_rule(CutterVariant::progressive_ss), FaceRule::chord_midpoint);
   EXPECT_EQ(Cutter::default_face_rule(CutterVariant::progressive_ss_shortcut), FaceRule::chord_midpoint);

@@ -21,7 +21,8 @@
 // A waiting tet whose edges no cut tet has split stays whole. A tet the tissue moved off the blade
 // keeps waiting (it cannot freeze into a partial class alone: its front faces are shared with
 // waiting tets that show no front). withdraw() cuts every waiting tet with the MES pattern of its
-// partial class (its front points become nodes) and opens every edge.
+// partial class (a symmetric hull tet: its SS pattern; its front points become nodes) and opens
+// every edge.
 //
 // Snapping (snap_threshold delta > 0, a fraction of the edge length; the paper uses 5 % and 15 %):
 // an edge crossed within delta of an end vertex makes that vertex a snap candidate. Once no tet
@@ -93,9 +94,10 @@ class NonProgressiveCutter {
   // `current_positions`: the deformed shape to build the grid over (empty = rest positions).
   // Throws std::invalid_argument for a snap threshold outside [0, 0.5).
   // `shortcuts`: how a progressive tet cut from start to end within one step is counted (a
-  // shortcut, or the transitions of its shortest path); its pattern is the end's MES either way.
-  // `faces`: chord_midpoint is built for HullCutting::progressive (the hybrid's hull in symmetric
-  // subdivision); std::invalid_argument otherwise.
+  // shortcut, or the transitions of its shortest path); its pattern is the end's MES either way,
+  // except under symmetric subdivision without shortcuts (the end's SS pattern).
+  // `faces`: chord_midpoint needs progressive tets (HullCutting::progressive: the hybrid's hull in
+  // symmetric subdivision; everywhere: every tet); std::invalid_argument for non_progressive.
   explicit NonProgressiveCutter(fem::TetMesh& mesh,
                                 std::span<const fem::Vec3> current_positions = {},
                                 double snap_threshold = 0.0,

@@ -23,7 +23,9 @@ namespace softcut::cutting {
 //   face point:      parents = the face's three nodes (barycentric weights), side kInvalidNode;
 //   face midpoint,   (symmetric subdivision, derived_nodes.h) parents = the 2 or 3 nodes it is
 //   centre:          the mean of (edge-point copies or front nodes), equal weights; side = the
-//                    vertex naming its side of the cut, or kInvalidNode for a joined centre.
+//                    vertex naming its side of the cut, or kInvalidNode for a joined centre
+//                    (informative only: a node two sides share over the same parents names
+//                    the side that made it).
 struct CutNode {
   fem::NodeId node = fem::kInvalidNode;
   PatternNodeKind kind = PatternNodeKind::edge_point;
