@@ -30,19 +30,21 @@ TEST(RealMeshCutSweepsLong, FourHundredRandomNonProgressiveSweepsPerMeshKeepTheB
 // symbolic perturbation decides every contact, but the new nodes are rounded constructions, and
 // next to such near-coplanar contacts the temporary SS sub-tets (whose face points then sit
 // within about 1e-6 of each other) can come out inverted by 1e-20 to 1e-8 in volume; MES
-// sub-tets less often. Measured on 24 seeds per mesh (liver2, bar-2523) at 0 and 15 % snapping
-// (2026-12-13): progressive-ss, progressive-ss-shortcut and hybrid 3 of 48 sweeps with a
-// violation or refusal at either threshold, mes 1 of 48: two sub-tets whose four points all lie
-// in the blade's plane up to rounding (a mesh face in that plane), and one cut with no pattern.
+// sub-tets less often. Measured on 24 seeds per mesh (liver2, bar-2523) at 0 and 15 % snapping:
+// every variant 1 of 48 sweeps with a refusal at either threshold (2026-12-13 evening, with the
+// symmetric patterns in every variant that has them): liver2 seed 16, a tet whose face would
+// hold more than two boundary points (E{e1,e4,e5} F{f0,f3}), refused with the mesh untouched.
+// Earlier the same day progressive-ss, progressive-ss-shortcut and hybrid had 3 of 48 (two
+// sub-tets whose four points all lay in the blade's plane up to rounding), mes 1.
 // Before strip_crossing cancelled two crossings of strip triangles sharing an edge (an edge in
 // the plane up to rounding was often refused as crossed twice) 21 and 7 of 48; then 18 and 2
 // before front nodes, and 6 and 1 before edge points, were moved inside (cut_point_placement.h).
 // The test prints the counts and fails if a variant gets worse.
 TEST(RealMeshCutSweepsLong, FacePlaneSweepsCensusOfNearCoplanarFailures) {
-  const std::vector<std::pair<CutterVariant, int>> measured{{CutterVariant::hybrid, 3},
+  const std::vector<std::pair<CutterVariant, int>> measured{{CutterVariant::hybrid, 1},
                                                             {CutterVariant::mes, 1},
-                                                            {CutterVariant::progressive_ss, 3},
-                                                            {CutterVariant::progressive_ss_shortcut, 3}};
+                                                            {CutterVariant::progressive_ss, 1},
+                                                            {CutterVariant::progressive_ss_shortcut, 1}};
   for (const auto& [variant, worst] : measured)
     for (const double snap : {0.0, 0.15}) {
       int failed = 0, runs = 0;
