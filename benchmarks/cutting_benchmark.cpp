@@ -47,8 +47,8 @@ BladePose blade_at(int n, double y) {
 
 // Every named variant (cutter_variant.h) with its default patterns, progressive-ss given the
 // current positions every step (the deformed-configuration path: a copy and a scan of all
-// nodes), and a progressive variant on the minimal patterns (face rule quad-diagonal) instead of
-// its default symmetric ones, to compare the two in one run.
+// nodes), and a progressive variant or the hybrid on the minimal patterns (face rule
+// quad-diagonal) instead of its default symmetric ones, to compare the two in one run.
 enum class Mode { named, deformed, minimal_patterns };
 
 template <softcut::cutting::CutterVariant variant, Mode mode = Mode::named>
@@ -102,6 +102,7 @@ BENCHMARK(cutter_step<CutterVariant::progressive_ss, Mode::deformed>) SOFTCUT_CU
 BENCHMARK(cutter_step<CutterVariant::progressive_ss, Mode::minimal_patterns>) SOFTCUT_CUTTER_SIZES;
 BENCHMARK(cutter_step<CutterVariant::progressive_ss_shortcut, Mode::minimal_patterns>) SOFTCUT_CUTTER_SIZES;
 BENCHMARK(cutter_step<CutterVariant::hybrid>) SOFTCUT_CUTTER_SIZES;
+BENCHMARK(cutter_step<CutterVariant::hybrid, Mode::minimal_patterns>) SOFTCUT_CUTTER_SIZES;
 BENCHMARK(cutter_step<CutterVariant::mes>) SOFTCUT_CUTTER_SIZES;
 BENCHMARK(cutter_step<CutterVariant::element_deletion>) SOFTCUT_CUTTER_SIZES;
 
