@@ -94,4 +94,16 @@ void bisect_tets(std::vector<std::array<Corner, 4>>& tets, const Corner& a, cons
   }
 }
 
+// Bisects `pieces` at each chord half (`ends`: its two edge-point copies, `midpoint`: the derived
+// node's key; the snapped pattern's chords, non_progressive_cutter.h): the ends through `node_for`,
+// the midpoint through `derive(key, parents)`, as resolve_sub_tets (derived_nodes.h) names them.
+template <class Halves, class NodeFor, class Derive>
+void bisect_chord_halves(std::vector<fem::TetNodes>& pieces, const Halves& halves, NodeFor&& node_for,
+                         Derive&& derive) {
+  for (const auto& half : halves) {
+    const std::array<fem::NodeId, 2> ends{node_for(half.ends[0]), node_for(half.ends[1])};
+    bisect_tets(pieces, ends[0], ends[1], derive(half.midpoint, std::span<const fem::NodeId>(ends)));
+  }
+}
+
 }  // namespace softcut::cutting::detail

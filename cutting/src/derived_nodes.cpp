@@ -19,14 +19,8 @@ DerivedNodes::Key DerivedNodes::key_of(const MeshPatternNode& node, std::span<co
     key.face = node.face;
   else
     key.tet = node.tet;
-  key.parents = parent_key(parents);
-  return key;
-}
-
-std::array<fem::NodeId, 3> DerivedNodes::parent_key(std::span<const fem::NodeId> parents) {
-  std::array<fem::NodeId, 3> key{fem::kInvalidNode, fem::kInvalidNode, fem::kInvalidNode};
-  std::copy_n(parents.begin(), std::min<std::size_t>(parents.size(), key.size()), key.begin());
-  std::sort(key.begin(), key.end());  // the padding sorts too: still one key per set of parents
+  std::copy(parents.begin(), parents.end(), key.parents.begin());
+  std::sort(key.parents.begin(), key.parents.end());  // the padding sorts too: one key per set of parents
   return key;
 }
 

@@ -907,22 +907,22 @@ std::vector<NonProgressiveCutter::ChordHalf> NonProgressiveCutter::snapped_chord
 }
 
 std::vector<fem::TetNodes> NonProgressiveCutter::cut_pieces(const CutTet& tet, CutStepReport& report) {
-  std::vector<fem::TetNodes> pieces;
   derived_.release_centres(tet.nodes);  // its old pattern's, if it had any
+  const auto node_of = [&](const MeshPatternNode& node) { return node_for(node, report); };
   if (has_snapped_vertex(tet.nodes)) {
+    std::vector<fem::TetNodes> pieces;
     for (const auto& sub_tet : snapped_pattern(tet.nodes)) {
       fem::TetNodes ids{};
-      for (std::size_t k = 0; k < 4; ++k) ids[k] = node_for(sub_tet[k], report);
+      for (std::size_t k = 0; k < 4; ++k) ids[k] = node_of(sub_tet[k]);
       pieces.push_back(ids);
     }
     // A symmetric hull tet bisects its bisected faces' chords as its neighbours there do.
-    for (const ChordHalf& half : snapped_chord_halves(tet.nodes)) {
-      const std::array<fem::NodeId, 2> ends{node_for(half.ends[0], report), node_for(half.ends[1], report)};
-      detail::bisect_tets(pieces, ends[0], ends[1], derived_.make(half.midpoint, ends, mesh_, grid_, report.change));
-    }
+    detail::bisect_chord_halves(pieces, snapped_chord_halves(tet.nodes), node_of,
+                                [&](const MeshPatternNode& key, std::span<const fem::NodeId> parents) {
+                                  return derived_.make(key, parents, mesh_, grid_, report.change);
+                                });
     return pieces;
   }
-  const auto node_of = [&](const MeshPatternNode& node) { return node_for(node, report); };
   return derived_.sub_tets(end_pattern(tet.nodes, tet.state, tet.family), tet.nodes, node_of, mesh_, grid_,
                            report.change);
 }

@@ -4,8 +4,6 @@
 #include "opening_prediction.h"
 
 #include <algorithm>
-#include <stdexcept>
-#include <string>
 
 #include "cut_geometry.h"
 #include "softcut/cutting/edge_refinement.h"
@@ -124,13 +122,10 @@ fem::NodeId NonProgressiveCutter::OpeningPrediction::derived_node(const MeshPatt
                                                                   std::span<const fem::NodeId> parents, int index,
                                                                   Trial& trial) {
   if (const fem::NodeId id = cutter_.derived_.find(key, parents); id != fem::kInvalidNode) return id;
-  const bool midpoint = key.kind == PatternNodeKind::face_midpoint;
-  const DerivedName name{key.kind, midpoint ? key.face : fem::FaceKey{}, midpoint ? fem::TetNodes{} : key.tet,
-                         DerivedNodes::parent_key(parents)};
-  const auto [it, made] = trial.new_derived.try_emplace(name, 0);
+  const auto [it, made] = trial.new_derived.try_emplace(DerivedNodes::key_of(key, parents), 0);
   if (made) {
     NewNodePlace place;
-    if (midpoint)
+    if (key.kind == PatternNodeKind::face_midpoint)
       place.face = key.face;
     else
       place.tracked = index;
@@ -139,34 +134,15 @@ fem::NodeId NonProgressiveCutter::OpeningPrediction::derived_node(const MeshPatt
   return it->second;
 }
 
-// As DerivedNodes::sub_tets.
+// As DerivedNodes::sub_tets, with provisional ids for the derived nodes the edit would make.
 std::vector<fem::TetNodes> NonProgressiveCutter::OpeningPrediction::resolve(const SubdivisionPattern& pattern,
                                                                             int index, Trial& trial) {
-  const fem::TetNodes& tet = tets_[static_cast<std::size_t>(index)].nodes;
-  std::vector<std::pair<PatternNode, fem::NodeId>> derived;
-  std::vector<fem::NodeId> parents;
-  for (const DerivedNode& node : pattern.derived) {
-    parents.clear();
-    for (const PatternNode& parent : node.parents) parents.push_back(node_of(mesh_node(parent, tet), trial));
-    derived.emplace_back(node.node, derived_node(mesh_node(node.node, tet), parents, index, trial));
-  }
-  std::vector<fem::TetNodes> pieces;
-  for (const auto& sub_tet : pattern.tets) {
-    fem::TetNodes ids{};
-    for (std::size_t k = 0; k < 4; ++k) {
-      const PatternNode& corner = sub_tet[k];
-      if (corner.kind == PatternNodeKind::face_midpoint || corner.kind == PatternNodeKind::centre) {
-        const auto found = std::find_if(derived.begin(), derived.end(), [&](const auto& d) { return d.first == corner; });
-        if (found == derived.end())
-          throw std::logic_error("OpeningPrediction::resolve: the pattern uses " + to_string(corner) +
-                                 " without deriving it");
-        ids[k] = found->second;
-      } else
-        ids[k] = node_of(mesh_node(corner, tet), trial);
-    }
-    pieces.push_back(ids);
-  }
-  return pieces;
+  return resolve_sub_tets(
+      pattern, tets_[static_cast<std::size_t>(index)].nodes,
+      [&](const MeshPatternNode& node) { return node_of(node, trial); },
+      [&](const MeshPatternNode& key, std::span<const fem::NodeId> parents) {
+        return derived_node(key, parents, index, trial);
+      });
 }
 
 // A waiting core tet is refined at the joined points of its cut edges that exist after the step
@@ -191,10 +167,11 @@ const std::vector<fem::TetNodes>& NonProgressiveCutter::OpeningPrediction::piece
         for (std::size_t k = 0; k < 4; ++k) ids[k] = node_of(sub_tet[k], trial);
         pieces.push_back(ids);
       }
-      for (const ChordHalf& half : cutter_.snapped_chord_halves(tet.nodes)) {
-        const std::array<fem::NodeId, 2> ends{node_of(half.ends[0], trial), node_of(half.ends[1], trial)};
-        detail::bisect_tets(pieces, ends[0], ends[1], derived_node(half.midpoint, ends, index, trial));
-      }
+      detail::bisect_chord_halves(
+          pieces, cutter_.snapped_chord_halves(tet.nodes), [&](const MeshPatternNode& node) { return node_of(node, trial); },
+          [&](const MeshPatternNode& key, std::span<const fem::NodeId> parents) {
+            return derived_node(key, parents, index, trial);
+          });
       break;
     case Pattern::progressive:
       pieces = resolve(cutter_.progressive_pattern(tet.nodes, tet.state), index, trial);

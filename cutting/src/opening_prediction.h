@@ -18,7 +18,6 @@
 #include <map>
 #include <set>
 #include <span>
-#include <tuple>
 #include <unordered_map>
 #include <unordered_set>
 #include <vector>
@@ -57,16 +56,13 @@ class NonProgressiveCutter::OpeningPrediction {
   int defects_at_nodes(const std::set<fem::EdgeKey>& opening, const std::vector<fem::NodeId>& nodes);
 
  private:
-  // A derived node by what names it in DerivedNodes: kind, face (midpoint) or sorted tet (centre),
-  // sorted parents.
-  using DerivedName = std::tuple<PatternNodeKind, fem::FaceKey, fem::TetNodes, std::array<fem::NodeId, 3>>;
   // One prediction: the openings tried, the provisional ids of the nodes they would create, and
   // the sub-tets built so far.
   struct Trial {
     const std::set<fem::EdgeKey>& opening;
     std::map<std::pair<fem::EdgeKey, fem::NodeId>, fem::NodeId> new_copies;
     std::map<fem::EdgeKey, fem::NodeId> new_joined;
-    std::map<DerivedName, fem::NodeId> new_derived;
+    std::map<DerivedNodes::Key, fem::NodeId> new_derived;
     std::unordered_map<int, std::vector<fem::TetNodes>> pieces;  // per tracked tet
   };
   // Where a node the edit would create lies, to find the tracked tets around it: on an edge (an

@@ -76,11 +76,9 @@ class DerivedNodes {
   // it.
   void forget_all();
 
-  // The parents (at most 3) as they enter a derived node's name: sorted, padded with kInvalidNode.
-  static std::array<fem::NodeId, 3> parent_key(std::span<const fem::NodeId> parents);
-
- private:
-  // Kind, face (midpoint) or sorted tet (centre), sorted parents padded with kInvalidNode.
+  // What names a derived node: kind, face (midpoint) or sorted tet (centre), sorted parents padded
+  // with kInvalidNode. Public for whoever predicts the names an edit would make (the
+  // non-progressive cutter's opening prediction).
   struct Key {
     PatternNodeKind kind = PatternNodeKind::centre;
     fem::FaceKey face{{fem::kInvalidNode, fem::kInvalidNode, fem::kInvalidNode}};
@@ -89,13 +87,15 @@ class DerivedNodes {
 
     friend auto operator<=>(const Key&, const Key&) = default;
   };
+  // Throws std::invalid_argument for a key of another kind or a wrong parent count.
+  static Key key_of(const MeshPatternNode& node, std::span<const fem::NodeId> parents);
+
+ private:
   struct Derivation {
     std::vector<fem::NodeId> parents;
     PatternNodeKind kind = PatternNodeKind::centre;
     fem::NodeId side = fem::kInvalidNode;
   };
-  // Throws std::invalid_argument for a key of another kind or a wrong parent count.
-  static Key key_of(const MeshPatternNode& node, std::span<const fem::NodeId> parents);
   // The node's place and its CutNode record (equal weights over its parents).
   CutNode placed(fem::NodeId node, const Derivation& derivation, const fem::TetMesh& mesh,
                  std::span<const fem::Vec3> current, fem::Vec3& rest_out, fem::Vec3& current_out) const;
@@ -112,16 +112,20 @@ class DerivedNodes {
   std::map<fem::TetNodes, std::vector<fem::NodeId>> spare_centres_;  // released, by sorted tet
 };
 
-template <class NodeFor>
-std::vector<fem::TetNodes> DerivedNodes::sub_tets(const SubdivisionPattern& pattern, const fem::TetNodes& tet,
-                                                  NodeFor&& node_for, fem::TetMesh& mesh, TrackingGrid& grid,
-                                                  TopologyChange& change) {
+// The sub-tets of `pattern` on `tet` in mesh nodes: each derived node through `derive` (a callable
+// taking its MeshPatternNode key and its parents' nodes, named first by `node_for`), every other
+// corner through `node_for` (a MeshPatternNode of kind vertex, edge point or face point -> its
+// node). DerivedNodes::sub_tets makes the derived nodes; the non-progressive cutter's opening
+// prediction gives them provisional ids with the same callables, so both name them alike.
+template <class NodeFor, class Derive>
+std::vector<fem::TetNodes> resolve_sub_tets(const SubdivisionPattern& pattern, const fem::TetNodes& tet,
+                                            NodeFor&& node_for, Derive&& derive) {
   std::vector<std::pair<PatternNode, fem::NodeId>> derived;  // a handful: a linear search
   std::vector<fem::NodeId> parents;
   for (const DerivedNode& node : pattern.derived) {
     parents.clear();
     for (const PatternNode& parent : node.parents) parents.push_back(node_for(mesh_node(parent, tet)));
-    derived.emplace_back(node.node, make(mesh_node(node.node, tet), parents, mesh, grid, change));
+    derived.emplace_back(node.node, derive(mesh_node(node.node, tet), std::span<const fem::NodeId>(parents)));
   }
   std::vector<fem::TetNodes> result;
   result.reserve(pattern.tets.size());
@@ -133,8 +137,7 @@ std::vector<fem::TetNodes> DerivedNodes::sub_tets(const SubdivisionPattern& patt
         const auto found = std::find_if(derived.begin(), derived.end(),
                                         [&](const auto& made) { return made.first == corner; });
         if (found == derived.end())
-          throw std::logic_error("DerivedNodes::sub_tets: the pattern uses " + to_string(corner) +
-                                 " without deriving it");
+          throw std::logic_error("resolve_sub_tets: the pattern uses " + to_string(corner) + " without deriving it");
         ids[k] = found->second;
       } else {
         ids[k] = node_for(mesh_node(corner, tet));
@@ -143,6 +146,15 @@ std::vector<fem::TetNodes> DerivedNodes::sub_tets(const SubdivisionPattern& patt
     result.push_back(ids);
   }
   return result;
+}
+
+template <class NodeFor>
+std::vector<fem::TetNodes> DerivedNodes::sub_tets(const SubdivisionPattern& pattern, const fem::TetNodes& tet,
+                                                  NodeFor&& node_for, fem::TetMesh& mesh, TrackingGrid& grid,
+                                                  TopologyChange& change) {
+  return resolve_sub_tets(pattern, tet, node_for, [&](const MeshPatternNode& key, std::span<const fem::NodeId> parents) {
+    return make(key, parents, mesh, grid, change);
+  });
 }
 
 }  // namespace softcut::cutting

@@ -42,9 +42,10 @@
 // faces with a vertex on the original surface only. Only hull tets hold such faces, so a core tet
 // never meets a face midpoint and its MES, its waiting refinement and its snapping stay as they
 // are; a hull tet around a snapped core vertex takes the snapped pattern with the chords of its
-// bisected faces bisected (snapped_chord_halves), as the tets beyond them split them. Face midpoints and centres are derived nodes
-// (derived_nodes.h) named by their parents' node ids: over joined edge points a midpoint or centre
-// is one node for both sides, and it parts when they open.
+// bisected faces bisected (snapped_chord_halves), as the tets beyond them split them. Face
+// midpoints and centres are derived nodes (derived_nodes.h) named by their parents' node ids:
+// over joined edge points a midpoint or centre is one node for both sides, and it parts when they
+// open.
 //
 // Limits: as ProgressiveCutter (a tet left in a state no pattern has is refused with
 // std::runtime_error and the mesh untouched; the tip of a short blade cuts down to its path,
