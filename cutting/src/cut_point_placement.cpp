@@ -179,4 +179,16 @@ int keep_front_tets_positive(fem::TetMesh& mesh, TrackingGrid& grid,
   return moved;
 }
 
+int settle_cut_points(fem::TetMesh& mesh, TrackingGrid& grid, const std::map<fem::FaceKey, fem::NodeId>& front_nodes,
+                      std::map<fem::EdgeKey, double>& edge_parameter, const EdgeCopies& edge_copies,
+                      const std::map<fem::EdgeKey, fem::NodeId>* joined, const DerivedNodes& derived,
+                      CutStepReport& report) {
+  // The centres with the fronts before positivity is judged.
+  derived.follow_change(report.change, mesh, grid, false);
+  int moved = keep_front_tets_positive(mesh, grid, front_nodes, report, &derived);
+  moved += keep_edge_point_tets_positive(mesh, grid, edge_parameter, edge_copies, joined, report, &derived);
+  derived.follow_change(report.change, mesh, grid, true);
+  return moved;
+}
+
 }  // namespace softcut::cutting::detail

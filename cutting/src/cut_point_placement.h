@@ -52,4 +52,14 @@ int keep_edge_point_tets_positive(fem::TetMesh& mesh, TrackingGrid& grid,
                                   const std::map<fem::EdgeKey, fem::NodeId>* joined,
                                   CutStepReport& report, const DerivedNodes* derived = nullptr);
 
+// What both stateful cutters do after a step's edit: the derived nodes placed over their parents
+// made or moved this step, then the two repairs above (front nodes, then edge points; each moves
+// the derived nodes with the points it moves), then every derived node's move recorded in
+// report.change after its parents'. Returns the points the repairs moved.
+int settle_cut_points(fem::TetMesh& mesh, TrackingGrid& grid,
+                      const std::map<fem::FaceKey, fem::NodeId>& front_nodes,
+                      std::map<fem::EdgeKey, double>& edge_parameter, const EdgeCopies& edge_copies,
+                      const std::map<fem::EdgeKey, fem::NodeId>* joined, const DerivedNodes& derived,
+                      CutStepReport& report);
+
 }  // namespace softcut::cutting::detail

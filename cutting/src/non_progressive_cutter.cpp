@@ -338,14 +338,8 @@ void NonProgressiveCutter::apply(const std::vector<Plan>& plans, CutStepReport& 
   }
   refine_waiting_tets(report);
   release_finished_tets();
-  // The centres with the fronts before positivity is judged; the placement repairs move derived
-  // nodes with the points they move.
-  derived_.follow_change(report.change, mesh_, grid_, false);
   report.counters.points_moved_inside =
-      detail::keep_front_tets_positive(mesh_, grid_, front_nodes_, report, &derived_);
-  report.counters.points_moved_inside += detail::keep_edge_point_tets_positive(
-      mesh_, grid_, edge_parameter_, edge_copies_, &joined_, report, &derived_);
-  derived_.follow_change(report.change, mesh_, grid_, true);
+      detail::settle_cut_points(mesh_, grid_, front_nodes_, edge_parameter_, edge_copies_, &joined_, derived_, report);
 
   report.counters.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();

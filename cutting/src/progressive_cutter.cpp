@@ -295,13 +295,8 @@ void ProgressiveCutter::apply(const std::vector<Change>& changes, CutStepReport&
       records_.erase(change.record);
     }
   }
-  // The centres with the fronts before positivity is judged; the placement repairs move them with
-  // the points they move.
-  derived_.follow_change(report.change, mesh_, grid_, false);
-  counters.points_moved_inside = detail::keep_front_tets_positive(mesh_, grid_, front_nodes_, report, &derived_);
-  counters.points_moved_inside += detail::keep_edge_point_tets_positive(mesh_, grid_, edge_parameter_, edge_copies_,
-                                                                         nullptr, report, &derived_);
-  derived_.follow_change(report.change, mesh_, grid_, true);
+  counters.points_moved_inside =
+      detail::settle_cut_points(mesh_, grid_, front_nodes_, edge_parameter_, edge_copies_, nullptr, derived_, report);
   counters.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
   totals_ += counters;
