@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,15 @@ fem::TopologyChange bisect_edge(fem::TetMesh& mesh, fem::NodeId a, fem::NodeId b
   return fem::bisect_edge(mesh, fem::make_edge_key(a, b), t);
 }
 
+// The node of make_beam_mesh(1) at grid point (i, j, k) of its 11 x 2 x 2 grid (unit spacing),
+// found by position so that the tests do not depend on the generator's numbering.
+fem::NodeId beam_node(const fem::TetMesh& mesh, int i, int j, int k) {
+  const fem::Vec3 point(i, j, k);
+  for (std::size_t node = 0; node < mesh.num_nodes(); ++node)
+    if (mesh.rest_position(static_cast<fem::NodeId>(node)) == point) return static_cast<fem::NodeId>(node);
+  throw std::logic_error("beam_node: no node at the grid point");
+}
+
 TEST(Simulation, StepsMeasureAndSag) {
   fem::TetMesh mesh = fem::make_beam_mesh(1);
   Simulation simulation(std::move(mesh), beam_setup(fem::make_beam_mesh(1)));
@@ -64,7 +74,7 @@ TEST(Simulation, EdgeBisectionKeepsTheDeformationEnergyAndGrowsTheFixedSet) {
   const fem::SystemEnergies before = simulation.system().energies(simulation.state());
 
   // An interior edge in the deformed middle of the beam, and an edge on the clamped face.
-  const fem::NodeId a = 5 * 1 + 0, b = a + 1;  // nodes (5,0,0) and (6,0,0) of the 11 x 2 x 2 grid
+  const fem::NodeId a = beam_node(reference_mesh, 5, 0, 0), b = beam_node(reference_mesh, 6, 0, 0);
   const auto report = simulation.apply_topology_change([&](fem::TetMesh& m) { return bisect_edge(m, a, b, 0.3); });
   EXPECT_EQ(report.new_nodes, 1u);
   EXPECT_EQ(report.tets_added, 2 * report.tets_removed);
@@ -78,8 +88,10 @@ TEST(Simulation, EdgeBisectionKeepsTheDeformationEnergyAndGrowsTheFixedSet) {
                              0.3 * simulation.positions()[static_cast<std::size_t>(b)];
   EXPECT_TRUE(simulation.positions().back().isApprox(expected, 1e-14));
 
-  // Node 0 and node (0,1,0) = 11 are both clamped: the node splitting their edge is clamped too.
-  const auto clamped = simulation.apply_topology_change([&](fem::TetMesh& m) { return bisect_edge(m, 0, 11, 0.5); });
+  // Nodes (0,0,0) and (0,1,0) are both clamped: the node splitting their edge is clamped too.
+  const auto clamped = simulation.apply_topology_change([&](fem::TetMesh& m) {
+    return bisect_edge(m, beam_node(reference_mesh, 0, 0, 0), beam_node(reference_mesh, 0, 1, 0), 0.5);
+  });
   EXPECT_EQ(clamped.new_nodes, 1u);
   const fem::NodeId new_node = static_cast<fem::NodeId>(simulation.mesh().num_nodes() - 1);
   EXPECT_TRUE(simulation.system().constraints().is_constrained(new_node));
@@ -332,15 +344,16 @@ TEST(SimulationVerify, AnEditTheLocalUpdateMissesIsAMismatchNamingTheQuantity) {
   Simulation simulation(fem::make_beam_mesh(1), setup);
   for (int i = 0; i < 3; ++i) simulation.step();
   // A declared edit alone passes.
-  const auto honest = simulation.apply_topology_change([&](fem::TetMesh& m) { return bisect_edge(m, 5, 6, 0.5); });
+  const auto honest = simulation.apply_topology_change([&](fem::TetMesh& m) { return bisect_edge(m, beam_node(reference_mesh, 5, 0, 0), beam_node(reference_mesh, 6, 0, 0), 0.5);
+  });
   EXPECT_LE(honest.verify_max_rel_diff, 1e-12);
   EXPECT_GT(honest.rebuild_ms, 0.0);
   ASSERT_NO_THROW(simulation.step());
   try {
     simulation.apply_topology_change([&](fem::TetMesh& m) {
-      const fem::NodeId far = 20;  // node (9, 1, 0): far from the bisected edge (3, 0, 0)-(4, 0, 0)
+      const fem::NodeId far = beam_node(reference_mesh, 9, 1, 0);  // far from the bisected edge below
       m.set_rest_position(far, m.rest_position(far) + fem::Vec3(0.01, 0, 0));
-      return bisect_edge(m, 3, 4, 0.5);
+      return bisect_edge(m, beam_node(reference_mesh, 3, 0, 0), beam_node(reference_mesh, 4, 0, 0), 0.5);
     });
     ADD_FAILURE() << "the hidden move was not noticed";
   } catch (const FemUpdateMismatch& error) {

@@ -11,15 +11,26 @@ namespace softcut::fem {
 // six tets around its main diagonal (Freudenthal/Kuhn subdivision). Every cube is split the same
 // way, so neighbouring cubes share their face diagonals and the mesh is conforming. All tets are
 // positively oriented. Node (i, j, k) has id i + (cells[0]+1) * (j + (cells[1]+1) * k).
+// The order of a box mesh's node ids (and of its cubes' tets). x_fastest: id = i + (nx + 1)
+// (j + (ny + 1) k). longest_axis_slowest: the axis with the most cells varies slowest (ties: the
+// later axis), the other two keep x-before-y-before-z order. A node's neighbours are then within
+// two cross-sections of ids: the matrix is banded, and a slab of the box along its longest axis
+// (what each thread of the assembly owns) is one contiguous range of rows and of tets. On the
+// 10 x 1 x 1 beam this makes the two-thread assembly 1.3-1.5x faster than x_fastest
+// (benchmarks/results/microbenchmarks/assembly-numbering.md).
+enum class BoxNumbering { x_fastest, longest_axis_slowest };
+
 struct BoxMeshSpec {
   Vec3 min_corner{0.0, 0.0, 0.0};
   Vec3 max_corner{1.0, 1.0, 1.0};
   std::array<int, 3> cells{1, 1, 1};
+  BoxNumbering numbering = BoxNumbering::x_fastest;
 };
 TetMesh make_box_mesh(const BoxMeshSpec& spec);
 
 // The 10 x 1 x 1 cantilever beam along x (from x = 0) with `cells_across` cubes across its
-// 1 x 1 section and 10 * cells_across along its length: 60 * cells_across^3 tets.
+// 1 x 1 section and 10 * cells_across along its length: 60 * cells_across^3 tets, numbered
+// with x (the length) slowest.
 TetMesh make_beam_mesh(int cells_across);
 
 }  // namespace softcut::fem
