@@ -172,7 +172,7 @@ void fill_forces(const TetRestData& rest, const ElementKinematics& element,
   out.deformation_determinant = element.determinant;
   // f_a = -V P g_a.
   const Eigen::Matrix<double, 3, 4> nodal =
-      -rest.volume * stress * rest.shape_gradients.transpose();
+      -rest.volume * stress * rest.shape_gradients().transpose();
   out.forces = Eigen::Map<const Vector12>(nodal.data());
 }
 
@@ -204,8 +204,8 @@ CorotationalTetTangent corotational_tet_tangent(const TetRestData& rest,
   const double lambda = rest.lame.lambda;
   const double volume = rest.volume;
   // Rotated shape gradients h_a = R g_a, as columns.
-  const Eigen::Matrix<double, 3, 4> rotated_gradients =
-      element.rotation * rest.shape_gradients.transpose();
+  const Eigen::Matrix<double, 4, 3> gradients = rest.shape_gradients();
+  const Eigen::Matrix<double, 3, 4> rotated_gradients = element.rotation * gradients.transpose();
 
   // The middle matrix W of the H W H^T term (see the top of this file): c Gw^-1 for the exact
   // tangent, -mu I for the warped stiffness (and wherever dR/dF does not exist).
@@ -245,7 +245,7 @@ CorotationalTetTangent corotational_tet_tangent(const TetRestData& rest,
   const Eigen::Matrix<double, 12, 3> weighted_cross = (volume * stacked_cross) * middle;
   out.stiffness.noalias() = (lambda * volume) * stacked_gradients * stacked_gradients.transpose();
   out.stiffness.noalias() += weighted_cross.lazyProduct(stacked_cross.transpose());
-  const Eigen::Matrix4d gradient_dots = rest.shape_gradients * rest.shape_gradients.transpose();
+  const Eigen::Matrix4d gradient_dots = gradients * gradients.transpose();
   for (int a = 0; a < 4; ++a)
     for (int b = 0; b < 4; ++b)
       out.stiffness.block<3, 3>(3 * a, 3 * b).diagonal().array() += 2.0 * mu * volume * gradient_dots(a, b);

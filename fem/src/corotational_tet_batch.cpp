@@ -172,8 +172,11 @@ template <int W>
         current_shape.e[i][j][l] = x(i, j + 1) - x(i, 0);
         rest_inverse.e[i][j][l] = rest.rest_shape_inverse(i, j);
       }
-    for (int a = 0; a < 4; ++a)
-      for (int k = 0; k < 3; ++k) gradients[a][k][l] = rest.shape_gradients(a, k);
+    // TetRestData::shape_gradients(), in the same order of sums.
+    for (int k = 0; k < 3; ++k) {
+      for (int a = 1; a < 4; ++a) gradients[a][k][l] = rest.rest_shape_inverse(a - 1, k);
+      gradients[0][k][l] = -(gradients[1][k][l] + (gradients[2][k][l] + gradients[3][k][l]));
+    }
     volume[l] = rest.volume;
     mu[l] = rest.lame.mu;
     lambda[l] = rest.lame.lambda;

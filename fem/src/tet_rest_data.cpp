@@ -33,8 +33,6 @@ TetRestData compute_tet_rest_data(const std::array<Vec3, 4>& rest_positions,
   TetRestData rest;
   rest.rest_shape_inverse = rest_shape.inverse();
   rest.volume = determinant / 6.0;
-  rest.shape_gradients.bottomRows<3>() = rest.rest_shape_inverse;
-  rest.shape_gradients.row(0) = -rest.rest_shape_inverse.colwise().sum();
   rest.lame = lame;
   return rest;
 }
@@ -42,11 +40,12 @@ TetRestData compute_tet_rest_data(const std::array<Vec3, 4>& rest_positions,
 Matrix12 rest_stiffness_matrix(const TetRestData& rest) {
   const double mu = rest.lame.mu;
   const double lambda = rest.lame.lambda;
+  const Eigen::Matrix<double, 4, 3> gradients = rest.shape_gradients();
   Matrix12 stiffness;
   for (int a = 0; a < 4; ++a) {
-    const Vec3 ga = rest.shape_gradients.row(a).transpose();
+    const Vec3 ga = gradients.row(a).transpose();
     for (int b = 0; b < 4; ++b) {
-      const Vec3 gb = rest.shape_gradients.row(b).transpose();
+      const Vec3 gb = gradients.row(b).transpose();
       stiffness.block<3, 3>(3 * a, 3 * b) =
           rest.volume * (lambda * ga * gb.transpose() + mu * gb * ga.transpose() +
                          mu * ga.dot(gb) * Eigen::Matrix3d::Identity());

@@ -142,7 +142,7 @@ TEST(CorotationalAssembler, PatchTestAffineDeformationGivesConstantStressAndBala
   const Eigen::Matrix3d cauchy = 2 * body.lame().mu * t * gradient +
                                  body.lame().lambda * t * gradient.trace() * Eigen::Matrix3d::Identity();
   for (int a = 0; a < 4; ++a) {
-    const Vec3 expected = -rest.volume * cauchy * rest.shape_gradients.row(a).transpose();
+    const Vec3 expected = -rest.volume * cauchy * rest.shape_gradients().row(a).transpose();
     EXPECT_LT((force.segment<3>(3 * a) - expected).norm(), 1e-6 * expected.norm() + 1e-18);
   }
 }

@@ -68,9 +68,9 @@ TEST(TetRestData, VolumeGradientsAndDegenerateRejection) {
       {Vec3(0, 0, 0), Vec3(2, 0, 0), Vec3(0, 3, 0), Vec3(0, 0, 4)}, kLame);
   EXPECT_DOUBLE_EQ(rest.volume, 4.0);
   // Shape functions: N1 = x/2, N2 = y/3, N3 = z/4, N0 = 1 - N1 - N2 - N3.
-  EXPECT_NEAR((rest.shape_gradients.row(1) - Eigen::RowVector3d(0.5, 0, 0)).norm(), 0, 1e-15);
-  EXPECT_NEAR((rest.shape_gradients.row(3) - Eigen::RowVector3d(0, 0, 0.25)).norm(), 0, 1e-15);
-  EXPECT_NEAR(rest.shape_gradients.colwise().sum().norm(), 0.0, 1e-15);
+  EXPECT_NEAR((rest.shape_gradients().row(1) - Eigen::RowVector3d(0.5, 0, 0)).norm(), 0, 1e-15);
+  EXPECT_NEAR((rest.shape_gradients().row(3) - Eigen::RowVector3d(0, 0, 0.25)).norm(), 0, 1e-15);
+  EXPECT_NEAR(rest.shape_gradients().colwise().sum().norm(), 0.0, 1e-15);
 
   EXPECT_THROW(compute_tet_rest_data({Vec3(0, 0, 0), Vec3(0, 1, 0), Vec3(1, 0, 0), Vec3(0, 0, 1)}, kLame),
                std::invalid_argument);  // inverted
@@ -374,7 +374,7 @@ void expect_batch_equals_scalar(StiffnessMode mode) {
       EXPECT_LT((batched.rotation - expected.rotation).norm(), 1e-12);
       const double force_scale = rest[l].volume * (2.0 * rest[l].lame.mu + 3.0 * rest[l].lame.lambda) *
                                  deformation_gradient(rest[l], input.positions[l]).norm() *
-                                 rest[l].shape_gradients.norm();
+                                 rest[l].shape_gradients().norm();
       EXPECT_LT((batched.forces - expected.forces).norm(), 1e-12 * force_scale);
       EXPECT_LT(relative_difference(batched.stiffness, expected.stiffness), 1e-12);
       EXPECT_NEAR(batched.elastic_energy, expected.elastic_energy, 1e-12 * energy_scale);

@@ -10,16 +10,26 @@
 
 namespace softcut::fem {
 
+// 12 doubles (96 bytes): an assembly over 100k tets streams them from memory at every call, so
+// what can be derived from them (the shape gradients) is derived, not stored.
 struct TetRestData {
   // Dm^-1 with Dm = [X1 - X0, X2 - X0, X3 - X0] (rest edge matrix); F = Ds Dm^-1.
   Eigen::Matrix3d rest_shape_inverse = Eigen::Matrix3d::Identity();
   // Rest volume V = det(Dm) / 6 > 0 [m^3].
   double volume = 0.0;
-  // Row a is grad N_a, the constant gradient of the linear shape function of local node a [1/m]:
-  // rows 1..3 are the rows of Dm^-1 and grad N_0 = -(grad N_1 + grad N_2 + grad N_3).
-  Eigen::Matrix<double, 4, 3> shape_gradients = Eigen::Matrix<double, 4, 3>::Zero();
   // Lame parameters of this tet's material (per tet, so regions may differ).
   LameParameters lame;
+
+  // Row a is grad N_a, the constant gradient of the linear shape function of local node a [1/m]:
+  // rows 1..3 are the rows of Dm^-1 and grad N_0 = -(grad N_1 + (grad N_2 + grad N_3)), summed in
+  // that order here and in the batched kernel, so that both kernels see the same bits.
+  Eigen::Matrix<double, 4, 3> shape_gradients() const {
+    Eigen::Matrix<double, 4, 3> gradients;
+    gradients.bottomRows<3>() = rest_shape_inverse;
+    for (int k = 0; k < 3; ++k)
+      gradients(0, k) = -(rest_shape_inverse(0, k) + (rest_shape_inverse(1, k) + rest_shape_inverse(2, k)));
+    return gradients;
+  }
 };
 
 // Throws std::invalid_argument if the rest tet is not positively oriented with a volume above
