@@ -199,18 +199,27 @@ BENCHMARK(BM_AssembleWeightedTangentAndKvLowerTriangle)
 // solver: `backward-euler` (linearised, one solve), `backward-euler-newton` (Newton to 1e-8, one
 // solve per iteration) and `sundials-arkode` (ARKODE's adaptive DIRK from its defaults, one
 // solve per Newton iteration of each internal step). The beam falls under gravity from rest, the
-// same sequence of states in every build. Counters per step: linear_iterations (PCG), and
+// same sequence of states in every build, restarted from rest every kStepsPerFall steps
+// (issue_beam_setup.h). Counters per step: linear_iterations (PCG), and
 // newton_iterations (Newton, ARKODE).
 void implicit_step(benchmark::State& state, const std::string& integrator_name, const std::string& solver) {
   const TetMesh mesh = make_beam_mesh(static_cast<int>(state.range(0)));
   FemSystem system(mesh, benchmarks::issue_system_options());
   benchmarks::fix_beam_end(system, mesh);
   auto integrator = make_integrator(integrator_name, benchmarks::issue_integrator_options(solver));
-  FemState fem_state = make_rest_state(mesh);
+  const FemState rest_state = make_rest_state(mesh);
+  FemState fem_state = rest_state;
   integrator->step(system, fem_state, 0.01);  // symbolic analysis, first preconditioner
-  int linear_iterations = 0, newton_iterations = 0;
+  int linear_iterations = 0, newton_iterations = 0, steps_in_fall = 1;
   for (auto _ : state) {
+    if (steps_in_fall == benchmarks::kStepsPerFall) {
+      state.PauseTiming();
+      fem_state = rest_state;
+      steps_in_fall = 0;
+      state.ResumeTiming();
+    }
     const StepReport report = integrator->step(system, fem_state, 0.01);
+    ++steps_in_fall;
     linear_iterations += report.linear_iterations;
     newton_iterations += report.newton_iterations;
   }

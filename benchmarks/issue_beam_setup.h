@@ -7,6 +7,7 @@
 #include <string>
 
 #include "softcut/fem/dirichlet_constraints.h"
+#include "softcut/fem/fem_state.h"
 #include "softcut/fem/fem_system.h"
 #include "softcut/fem/integrator.h"
 #include "softcut/fem/material.h"
@@ -29,6 +30,13 @@ inline FemSystemOptions issue_system_options() {
 inline void fix_beam_end(FemSystem& system, const TetMesh& beam) {
   system.constraints().fix(beam, nodes_in_box(beam, Vec3(-1, -1, -1), Vec3(1e-9, 2, 2)));
 }
+
+// The steps measured are those of the beam's first kStepsPerFall steps from rest (0.5 s at
+// dt = 0.01 s); then it starts again from rest. A beam left to fall on would make the state
+// measured depend on Google Benchmark's iteration count: at n = 4 (a thousand iterations) half the
+// tets are inverted after 1 s (E = 1e4 Pa: the beam falls like a rope) and take the scalar SVD
+// path, at n = 12 (forty-odd iterations) none is.
+inline constexpr int kStepsPerFall = 50;
 
 inline IntegratorOptions issue_integrator_options(const std::string& linear_solver) {
   IntegratorOptions options;

@@ -104,8 +104,10 @@ void step_breakdown(benchmark::State& state, const std::string& solver) {
   FemSystem system(mesh, benchmarks::issue_system_options());
   benchmarks::fix_beam_end(system, mesh);
   auto integrator = make_integrator("backward-euler", benchmarks::issue_integrator_options("timed-" + solver));
-  FemState fem_state = make_rest_state(mesh);
+  const FemState rest_state = make_rest_state(mesh);
+  FemState fem_state = rest_state;
   integrator->step(system, fem_state, 0.01);  // symbolic analysis, first preconditioner
+  int steps_in_fall = 1;
 
   // Stored as the step stores it: the lower triangle for a solver that accepts it.
   const SymmetricStorage storage = make_linear_solver(solver)->accepts(SymmetricStorage::lower_triangle)
@@ -120,8 +122,13 @@ void step_breakdown(benchmark::State& state, const std::string& solver) {
   int linear_iterations = 0;
   solver_times() = {};
   for (auto _ : state) {
+    if (steps_in_fall == benchmarks::kStepsPerFall) {  // not timed
+      fem_state = rest_state;
+      steps_in_fall = 0;
+    }
     const Clock::time_point start = Clock::now();
     linear_iterations += integrator->step(system, fem_state, 0.01).linear_iterations;
+    ++steps_in_fall;
     const double step = seconds_since(start);
     state.SetIterationTime(step);
     step_seconds += step;
