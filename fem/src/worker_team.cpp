@@ -1,16 +1,22 @@
 #include "worker_team.h"
 
 #include <algorithm>
+#include <chrono>
 #include <stdexcept>
 #include <string>
 
 namespace softcut::fem::detail {
 namespace {
 
-// About 2000 pause instructions: 10 to 100 microseconds depending on the processor, longer than
-// the serial work between two loops of a PCG iteration (a few sums of partial results), short
-// enough not to matter to the other processes of a shared machine.
-constexpr int kSpinsBeforeSleeping = 2000;
+// How long a member spins before it sleeps: longer than the serial work between two loops of a
+// PCG iteration (a few sums of partial results), and than a small system's one-thread linear
+// solve between two assemblies (0.35-0.4 ms at 3.8k tets). With 2000 pauses (0.03 ms here) a
+// member slept there, woke tens to hundreds of microseconds late, and the caller did its chunk
+// itself at one-thread speed: the backward Euler step at 3.8k tets took 1.28x the time it takes
+// with 20000 pauses (0.34 ms here; medians of 20). A duration rather than a count of pauses,
+// whose length differs tenfold between processors. The yields leave the core to any other
+// runnable thread, so a spinning member does not hold back the machine's other processes.
+constexpr std::chrono::microseconds kSpinDuration{1000};
 constexpr int kSpinsBetweenYields = 32;
 
 inline void cpu_relax() {
@@ -29,11 +35,13 @@ constexpr int next_chunk_of(std::uint64_t loop) { return static_cast<int>(loop &
 
 template <class Ready>
 void WorkerTeam::wait_until(std::condition_variable& sleep, Ready ready) {
-  for (int spin = 0; spin < kSpinsBeforeSleeping; ++spin) {
+  const auto sleep_after = std::chrono::steady_clock::now() + kSpinDuration;
+  for (int spin = 0;; ++spin) {
     if (ready()) return;
     // Now and then the core goes to another runnable thread: on an oversubscribed machine the
     // thread waited for may be queued behind this one on the same core.
     if (spin % kSpinsBetweenYields == kSpinsBetweenYields - 1) {
+      if (std::chrono::steady_clock::now() >= sleep_after) break;
       std::this_thread::yield();
     } else {
       cpu_relax();
