@@ -35,11 +35,16 @@ namespace {
 
 const Material kMaterial = benchmarks::kIssueMaterial;
 
-// A deformed state of the beam: a rotation of 0.3 rad about z and small noise, so that every
-// element has a rotation to extract (a rest state would flatter the SVD).
-Eigen::VectorXd deformed_positions(const TetMesh& mesh) {
+// A deformed state of the beam, so that every element has a rotation to extract (a rest state
+// would flatter the polar decomposition): the rest shape rotated by 0.3 rad about z, each node
+// then moved by up to 4 % of the cell size (1 / cells_across on make_beam_mesh) in each
+// coordinate. The strains, and so the polar decomposition's iterations, are the same at every
+// resolution. (Before 2026-12-13 the move was up to 0.01 m at every size: 4 % of a cell at n = 4
+// but 12 % at n = 12, where the Newton-Schulz iteration then took more steps per tet.)
+Eigen::VectorXd deformed_positions(const TetMesh& mesh, int cells_across) {
   std::mt19937 rng(1);
-  std::uniform_real_distribution<double> noise(-0.01, 0.01);
+  const double amplitude = 0.04 / cells_across;
+  std::uniform_real_distribution<double> noise(-amplitude, amplitude);
   const Eigen::Matrix3d rotation = Eigen::AngleAxisd(0.3, Vec3::UnitZ()).toRotationMatrix();
   Eigen::VectorXd x = make_rest_state(mesh).positions;
   for (Eigen::Index i = 0; i < x.size() / 3; ++i)
@@ -57,7 +62,7 @@ void set_per_tet_counter(benchmark::State& state, std::size_t tets) {
 void BM_ElementKernelExactTangent(benchmark::State& state) {
   const TetMesh mesh = make_beam_mesh(4);
   const ElasticBody body(mesh, kMaterial);
-  const Eigen::VectorXd x = deformed_positions(mesh);
+  const Eigen::VectorXd x = deformed_positions(mesh, 4);
   const std::vector<TetId> tets = mesh.live_tets();
   for (auto _ : state) {
     for (TetId tet : tets) {
@@ -82,7 +87,7 @@ void BM_ElementKernelBatchedExactTangent(benchmark::State& state) {
   set_tet_batch_vector_width(width);
   const TetMesh mesh = make_beam_mesh(4);
   const ElasticBody body(mesh, kMaterial);
-  const Eigen::VectorXd x = deformed_positions(mesh);
+  const Eigen::VectorXd x = deformed_positions(mesh, 4);
   const std::vector<TetId> tets = mesh.live_tets();
   TetBatchInput input;
   CorotationalTetBatch batch;
@@ -109,7 +114,7 @@ void BM_AssembleForcesAndExactTangent(benchmark::State& state) {
   const ElasticBody body(mesh, kMaterial);
   CorotationalAssembler assembler(body);
   assembler.set_num_threads(static_cast<int>(state.range(1)));
-  const Eigen::VectorXd x = deformed_positions(mesh);
+  const Eigen::VectorXd x = deformed_positions(mesh, static_cast<int>(state.range(0)));
   SparseMatrix stiffness = assembler.pattern().make_matrix();
   ElasticForces forces;
   for (auto _ : state) {
@@ -131,7 +136,7 @@ void BM_AssembleWeightedTangentAndKv(benchmark::State& state) {
   const ElasticBody body(mesh, kMaterial);
   CorotationalAssembler assembler(body);
   assembler.set_num_threads(static_cast<int>(state.range(1)));
-  const Eigen::VectorXd x = deformed_positions(mesh);
+  const Eigen::VectorXd x = deformed_positions(mesh, static_cast<int>(state.range(0)));
   const Eigen::VectorXd v = Eigen::VectorXd::Constant(x.size(), 0.01);
   SparseMatrix matrix = assembler.pattern().make_matrix();
   Eigen::VectorXd stiffness_times_velocity;
@@ -157,7 +162,7 @@ void BM_AssembleForcesAndExactTangentLowerTriangle(benchmark::State& state) {
   const ElasticBody body(mesh, kMaterial);
   CorotationalAssembler assembler(body);
   assembler.set_num_threads(static_cast<int>(state.range(1)));
-  const Eigen::VectorXd x = deformed_positions(mesh);
+  const Eigen::VectorXd x = deformed_positions(mesh, static_cast<int>(state.range(0)));
   SparseMatrix stiffness = assembler.pattern().make_matrix(SymmetricStorage::lower_triangle);
   ElasticForces forces;
   for (auto _ : state) {
@@ -177,7 +182,7 @@ void BM_AssembleWeightedTangentAndKvLowerTriangle(benchmark::State& state) {
   const ElasticBody body(mesh, kMaterial);
   CorotationalAssembler assembler(body);
   assembler.set_num_threads(static_cast<int>(state.range(1)));
-  const Eigen::VectorXd x = deformed_positions(mesh);
+  const Eigen::VectorXd x = deformed_positions(mesh, static_cast<int>(state.range(0)));
   const Eigen::VectorXd v = Eigen::VectorXd::Constant(x.size(), 0.01);
   SparseMatrix matrix = assembler.pattern().make_matrix(SymmetricStorage::lower_triangle);
   Eigen::VectorXd stiffness_times_velocity;
