@@ -16,7 +16,7 @@ namespace softcut::fem {
 // later axis), the other two keep x-before-y-before-z order. A node's neighbours are then within
 // two cross-sections of ids: the matrix is banded, and a slab of the box along its longest axis
 // (what each thread of the assembly owns) is one contiguous range of rows and of tets. On the
-// 10 x 1 x 1 beam this makes the two-thread assembly 1.3-1.5x faster than x_fastest
+// 10 x 1 x 1 beam this made the two-thread assembly 1.1-1.4x faster than x_fastest
 // (benchmarks/results/microbenchmarks/assembly-numbering.md).
 enum class BoxNumbering { x_fastest, longest_axis_slowest };
 

@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# A/B (or A/B/C...) of Google Benchmark binaries on a shared, noisy machine: runs each binary in
+# turn, ROUNDS times (A B C A B C ...), with --benchmark_repetitions=REPETITIONS, and prints per
+# benchmark and binary the minimum and the median over every repetition of every round of the
+# counter time_per_tet (ns), else of the real time per iteration (in the benchmark's unit).
+# Interleaving puts every binary under the same mix of load; the minimum is a second estimate,
+# since other jobs on the cores only ever add time.
+# Usage: benchmarks/experiments/compare_binaries.sh [--repetitions N] FILTER ROUNDS BINARY...
+# Example (a build of the old tree in build-old, the current one in build):
+#   OPENBLAS_NUM_THREADS=1 benchmarks/experiments/compare_binaries.sh \
+#     'LowerTriangle/n:(4|8|12)/threads' 3 build-old/benchmarks/fem_benchmarks build/benchmarks/fem_benchmarks
+# Binaries are told apart by their path. Needs python3 (standard library only).
+set -euo pipefail
+repetitions=5
+if [[ "${1:-}" == --repetitions ]]; then repetitions=$2; shift 2; fi
+if (($# < 3)); then
+  echo "usage: compare_binaries.sh [--repetitions N] FILTER ROUNDS BINARY..." >&2
+  exit 2
+fi
+filter=$1
+rounds=$2
+shift 2
+for binary in "$@"; do
+  [[ -x "$binary" ]] || { echo "compare_binaries.sh: $binary is not an executable" >&2; exit 1; }
+done
+for ((round = 1; round <= rounds; ++round)); do
+  for binary in "$@"; do
+    "$binary" --benchmark_filter="$filter" --benchmark_repetitions="$repetitions" \
+      --benchmark_format=json 2>/dev/null |
+      python3 -c '
+import json, sys
+for run in json.load(sys.stdin)["benchmarks"]:
+    if run.get("run_type") != "iteration":
+        continue
+    value = run.get("time_per_tet")
+    value = value * 1e9 if value is not None else run["real_time"]
+    print(sys.argv[1], run["run_name"], repr(value))
+' "$binary"
+  done
+done | python3 -c '
+import collections, statistics, sys
+values = collections.defaultdict(list)
+order = []
+for line in sys.stdin:
+    binary, name, value = line.split()
+    if name not in order:
+        order.append(name)
+    values[(name, binary)].append(float(value))
+binaries = list(dict.fromkeys(sys.argv[1:]))
+print("| benchmark | binary | min | median | runs |")
+print("|---|---|---|---|---|")
+for name in order:
+    for binary in binaries:
+        v = values.get((name, binary))
+        if v:
+            print(f"| {name} | {binary} | {min(v):.4g} | {statistics.median(v):.4g} | {len(v)} |")
+' "$@"
