@@ -205,8 +205,9 @@ BENCHMARK(BM_AssembleWeightedTangentAndKvLowerTriangle)
 // solve per iteration) and `sundials-arkode` (ARKODE's adaptive DIRK from its defaults, one
 // solve per Newton iteration of each internal step). The beam falls under gravity from rest, the
 // same sequence of states in every build, restarted from rest every kStepsPerFall steps
-// (issue_beam_setup.h). Counters per step: linear_iterations (PCG), and
-// newton_iterations (Newton, ARKODE).
+// (issue_beam_setup.h; sundials-arkode re-initialises ARKODE in the first step after a restart,
+// as it does whenever it is handed a state it did not produce: that step is timed, one in 50).
+// Counters per step: linear_iterations (PCG), and newton_iterations (Newton, ARKODE).
 void implicit_step(benchmark::State& state, const std::string& integrator_name, const std::string& solver) {
   const TetMesh mesh = make_beam_mesh(static_cast<int>(state.range(0)));
   FemSystem system(mesh, benchmarks::issue_system_options());

@@ -132,7 +132,8 @@ void step_breakdown(benchmark::State& state, const std::string& solver) {
     const double step = seconds_since(start);
     state.SetIterationTime(step);
     step_seconds += step;
-    // The assembly the next step will do (same positions), outside the timed region.
+    // The assembly the next step will do (same positions, except before a restart from rest),
+    // outside the timed region.
     const Clock::time_point assembly_start = Clock::now();
     system.assembler().assemble_weighted_tangent(fem_state.positions, fem_state.velocities, system.stiffness_mode(),
                                                  stiffness_weight, forces, storage, stiffness,

@@ -2,7 +2,8 @@
 # A/B (or A/B/C...) of Google Benchmark binaries on a shared, noisy machine: runs each binary in
 # turn, ROUNDS times (A B C A B C ...), with --benchmark_repetitions=REPETITIONS, and prints per
 # benchmark and binary the minimum and the median over every repetition of every round of the
-# counter time_per_tet (ns), else of the real time per iteration (in the benchmark's unit).
+# counter time_per_tet (ns; wall or CPU time as the benchmark measures), else of the real time per
+# iteration (in the benchmark's unit). Runs that errored or were skipped are left out.
 # Interleaving puts every binary under the same mix of load; the minimum is a second estimate,
 # since other jobs on the cores only ever add time.
 # Usage: benchmarks/experiments/compare_binaries.sh [--repetitions N] FILTER ROUNDS BINARY...
@@ -25,33 +26,44 @@ for binary in "$@"; do
 done
 for ((round = 1; round <= rounds; ++round)); do
   for binary in "$@"; do
-    "$binary" --benchmark_filter="$filter" --benchmark_repetitions="$repetitions" \
-      --benchmark_format=json 2>/dev/null |
-      python3 -c '
+    # The JSON goes to the pipe; the benchmark's own messages (its context, errors) stay on stderr.
+    json=$("$binary" --benchmark_filter="$filter" --benchmark_repetitions="$repetitions" --benchmark_format=json) || {
+      echo "compare_binaries.sh: $binary failed (exit $?)" >&2; exit 1; }
+    python3 -c '
 import json, sys
-for run in json.load(sys.stdin)["benchmarks"]:
-    if run.get("run_type") != "iteration":
+text = sys.stdin.read()
+runs = json.loads(text)["benchmarks"] if text.strip().startswith("{") else []  # nothing matched
+for run in runs:
+    if run.get("run_type") != "iteration" or run.get("error_occurred") or run.get("skipped"):
         continue
-    value = run.get("time_per_tet")
-    value = value * 1e9 if value is not None else run["real_time"]
-    print(sys.argv[1], run["run_name"], repr(value))
-' "$binary"
+    if "time_per_tet" in run:
+        value, unit = run["time_per_tet"] * 1e9, "ns/tet"
+    else:
+        value, unit = run["real_time"], run.get("time_unit", "ns")
+    print(sys.argv[1], run["run_name"], unit, repr(value), sep="\t")
+' "$binary" <<<"$json"
   done
 done | python3 -c '
 import collections, statistics, sys
 values = collections.defaultdict(list)
+units = collections.defaultdict(set)
 order = []
 for line in sys.stdin:
-    binary, name, value = line.split()
+    binary, name, unit, value = line.rstrip("\n").split("\t")
     if name not in order:
         order.append(name)
     values[(name, binary)].append(float(value))
+    units[name].add(unit)
 binaries = list(dict.fromkeys(sys.argv[1:]))
-print("| benchmark | binary | min | median | runs |")
-print("|---|---|---|---|---|")
+if not order:
+    sys.exit("compare_binaries.sh: no benchmark matched the filter")
+print("| benchmark | unit | binary | min | median | runs |")
+print("|---|---|---|---|---|---|")
 for name in order:
+    if len(units[name]) > 1:
+        sys.exit(f"compare_binaries.sh: {name} is in different units in different binaries: {sorted(units[name])}")
     for binary in binaries:
         v = values.get((name, binary))
         if v:
-            print(f"| {name} | {binary} | {min(v):.4g} | {statistics.median(v):.4g} | {len(v)} |")
+            print(f"| {name} | {next(iter(units[name]))} | {binary} | {min(v):.4g} | {statistics.median(v):.4g} | {len(v)} |")
 ' "$@"

@@ -19,7 +19,11 @@ TetMesh make_box_mesh(const BoxMeshSpec& spec) {
   // Axes from the fastest varying id to the slowest.
   std::array<int, 3> axes{0, 1, 2};
   if (spec.numbering == BoxNumbering::longest_axis_slowest) {
-    const int longest = nz >= std::max(nx, ny) ? 2 : (ny >= nx ? 1 : 0);
+    // The longest extent, ties to the first axis: the axis the threaded assembly cuts its slabs
+    // along (CorotationalAssembler::partition, Eigen's maxCoeff).
+    Eigen::Index longest_index = 0;
+    extent.maxCoeff(&longest_index);
+    const int longest = static_cast<int>(longest_index);
     int next = 0;
     for (int axis = 0; axis < 3; ++axis)
       if (axis != longest) axes[static_cast<std::size_t>(next++)] = axis;
@@ -42,10 +46,11 @@ TetMesh make_box_mesh(const BoxMeshSpec& spec) {
         for (fast = 0; fast < cells_along(0) + extra; ++fast) visit(at);
   };
 
+  // Through `cells`, not the structured bindings: clang before 16 cannot capture those.
   TetMesh mesh;
   for_each_in_id_order(1, [&](const std::array<int, 3>& at) {
-    mesh.add_node(spec.min_corner + Vec3(extent.x() * at[0] / nx, extent.y() * at[1] / ny,
-                                         extent.z() * at[2] / nz));
+    mesh.add_node(spec.min_corner + Vec3(extent.x() * at[0] / cells[0], extent.y() * at[1] / cells[1],
+                                         extent.z() * at[2] / cells[2]));
   });
 
   // Freudenthal (Kuhn) split: one tet per axis order (a, b, c), walking the cube from corner 000

@@ -10,12 +10,14 @@ namespace {
 
 // How long a member spins before it sleeps: longer than the serial work between two loops of a
 // PCG iteration (a few sums of partial results), and than a small system's one-thread linear
-// solve between two assemblies (0.35-0.4 ms at 3.8k tets). With 2000 pauses (0.03 ms here) a
-// member slept there, woke tens to hundreds of microseconds late, and the caller did its chunk
-// itself at one-thread speed: the backward Euler step at 3.8k tets took 1.28x the time it takes
-// with 20000 pauses (0.34 ms here; medians of 20). A duration rather than a count of pauses,
-// whose length differs tenfold between processors. The yields leave the core to any other
-// runnable thread, so a spinning member does not hold back the machine's other processes.
+// solve between two assemblies (0.35-0.4 ms at 3.8k tets). With 2000 pauses (0.03 ms here) the
+// assembler's second thread slept there, woke late, and the caller did its chunk itself at
+// one-thread speed: the backward Euler step with pcg-jacobi at 3.8k tets took 289 ns per tet,
+// 218 with this 1 ms spin (medians of 15, benchmarks/results/microbenchmarks/assembly-numbering.md).
+// A duration rather than a count of pauses, whose length differs tenfold between processors. The
+// yields offer the core to other runnable threads, but a spinning member still keeps its core
+// busy for up to this long after each loop (the assembler's and PCG's teams are separate, so
+// at a hand-off between them one member spins while the other team works).
 constexpr std::chrono::microseconds kSpinDuration{1000};
 constexpr int kSpinsBetweenYields = 32;
 

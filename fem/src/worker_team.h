@@ -11,10 +11,10 @@
 // not depend on who runs it; a reduction keeps one partial result per chunk and adds them in
 // chunk order, which makes it independent of the team size, too.
 //
-// Between loops a member spins for about a millisecond (a PCG iteration's next loop follows
+// Between loops a member spins for up to a millisecond (a PCG iteration's next loop follows
 // within microseconds, an assembly's next one after a small system's linear solve), yielding its
-// core now and then, and then sleeps on a condition variable: an idle team takes no CPU from the
-// other processes on the machine.
+// core now and then, and then sleeps on a condition variable: a team idle for longer takes no
+// CPU from the other processes on the machine.
 
 #include <atomic>
 #include <condition_variable>

@@ -344,7 +344,8 @@ TEST(SimulationVerify, AnEditTheLocalUpdateMissesIsAMismatchNamingTheQuantity) {
   Simulation simulation(fem::make_beam_mesh(1), setup);
   for (int i = 0; i < 3; ++i) simulation.step();
   // A declared edit alone passes.
-  const auto honest = simulation.apply_topology_change([&](fem::TetMesh& m) { return bisect_edge(m, beam_node(reference_mesh, 5, 0, 0), beam_node(reference_mesh, 6, 0, 0), 0.5);
+  const auto honest = simulation.apply_topology_change([&](fem::TetMesh& m) {
+    return bisect_edge(m, beam_node(reference_mesh, 5, 0, 0), beam_node(reference_mesh, 6, 0, 0), 0.5);
   });
   EXPECT_LE(honest.verify_max_rel_diff, 1e-12);
   EXPECT_GT(honest.rebuild_ms, 0.0);

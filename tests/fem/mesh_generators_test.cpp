@@ -38,33 +38,58 @@ NodeId largest_edge_id_span(const TetMesh& mesh) {
   return span;
 }
 
+// Corner positions of every tet, in local order, sorted: the mesh independent of its numbering.
+std::vector<std::array<double, 12>> sorted_tet_corners(const TetMesh& mesh) {
+  std::vector<std::array<double, 12>> all;
+  for (TetId t : mesh.live_tets()) {
+    std::array<double, 12> c{};
+    for (int v = 0; v < 4; ++v)
+      for (int k = 0; k < 3; ++k)
+        c[static_cast<std::size_t>(3 * v + k)] = mesh.rest_position(mesh.tet(t)[static_cast<std::size_t>(v)])(k);
+    all.push_back(c);
+  }
+  std::sort(all.begin(), all.end());
+  return all;
+}
+
 TEST(BoxMesh, LongestAxisSlowestNumbersTheSameMeshAlongItsLength) {
   const BoxMeshSpec x_fastest{.min_corner = Vec3(0, 0, 0), .max_corner = Vec3(4, 2, 3), .cells = {4, 2, 3}};
   BoxMeshSpec banded = x_fastest;
   banded.numbering = BoxNumbering::longest_axis_slowest;
   const TetMesh a = make_box_mesh(x_fastest);
   const TetMesh b = make_box_mesh(banded);
-  // x has the most cells: y varies fastest, then z, then x. Node (i, j, k) has id j + 3 (k + 4 i).
+  // x is the longest: y varies fastest, then z, then x. Node (i, j, k) has id j + 3 (k + 4 i).
   EXPECT_EQ(b.rest_position(2 + 3 * (1 + 4 * 3)), Vec3(3, 2, 1));
-  // The same tets (as corner positions, in the same local order) and the same geometry.
-  ASSERT_EQ(a.num_tets(), b.num_tets());
-  std::vector<std::array<double, 12>> corners_a, corners_b;
-  const auto corners = [](const TetMesh& mesh, TetId t) {
-    std::array<double, 12> c{};
-    for (int v = 0; v < 4; ++v)
-      for (int k = 0; k < 3; ++k) c[static_cast<std::size_t>(3 * v + k)] = mesh.rest_position(mesh.tet(t)[static_cast<std::size_t>(v)])(k);
-    return c;
-  };
-  for (TetId t : a.live_tets()) corners_a.push_back(corners(a, t));
-  for (TetId t : b.live_tets()) corners_b.push_back(corners(b, t));
-  std::sort(corners_a.begin(), corners_a.end());
-  std::sort(corners_b.begin(), corners_b.end());
-  EXPECT_EQ(corners_a, corners_b);
+  EXPECT_EQ(sorted_tet_corners(a), sorted_tet_corners(b));
   EXPECT_TRUE(b.validate().empty());
   // Banded: a tet spans at most one cross-section (3 x 4 nodes) plus one row and one node of ids,
   // where x fastest spans one x-y layer (5 x 3 nodes) plus one row and one node.
   EXPECT_EQ(largest_edge_id_span(b), 3 * 4 + 3 + 1);
   EXPECT_EQ(largest_edge_id_span(a), 5 * 3 + 5 + 1);
+}
+
+// Every longest axis, a tie (the first axis wins, as in the assembler's slab axis) and single
+// cells: the same tets, positive, ids non-decreasing along the slow axis.
+TEST(BoxMesh, LongestAxisSlowestOnEveryAxisTiesAndSingleCells) {
+  struct Case {
+    Vec3 extent;
+    std::array<int, 3> cells;
+    int slow_axis;
+  };
+  for (const Case& c : {Case{Vec3(1, 1, 5), {1, 2, 5}, 2}, Case{Vec3(2, 5, 2), {2, 5, 1}, 1},
+                        Case{Vec3(3, 3, 1), {3, 2, 1}, 0}, Case{Vec3(1, 1, 1), {1, 1, 1}, 0},
+                        Case{Vec3(0.5, 2, 2), {1, 3, 4}, 1}}) {
+    const BoxMeshSpec x_fastest{.min_corner = Vec3(0, 0, 0), .max_corner = c.extent, .cells = c.cells};
+    BoxMeshSpec banded = x_fastest;
+    banded.numbering = BoxNumbering::longest_axis_slowest;
+    const TetMesh mesh = make_box_mesh(banded);
+    SCOPED_TRACE(::testing::Message() << "cells " << c.cells[0] << " x " << c.cells[1] << " x " << c.cells[2]);
+    EXPECT_EQ(sorted_tet_corners(mesh), sorted_tet_corners(make_box_mesh(x_fastest)));
+    EXPECT_TRUE(mesh.validate().empty());
+    for (TetId t : mesh.live_tets()) EXPECT_GT(mesh.signed_volume(t), 0.0);
+    for (NodeId node = 1; node < static_cast<NodeId>(mesh.num_nodes()); ++node)
+      EXPECT_LE(mesh.rest_position(node - 1)(c.slow_axis), mesh.rest_position(node)(c.slow_axis)) << "node " << node;
+  }
 }
 
 TEST(BoxMesh, RejectsBadSpecs) {

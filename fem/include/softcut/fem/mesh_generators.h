@@ -10,14 +10,16 @@ namespace softcut::fem {
 // An axis-aligned box [min, max] split into cells[0] x cells[1] x cells[2] cubes, each cube into
 // six tets around its main diagonal (Freudenthal/Kuhn subdivision). Every cube is split the same
 // way, so neighbouring cubes share their face diagonals and the mesh is conforming. All tets are
-// positively oriented. Node (i, j, k) has id i + (cells[0]+1) * (j + (cells[1]+1) * k).
+// positively oriented. With the default numbering (x_fastest) node (i, j, k) has id
+// i + (cells[0]+1) * (j + (cells[1]+1) * k).
+
 // The order of a box mesh's node ids (and of its cubes' tets). x_fastest: id = i + (nx + 1)
-// (j + (ny + 1) k). longest_axis_slowest: the axis with the most cells varies slowest (ties: the
-// later axis), the other two keep x-before-y-before-z order. A node's neighbours are then within
-// two cross-sections of ids: the matrix is banded, and a slab of the box along its longest axis
-// (what each thread of the assembly owns) is one contiguous range of rows and of tets. On the
-// 10 x 1 x 1 beam this made the two-thread assembly 1.1-1.4x faster than x_fastest
-// (benchmarks/results/microbenchmarks/assembly-numbering.md).
+// (j + (ny + 1) k). longest_axis_slowest: the axis of the longest extent (ties: the first axis)
+// varies slowest, the other two keep x-before-y-before-z order. That is the axis along which the
+// threaded assembly gives each thread a slab (CorotationalAssembler), and a slab is then one
+// contiguous range of rows and of tets; with near-cubic cells a node's neighbours are also within
+// two cross-sections of ids (a banded matrix). On the 10 x 1 x 1 beam this made the two-thread
+// assembly 1.1-1.4x faster than x_fastest (benchmarks/results/microbenchmarks/assembly-numbering.md).
 enum class BoxNumbering { x_fastest, longest_axis_slowest };
 
 struct BoxMeshSpec {

@@ -31,6 +31,7 @@ struct TetRestData {
     return gradients;
   }
 };
+static_assert(sizeof(TetRestData) == 12 * sizeof(double), "the rest data is its 12 doubles, no more");
 
 // Throws std::invalid_argument if the rest tet is not positively oriented with a volume above
 // 1e-14 of its longest edge cubed (no finite Dm^-1), or a position is not finite.

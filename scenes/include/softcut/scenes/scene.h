@@ -9,7 +9,9 @@
 //   name, description          strings, for reports
 //   mesh*                      {"file": path}  (relative to the scene file's folder), or
 //                              {"generator": "box", "min": [..], "max": [..], "cells": [nx, ny, nz]}
-//                              {"generator": "beam", "resolution": n}  (10 x 1 x 1, 60 n^3 tets)
+//                              {"generator": "beam", "resolution": n}  (10 x 1 x 1, 60 n^3 tets;
+//                              node ids grow along x, one cross-section at a time, where "box"
+//                              numbers x fastest: node lists of a scene name ids in that order)
 //                              optional "scale": s (> 0) multiplies every rest position
 //   material*                  {"youngs_modulus"* > 0, "poisson_ratio"* in (-1, 0.5),
 //                               "density"* > 0, "stiffness": "warped" | "exact-tangent",
