@@ -6,6 +6,7 @@
 #include <string>
 
 #include "cut_geometry.h"
+#include "cut_pieces.h"
 #include "cut_point_placement.h"
 #include "opening_prediction.h"
 #include "softcut/cutting/edge_refinement.h"
@@ -902,23 +903,11 @@ std::vector<NonProgressiveCutter::ChordHalf> NonProgressiveCutter::snapped_chord
 
 std::vector<fem::TetNodes> NonProgressiveCutter::cut_pieces(const CutTet& tet, CutStepReport& report) {
   derived_.release_centres(tet.nodes);  // its old pattern's, if it had any
-  const auto node_of = [&](const MeshPatternNode& node) { return node_for(node, report); };
-  if (has_snapped_vertex(tet.nodes)) {
-    std::vector<fem::TetNodes> pieces;
-    for (const auto& sub_tet : snapped_pattern(tet.nodes)) {
-      fem::TetNodes ids{};
-      for (std::size_t k = 0; k < 4; ++k) ids[k] = node_of(sub_tet[k]);
-      pieces.push_back(ids);
-    }
-    // A symmetric hull tet bisects its bisected faces' chords as its neighbours there do.
-    detail::bisect_chord_halves(pieces, snapped_chord_halves(tet.nodes), node_of,
-                                [&](const MeshPatternNode& key, std::span<const fem::NodeId> parents) {
-                                  return derived_.make(key, parents, mesh_, grid_, report.change);
-                                });
-    return pieces;
-  }
-  return derived_.sub_tets(end_pattern(tet.nodes, tet.state, tet.family), tet.nodes, node_of, mesh_, grid_,
-                           report.change);
+  return resolve_cut_pieces(
+      tet.nodes, tet.state, tet.family, [&](const MeshPatternNode& node) { return node_for(node, report); },
+      [&](const MeshPatternNode& key, std::span<const fem::NodeId> parents) {
+        return derived_.make(key, parents, mesh_, grid_, report.change);
+      });
 }
 
 std::vector<fem::TetId> NonProgressiveCutter::replace(const std::vector<fem::TetId>& old_pieces,

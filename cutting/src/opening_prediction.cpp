@@ -5,7 +5,7 @@
 
 #include <algorithm>
 
-#include "cut_geometry.h"
+#include "cut_pieces.h"
 #include "softcut/cutting/edge_refinement.h"
 #include "softcut/cutting/subdivision_pattern.h"
 
@@ -95,7 +95,7 @@ fem::NodeId NonProgressiveCutter::OpeningPrediction::node_of(const MeshPatternNo
       break;
     case PatternNodeKind::face_midpoint:
     case PatternNodeKind::centre:
-      throw std::logic_error("OpeningPrediction::node_of: derived nodes are named by resolve()");
+      throw std::logic_error("OpeningPrediction::node_of: derived nodes are named by derived_node()");
   }
   const fem::EdgeKey& edge = node.edge;
   if (!cutter_.opened_.count(edge) && !trial.opening.count(edge)) return joined_node(edge, trial);
@@ -134,17 +134,6 @@ fem::NodeId NonProgressiveCutter::OpeningPrediction::derived_node(const MeshPatt
   return it->second;
 }
 
-// As DerivedNodes::sub_tets, with provisional ids for the derived nodes the edit would make.
-std::vector<fem::TetNodes> NonProgressiveCutter::OpeningPrediction::resolve(const SubdivisionPattern& pattern,
-                                                                            int index, Trial& trial) {
-  return resolve_sub_tets(
-      pattern, tets_[static_cast<std::size_t>(index)].nodes,
-      [&](const MeshPatternNode& node) { return node_of(node, trial); },
-      [&](const MeshPatternNode& key, std::span<const fem::NodeId> parents) {
-        return derived_node(key, parents, index, trial);
-      });
-}
-
 // A waiting core tet is refined at the joined points of its cut edges that exist after the step
 // (made by a cut or progressive neighbour), as refine_waiting_tets() does.
 bool NonProgressiveCutter::OpeningPrediction::has_joined_point_after(const fem::EdgeKey& edge) const {
@@ -156,25 +145,17 @@ const std::vector<fem::TetNodes>& NonProgressiveCutter::OpeningPrediction::piece
   const TrackedTet& tet = tets_[static_cast<std::size_t>(index)];
   std::vector<fem::TetNodes> pieces;
   const CutState& state = cutter_.machine_.catalog().at(tet.state).state;
+  // Corners and derived nodes as the edit would name them (provisional ids for new ones).
+  const auto node_for = [&](const MeshPatternNode& node) { return node_of(node, trial); };
+  const auto derive = [&](const MeshPatternNode& key, std::span<const fem::NodeId> parents) {
+    return derived_node(key, parents, index, trial);
+  };
   switch (tet.pattern) {
     case Pattern::cut:
-      if (!cutter_.has_snapped_vertex(tet.nodes)) {
-        pieces = resolve(cutter_.end_pattern(tet.nodes, tet.state, tet.family), index, trial);
-        break;
-      }
-      for (const auto& sub_tet : cutter_.snapped_pattern(tet.nodes)) {
-        fem::TetNodes ids{};
-        for (std::size_t k = 0; k < 4; ++k) ids[k] = node_of(sub_tet[k], trial);
-        pieces.push_back(ids);
-      }
-      detail::bisect_chord_halves(
-          pieces, cutter_.snapped_chord_halves(tet.nodes), [&](const MeshPatternNode& node) { return node_of(node, trial); },
-          [&](const MeshPatternNode& key, std::span<const fem::NodeId> parents) {
-            return derived_node(key, parents, index, trial);
-          });
+      pieces = cutter_.resolve_cut_pieces(tet.nodes, tet.state, tet.family, node_for, derive);
       break;
     case Pattern::progressive:
-      pieces = resolve(cutter_.progressive_pattern(tet.nodes, tet.state), index, trial);
+      pieces = resolve_sub_tets(cutter_.progressive_pattern(tet.nodes, tet.state), tet.nodes, node_for, derive);
       break;
     case Pattern::waiting_core: {
       std::vector<EdgeSplit> splits;

@@ -80,8 +80,6 @@ class NonProgressiveCutter::OpeningPrediction {
   // The derived node `key` over `parents` in tracked tet `index`'s prediction.
   fem::NodeId derived_node(const MeshPatternNode& key, std::span<const fem::NodeId> parents, int index,
                            Trial& trial);
-  // `pattern`'s sub-tets on tracked tet `index` in predicted node ids, derived nodes included.
-  std::vector<fem::TetNodes> resolve(const SubdivisionPattern& pattern, int index, Trial& trial);
   fem::NodeId joined_node(const fem::EdgeKey& edge, Trial& trial);
   bool has_joined_point_after(const fem::EdgeKey& edge) const;
   const std::vector<fem::TetNodes>& pieces_of(int tracked, Trial& trial);

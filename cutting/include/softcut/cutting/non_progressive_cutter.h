@@ -183,6 +183,13 @@ class NonProgressiveCutter {
   // The sub-tets a cut tet gets in mesh nodes (made where new): the snapped pattern if one of its
   // vertices snapped, else its end pattern.
   std::vector<fem::TetNodes> cut_pieces(const CutTet& tet, CutStepReport& report);
+  // The same sub-tets with every corner named by `node_for` (a MeshPatternNode of kind vertex, edge
+  // point or face point -> its node) and every derived node by `derive` (its key and its parents'
+  // nodes -> its node), as resolve_sub_tets (derived_nodes.h) names them: cut_pieces makes the
+  // nodes, the opening prediction gives provisional ids. Defined in src/cut_pieces.h.
+  template <class NodeFor, class Derive>
+  std::vector<fem::TetNodes> resolve_cut_pieces(const fem::TetNodes& nodes, StateId end_state,
+                                                PatternFamily family, NodeFor&& node_for, Derive&& derive) const;
   // Whether a vertex of the tet snapped (its cut takes snapped_cut_pattern.h).
   bool has_snapped_vertex(const fem::TetNodes& nodes) const;
   // The snapped pattern of a cut tet, named by mesh data (edge points not yet resolved to nodes).
