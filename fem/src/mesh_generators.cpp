@@ -1,8 +1,8 @@
 #include "softcut/fem/mesh_generators.h"
 
-#include <algorithm>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace softcut::fem {
 
@@ -29,7 +29,7 @@ TetMesh make_box_mesh(const BoxMeshSpec& spec) {
       if (axis != longest) axes[static_cast<std::size_t>(next++)] = axis;
     axes[2] = longest;
   }
-  const std::array<int, 3> cells = spec.cells;
+  const std::array<int, 3>& cells = spec.cells;
   const auto cells_along = [&](int rank) { return cells[static_cast<std::size_t>(axes[static_cast<std::size_t>(rank)])]; };
   const auto node_id = [&](const std::array<int, 3>& corner) {
     const auto along = [&](int rank) { return corner[static_cast<std::size_t>(axes[static_cast<std::size_t>(rank)])]; };
