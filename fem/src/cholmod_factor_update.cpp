@@ -257,14 +257,75 @@ void ModifiableCholmodFactor::throw_not_positive_definite(int column, double piv
   throw LinearSolverError(message.str());
 }
 
-FactorModification ModifiableCholmodFactor::modify(const SparseMatrix& matrix, SymmetricStorage storage,
-                                                   std::span<const int> changed_rows) {
-  if (storage == SymmetricStorage::full) return modify(matrix, changed_rows);
-  return modify(SparseMatrix(Eigen::SparseMatrix<double, Eigen::ColMajor, int>(matrix.selfadjointView<Eigen::Lower>())),
-                changed_rows);
+namespace {
+
+// The changed rows of a symmetric matrix, each whole (left and right of the diagonal): what
+// modify() puts back into the factor. Row changed_rows[k] has the entries [start[k], start[k+1]),
+// in no particular order (modify maps them to the factor's order anyway).
+struct WholeRows {
+  std::vector<int> start;
+  std::vector<int> columns;
+  std::vector<double> values;
+  int longest() const {
+    int longest = 0;
+    for (std::size_t k = 0; k + 1 < start.size(); ++k) longest = std::max(longest, start[k + 1] - start[k]);
+    return longest;
+  }
+};
+
+// From a full matrix the rows are copied. From a lower triangle, row r is its own entries (left of
+// and on the diagonal) followed by the entries right of the diagonal, which are those of later
+// rows in column r: one pass over the triangle finds them, reading each entry once and writing
+// only the changed rows' (Eigen's expansion of the whole matrix to both triangles, which this
+// replaces, wrote a matrix twice the triangle's size before a single row was read).
+WholeRows whole_changed_rows(const SparseMatrix& matrix, SymmetricStorage storage, std::span<const int> changed_rows) {
+  const int* outer = matrix.outerIndexPtr();
+  const int* inner = matrix.innerIndexPtr();
+  const double* value = matrix.valuePtr();
+  WholeRows rows;
+  rows.start.assign(changed_rows.size() + 1, 0);
+  for (std::size_t k = 0; k < changed_rows.size(); ++k)
+    rows.start[k + 1] = outer[changed_rows[k] + 1] - outer[changed_rows[k]];
+  std::vector<int> slot;  // lower triangle: slot[r] = k if r = changed_rows[k], else -1
+  if (storage == SymmetricStorage::lower_triangle) {
+    slot.assign(static_cast<std::size_t>(matrix.rows()), -1);
+    for (std::size_t k = 0; k < changed_rows.size(); ++k) slot[static_cast<std::size_t>(changed_rows[k])] = static_cast<int>(k);
+    for (int row = 0; row < matrix.rows(); ++row)
+      for (int e = outer[row]; e < outer[row + 1]; ++e)
+        if (inner[e] < row && slot[static_cast<std::size_t>(inner[e])] >= 0) ++rows.start[slot[static_cast<std::size_t>(inner[e])] + 1];
+  }
+  for (std::size_t k = 0; k < changed_rows.size(); ++k) rows.start[k + 1] += rows.start[k];
+  rows.columns.resize(static_cast<std::size_t>(rows.start.back()));
+  rows.values.resize(rows.columns.size());
+  std::vector<int> next(rows.start.begin(), rows.start.end() - 1);  // where row k's next entry goes
+  for (std::size_t k = 0; k < changed_rows.size(); ++k) {
+    const int row = changed_rows[k];
+    for (int e = outer[row]; e < outer[row + 1]; ++e) {
+      rows.columns[static_cast<std::size_t>(next[k])] = inner[e];
+      rows.values[static_cast<std::size_t>(next[k]++)] = value[e];
+    }
+  }
+  if (storage == SymmetricStorage::lower_triangle) {
+    for (int row = 0; row < matrix.rows(); ++row)
+      for (int e = outer[row]; e < outer[row + 1]; ++e) {
+        if (inner[e] >= row) continue;
+        const int k = slot[static_cast<std::size_t>(inner[e])];
+        if (k < 0) continue;
+        rows.columns[static_cast<std::size_t>(next[static_cast<std::size_t>(k)])] = row;
+        rows.values[static_cast<std::size_t>(next[static_cast<std::size_t>(k)]++)] = value[e];
+      }
+  }
+  return rows;
 }
 
+}  // namespace
+
 FactorModification ModifiableCholmodFactor::modify(const SparseMatrix& matrix, std::span<const int> changed_rows) {
+  return modify(matrix, SymmetricStorage::full, changed_rows);
+}
+
+FactorModification ModifiableCholmodFactor::modify(const SparseMatrix& matrix, SymmetricStorage storage,
+                                                   std::span<const int> changed_rows) {
   if (!matrix.isCompressed() || matrix.rows() != matrix.cols())
     throw std::invalid_argument(owner_ + ": need a square compressed matrix");
   const int new_rows = static_cast<int>(matrix.rows());
@@ -310,11 +371,10 @@ FactorModification ModifiableCholmodFactor::modify(const SparseMatrix& matrix, s
   }
 
   // Column `row` of P A_new P^T over the rows present: R holds it, in the factor's positions.
+  const WholeRows whole_rows = whole_changed_rows(matrix, storage, changed_rows);
   std::vector<char> pending(static_cast<std::size_t>(new_rows), 0);
   for (int row : changed_rows) pending[static_cast<std::size_t>(row)] = 1;
-  int longest_row = 0;
-  for (int row : changed_rows)
-    longest_row = std::max(longest_row, matrix.outerIndexPtr()[row + 1] - matrix.outerIndexPtr()[row]);
+  const int longest_row = whole_rows.longest();
   cholmod_sparse* column = cholmod_allocate_sparse(static_cast<std::size_t>(capacity_), 1,
                                                    static_cast<std::size_t>(std::max(longest_row, 1)), 0, 1, 0,
                                                    CHOLMOD_REAL, &common_);
@@ -323,13 +383,14 @@ FactorModification ModifiableCholmodFactor::modify(const SparseMatrix& matrix, s
   int* column_rows = static_cast<int*>(column->i);
   double* column_values = static_cast<double*>(column->x);
   bool ok = true;
-  for (int row : changed_rows) {
+  for (std::size_t k = 0; k < changed_rows.size(); ++k) {
+    const int row = changed_rows[k];
     int count = 0;
-    for (int e = matrix.outerIndexPtr()[row]; e < matrix.outerIndexPtr()[row + 1]; ++e) {
-      const int other = matrix.innerIndexPtr()[e];
+    for (int e = whole_rows.start[k]; e < whole_rows.start[k + 1]; ++e) {
+      const int other = whole_rows.columns[static_cast<std::size_t>(e)];
       if (other != row && pending[static_cast<std::size_t>(other)]) continue;
       column_rows[count] = position_of_row_[static_cast<std::size_t>(other)];
-      column_values[count] = matrix.valuePtr()[e];
+      column_values[count] = whole_rows.values[static_cast<std::size_t>(e)];
       ++count;
     }
     column_start[0] = 0;

@@ -72,8 +72,8 @@ class ModifiableCholmodFactor {
   // the new matrix is not positive definite (the factor is then invalid), std::invalid_argument
   // for a bad `changed_rows`.
   FactorModification modify(const SparseMatrix& matrix, std::span<const int> changed_rows);
-  // The same for a matrix stored as `storage`: the modification reads whole rows (each changed
-  // row's entries right of the diagonal too), so a lower triangle is expanded first.
+  // The same for a matrix stored as `storage`. The modification reads whole rows: from a lower
+  // triangle, a changed row's entries right of the diagonal are gathered by one pass over it.
   FactorModification modify(const SparseMatrix& matrix, SymmetricStorage storage, std::span<const int> changed_rows);
 
   // x = A^-1 b for the current matrix (b of size rows()).

@@ -162,8 +162,8 @@ TopologyChange random_small_edit(TetMesh& mesh, std::mt19937& rng, int index) {
 }
 
 // Also with the matrices given as their lower triangles (SymmetricStorage::lower_triangle, as the
-// linearised backward Euler step gives them): the modification then reads the changed rows from
-// the expanded matrix, with the same result.
+// linearised backward Euler step gives them): the modification then gathers each changed row's
+// entries right of the diagonal from the later rows, with the same result.
 TEST(FactorModification, CholmodFactorFollowsRandomCutsWithoutRefactorising) {
   for (const SymmetricStorage storage : {SymmetricStorage::full, SymmetricStorage::lower_triangle}) {
     SCOPED_TRACE(storage == SymmetricStorage::full ? "full storage" : "lower triangle");
