@@ -8,6 +8,7 @@
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "linear_solver_backends.h"
 
@@ -170,6 +171,31 @@ void ModifiableCholmodFactor::analyze(const SparseMatrix& matrix) {
   cholmod_factor* ordering = cholmod_analyze(&view, &common_);
   if (ordering == nullptr || common_.status < CHOLMOD_OK)
     throw LinearSolverError(owner_ + ": symbolic analysis failed (status " + std::to_string(common_.status) + ")");
+  // The matrix's own order (postordered) instead, unless it costs more than
+  // kNaturalOrderAllowance times the flops or the entries of L of CHOLMOD's fill-reducing one. A
+  // mesh numbered slice by slice along its longest axis (make_beam_mesh) gives a banded matrix,
+  // whose supernodes are whole slices, larger than a fill-reducing order's, so its flops run
+  // faster. Measured on the beams (step-at-direct-accuracy.md):
+  //   3075 dofs:  1.15x AMD's flops, 1.16x its entries: the factorisation in 0.7x the time;
+  //   19683 dofs: 1.43 GFlop against 2.36 (AMD) and 1.94 (METIS), the same entries: a step of
+  //               3.1 against 4.3 us per tet;
+  //   61347 dofs: 18.2 GFlop against 19.8 (METIS), but 1.31x its entries: the step 8% slower,
+  //               so METIS's order stays.
+  // CHOLMOD's own choice among several methods goes by the entries alone. The natural analysis
+  // costs 1-27 ms on those beams, against 6-380 ms for CHOLMOD's.
+  constexpr double kNaturalOrderAllowance = 1.25;
+  const double fill_reducing_flops = common_.fl, fill_reducing_entries = common_.lnz;
+  const int saved_methods_for_natural = common_.nmethods, saved_ordering_for_natural = common_.method[0].ordering;
+  common_.nmethods = 1;
+  common_.method[0].ordering = CHOLMOD_NATURAL;
+  cholmod_factor* natural = cholmod_analyze(&view, &common_);
+  common_.nmethods = saved_methods_for_natural;
+  common_.method[0].ordering = saved_ordering_for_natural;
+  natural_order_kept_ = natural != nullptr && common_.status >= CHOLMOD_OK &&
+                       common_.fl <= kNaturalOrderAllowance * fill_reducing_flops &&
+                       common_.lnz <= kNaturalOrderAllowance * fill_reducing_entries;
+  if (natural_order_kept_) std::swap(ordering, natural);
+  if (natural != nullptr) cholmod_free_factor(&natural, &common_);
   std::vector<int> permutation(static_cast<std::size_t>(capacity_));
   std::copy_n(static_cast<const int*>(ordering->Perm), n, permutation.begin());
   cholmod_free_factor(&ordering, &common_);

@@ -87,6 +87,9 @@ class ModifiableCholmodFactor {
   double modification_cost_ratio(std::span<const int> changed_rows) const;
   // Symbolic analyses done so far (factorize() re-analyses when it cannot reuse the last one).
   int symbolic_analyses() const { return symbolic_analyses_; }
+  // Whether the last symbolic analysis kept the matrix's own order (it took fewer flops than
+  // CHOLMOD's fill-reducing one).
+  bool natural_order_kept() const { return natural_order_kept_; }
   // CHOLMOD's estimate of 1 / cond(A) (cholmod_rcond) of the current factor.
   double reciprocal_condition() const { return rcond_; }
   // Nonzeros of L (with the diagonal), a measure of the fill modifications add.
@@ -117,6 +120,7 @@ class ModifiableCholmodFactor {
   std::size_t nonzeros_after_conversion_ = 0;  // 0: not yet converted to simplicial LDL'
   double rcond_ = 0.0;
   int symbolic_analyses_ = 0;
+  bool natural_order_kept_ = false;
 };
 
 // True if `before` and `after` have the same rows except the rows (= columns) `changed_rows`

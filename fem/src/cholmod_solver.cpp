@@ -107,6 +107,7 @@ class CholmodSolver final : public LinearSolver {
       throw;
     }
     counters_.symbolic_analyses += factor_.symbolic_analyses() - analyses_before;
+    if (factor_.symbolic_analyses() > analyses_before && factor_.natural_order_kept()) ++counters_.natural_orderings;
     factorised_ = matrix;
   }
 

@@ -417,8 +417,10 @@ class ConstantFactorPreconditioner final : public Preconditioner {
 
   void factorize(bool same_pattern, LinearSolverCounters& counters) {
     ++counters.numeric_factorizations;
+    const int analyses_before = factor_.symbolic_analyses();
     factor_.factorize(constant_, ModifiableCholmodFactor::default_spare_rows(static_cast<int>(constant_.rows())),
                       same_pattern);
+    if (factor_.symbolic_analyses() > analyses_before && factor_.natural_order_kept()) ++counters.natural_orderings;
   }
 
   LinearSolverOptions options_;

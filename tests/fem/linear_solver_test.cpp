@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
 
 #include "softcut/fem/corotational_assembler.h"
 #include "softcut/fem/fem_state.h"
@@ -26,7 +27,11 @@ struct SystemMatrix {
   SparseMatrix matrix = assembler.pattern().make_matrix();
 
   // A = M + h^2 K (lumped M, warped K at rest), the backward Euler matrix: SPD.
-  explicit SystemMatrix(double h = 0.01) {
+  explicit SystemMatrix(double h = 0.01) { assemble(h); }
+  explicit SystemMatrix(TetMesh on, double h = 0.01) : mesh(std::move(on)) { assemble(h); }
+
+ private:
+  void assemble(double h) {
     ElasticForces forces;
     assembler.assemble_tangent(make_rest_state(mesh).positions, StiffnessMode::warped, forces, stiffness);
     const MassMatrix mass(body, assembler.pattern(), MassModel::lumped);
@@ -134,6 +139,31 @@ TEST(LinearSolverRegistry, UnknownNameListsTheKnownSolvers) {
     EXPECT_NE(std::string(error.what()).find("superlu"), std::string::npos);
     EXPECT_NE(std::string(error.what()).find("cholmod"), std::string::npos);
     EXPECT_NE(std::string(error.what()).find("pcg-jacobi"), std::string::npos);
+  }
+}
+
+// cholmod and pcg-factor keep the matrix's own order unless it costs more than 1.25x the flops
+// or the entries of L of CHOLMOD's fill-reducing order (cholmod_factor_update.cpp). The beam,
+// numbered slice by slice along its length, is banded (its band: 1.15x AMD's flops and 1.16x its
+// entries, factorised in 0.7x the time); a cube numbered x fastest is not (its band costs
+// several times the flops of a nested dissection). Either way the solve is exact to rounding.
+TEST(CholmodSolver, KeepsTheOrderOfABandedMatrixAndOnlyThen) {
+  const SystemMatrix beam(make_beam_mesh(4));
+  const SystemMatrix cube(make_box_mesh(BoxMeshSpec{.max_corner = Vec3(1.0, 1.0, 1.0), .cells = {8, 8, 8}}));
+  for (const std::string name : {"cholmod", "pcg-factor"}) {
+    SCOPED_TRACE(name);
+    for (const SystemMatrix* system : {&beam, &cube}) {
+      const bool banded = system == &beam;
+      auto solver = make_linear_solver(name, LinearSolverOptions{.relative_tolerance = 1e-12});
+      solver->setup(system->matrix);
+      const Eigen::VectorXd b = test_rhs(system->matrix.rows());
+      Eigen::VectorXd x;
+      const LinearSolveReport report = solver->solve(b, x);
+      EXPECT_TRUE(report.converged) << (banded ? "beam" : "cube");
+      EXPECT_LT((b - system->matrix * x).norm(), 1e-12 * b.norm()) << (banded ? "beam" : "cube");
+      EXPECT_EQ(solver->counters().symbolic_analyses, 1);
+      EXPECT_EQ(solver->counters().natural_orderings, banded ? 1 : 0) << (banded ? "beam" : "cube");
+    }
   }
 }
 
