@@ -207,16 +207,21 @@ BENCHMARK(BM_AssembleWeightedTangentAndKvLowerTriangle)
 // same sequence of states in every build, restarted from rest every kStepsPerFall steps
 // (issue_beam_setup.h; sundials-arkode re-initialises ARKODE in the first step after a restart,
 // as it does whenever it is handed a state it did not produce: that step is timed, one in 50).
-// Counters per step: linear_iterations (PCG), and newton_iterations (Newton, ARKODE).
-void implicit_step(benchmark::State& state, const std::string& integrator_name, const std::string& solver) {
+// Counters per step: linear_iterations (PCG), and newton_iterations (Newton, ARKODE); over the
+// run: max_linear_residual, the largest relative residual |b - A x| / |b| of any solve.
+void implicit_step(benchmark::State& state, const std::string& integrator_name, const std::string& solver,
+                   double relative_tolerance = benchmarks::kIssuePcgTolerance) {
   const TetMesh mesh = make_beam_mesh(static_cast<int>(state.range(0)));
   FemSystem system(mesh, benchmarks::issue_system_options());
   benchmarks::fix_beam_end(system, mesh);
-  auto integrator = make_integrator(integrator_name, benchmarks::issue_integrator_options(solver));
+  IntegratorOptions integrator_options = benchmarks::issue_integrator_options(solver);
+  integrator_options.linear_solver_options.relative_tolerance = relative_tolerance;
+  auto integrator = make_integrator(integrator_name, integrator_options);
   const FemState rest_state = make_rest_state(mesh);
   FemState fem_state = rest_state;
   integrator->step(system, fem_state, 0.01);  // symbolic analysis, first preconditioner
   int linear_iterations = 0, newton_iterations = 0, steps_in_fall = 1;
+  double max_linear_residual = 0.0;
   for (auto _ : state) {
     if (steps_in_fall == benchmarks::kStepsPerFall) {
       state.PauseTiming();
@@ -228,8 +233,10 @@ void implicit_step(benchmark::State& state, const std::string& integrator_name, 
     ++steps_in_fall;
     linear_iterations += report.linear_iterations;
     newton_iterations += report.newton_iterations;
+    max_linear_residual = std::max(max_linear_residual, report.linear_residual);
   }
   set_per_tet_counter(state, mesh.num_tets());
+  state.counters["max_linear_residual"] = max_linear_residual;
   state.counters["linear_iterations"] = benchmark::Counter(linear_iterations, benchmark::Counter::kAvgIterations);
   state.counters["newton_iterations"] = benchmark::Counter(newton_iterations, benchmark::Counter::kAvgIterations);
 }
@@ -278,6 +285,18 @@ BENCHMARK_CAPTURE(backward_euler_step, pcg_jacobi, std::string("pcg-jacobi"))
 BENCHMARK_CAPTURE(backward_euler_step, pcg_ic, std::string("pcg-ic"))
     ->Arg(4)->Arg(8)->Arg(12)->ArgName("n")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(backward_euler_step, pcg_factor, std::string("pcg-factor"))
+    ->Arg(4)->Arg(8)->Arg(12)->ArgName("n")->Unit(benchmark::kMillisecond)->UseRealTime();
+// The same step at the direct solver's accuracy: PCG to a relative residual of 1e-14, where
+// cholmod's solves reach 4e-16 to 1e-15 (its max_linear_residual) and VegaFEM's direct solver is
+// exact to rounding too. This is the comparison "at equal tolerance" with VegaFEM's direct step;
+// a 50-step fall at this tolerance ends within 6e-16 of the cholmod fall, relative to the
+// displacement (IntegratorsAndSolvers.PcgAtDirectAccuracyFollowsTheCholmodFall checks 1e-12 on the n = 4 beam).
+void backward_euler_step_direct_accuracy(benchmark::State& state, const std::string& solver) {
+  implicit_step(state, "backward-euler", solver, benchmarks::kDirectAccuracyTolerance);
+}
+BENCHMARK_CAPTURE(backward_euler_step_direct_accuracy, pcg_jacobi, std::string("pcg-jacobi"))
+    ->Arg(4)->Arg(8)->Arg(12)->ArgName("n")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(backward_euler_step_direct_accuracy, pcg_ic, std::string("pcg-ic"))
     ->Arg(4)->Arg(8)->Arg(12)->ArgName("n")->Unit(benchmark::kMillisecond)->UseRealTime();
 // Newton and ARKODE steps with the direct solver and Jacobi PCG, each also with full storage:
 // implicit_step/<integrator>/<solver>/n:<n> and implicit_step_full_storage/... .
@@ -393,8 +412,10 @@ BENCHMARK(BM_RebuildAfterCutStep)->Arg(12)->Arg(20)->Arg(32)->ArgName("cells")
 //   mode = 2  modification forced (cholmod_rowdel / cholmod_rowadd of the changed rows; the
 //             first one also converts the supernodal factor to simplicial LDL').
 // `cholmod` is the direct solver with a matrix constant between cuts (what a linear-stiffness
-// system would give it); `pcg_factor` is pcg-factor's preconditioner. Counter solve_ms: one
-// solve with the resulting factor (a modified factor is simplicial LDL').
+// system would give it); `pcg_factor` is pcg-factor's preconditioner. lower = 1 hands the solver
+// the matrices' lower triangles (setup_lower_triangle), as the integrators do for solvers that
+// accept them; lower = 0 the full matrices. Counter solve_ms: one solve with the resulting factor
+// (a modified factor is simplicial LDL').
 SparseMatrix rest_system_matrix(const FemSystem& system, double h) {
   const StiffnessPattern& pattern = system.assembler().pattern();
   SparseMatrix stiffness = pattern.make_matrix(), matrix = pattern.make_matrix();
@@ -413,6 +434,7 @@ SparseMatrix rest_system_matrix(const FemSystem& system, double h) {
 void factor_after_cut_step(benchmark::State& state, const std::string& solver_name) {
   const TetMesh original = cut_benchmark_mesh(static_cast<int>(state.range(0)));
   const int mode = static_cast<int>(state.range(2));
+  const bool lower_triangle = state.range(3) != 0;
   LinearSolverCounters counters;
   std::size_t changed_rows = 0, rows = 0;
   double solve_seconds = 0.0;
@@ -423,8 +445,12 @@ void factor_after_cut_step(benchmark::State& state, const std::string& solver_na
     auto solver = make_linear_solver(solver_name, LinearSolverOptions{.relative_tolerance = 1e-6,
                                                                       .modify_factor_in_place = mode != 0,
                                                                       .max_modification_cost_ratio = mode == 2 ? 1e9 : 1.0});
-    const SparseMatrix before = rest_system_matrix(*system, 0.01);
-    solver->setup(before);
+    const SparseMatrix before_full = rest_system_matrix(*system, 0.01);
+    const SparseMatrix before = lower_triangle ? SparseMatrix(before_full.triangularView<Eigen::Lower>()) : before_full;
+    if (lower_triangle)
+      solver->setup_lower_triangle(before);
+    else
+      solver->setup(before);
     const std::uint64_t revision = system->topology_revision();
     const TopologyUpdateReport report =
         system->apply_topology_change(bisect_edges_near_centre(*mesh, static_cast<int>(state.range(1))));
@@ -432,12 +458,16 @@ void factor_after_cut_step(benchmark::State& state, const std::string& solver_na
     change.pattern_changed = report.pattern_changed;
     change.changed_rows = system->dofs_changed_since(revision);
     change.num_rows = static_cast<int>(system->num_dofs());
-    const SparseMatrix after = rest_system_matrix(*system, 0.01);
+    const SparseMatrix after_full = rest_system_matrix(*system, 0.01);
+    const SparseMatrix after = lower_triangle ? SparseMatrix(after_full.triangularView<Eigen::Lower>()) : after_full;
     changed_rows = change.changed_rows.size();
     rows = static_cast<std::size_t>(after.rows());
     state.ResumeTiming();
     solver->notify_topology_change(change);
-    solver->setup(after);
+    if (lower_triangle)
+      solver->setup_lower_triangle(after);
+    else
+      solver->setup(after);
     state.PauseTiming();
     const Eigen::VectorXd rhs = Eigen::VectorXd::Ones(after.rows());
     Eigen::VectorXd solution;
@@ -458,10 +488,10 @@ void factor_after_cut_step(benchmark::State& state, const std::string& solver_na
   state.counters["solve_ms"] = 1e3 * solve_seconds;
 }
 BENCHMARK_CAPTURE(factor_after_cut_step, cholmod, std::string("cholmod"))
-    ->ArgsProduct({{12, 20, 32}, {1, 16}, {0, 1, 2}})->ArgNames({"cells", "bisections", "mode"})
+    ->ArgsProduct({{12, 20, 32}, {1, 16}, {0, 1, 2}, {0, 1}})->ArgNames({"cells", "bisections", "mode", "lower"})
     ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 BENCHMARK_CAPTURE(factor_after_cut_step, pcg_factor, std::string("pcg-factor"))
-    ->ArgsProduct({{12, 20, 32}, {1, 16}, {0, 1, 2}})->ArgNames({"cells", "bisections", "mode"})
+    ->ArgsProduct({{12, 20, 32}, {1, 16}, {0, 1, 2}, {0, 1}})->ArgNames({"cells", "bisections", "mode", "lower"})
     ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
 }  // namespace

@@ -38,10 +38,16 @@ inline void fix_beam_end(FemSystem& system, const TetMesh& beam) {
 // path, at n = 12 (forty-odd iterations) none is.
 inline constexpr int kStepsPerFall = 50;
 
+// The issue's PCG tolerance (relative residual), as in VegaFEM's reference runs.
+inline constexpr double kIssuePcgTolerance = 1e-6;
+// The relative residual of a direct solve: cholmod's solves of these systems reach 4e-16 to 1e-15,
+// and PCG converges to 1e-14 without stalling (1e-15 it misses by a little at n = 12).
+inline constexpr double kDirectAccuracyTolerance = 1e-14;
+
 inline IntegratorOptions issue_integrator_options(const std::string& linear_solver) {
   IntegratorOptions options;
   options.linear_solver = linear_solver;
-  options.linear_solver_options.relative_tolerance = 1e-6;
+  options.linear_solver_options.relative_tolerance = kIssuePcgTolerance;
   return options;
 }
 

@@ -86,7 +86,7 @@ def counters_text(counters):
 def fem_tables(rows):
     out = []
     assembly = [r for r in rows if re.search(r"AssembleForcesAndExactTangent/n:\d+/threads:\d+", r["name"])]
-    steps = [r for r in rows if re.match(r"backward_euler_step/\w+/n:\d+", r["name"])]
+    steps = [r for r in rows if re.match(r"backward_euler_step(_direct_accuracy)?/\w+/n:\d+", r["name"])]
     if assembly:
         out.append("### Force + exact tangent assembly against VegaFEM 4.0\n")
         out.append("Per-tet times compare meshes of slightly different size (ours: make_beam_mesh; "
@@ -113,13 +113,17 @@ def fem_tables(rows):
     if steps:
         out.append("### One backward Euler step against VegaFEM 4.0\n")
         out.append("Direct solvers (cholmod, eigen_ldlt) beside VegaFEM's direct solver, PCG variants beside "
-                   "its Jacobi PCG (tolerance 1e-6 in both). Speed-up per tet as above; goal: at least "
+                   "its Jacobi PCG (tolerance 1e-6 in both). `backward_euler_step_direct_accuracy` runs PCG to "
+                   "the direct solvers' accuracy (relative residual 1e-14; cholmod's solves reach about 1e-15, "
+                   "the largest residual column) and is set beside VegaFEM's direct solver: the comparison at "
+                   "equal tolerance. Speed-up per tet as above; goal: at least "
                    f"{STEP_GOAL_SPEEDUP:.0f}x.\n")
-        out.append("| benchmark | tets | ours (ms) | main-thread CPU (ms) | linear iterations | VegaFEM (ms) | VegaFEM solver | speed-up per tet | upper bound on CPU time | goal met |")
-        out.append("|---|---|---|---|---|---|---|---|---|---|")
+        out.append("| benchmark | tets | ours (ms) | main-thread CPU (ms) | linear iterations | largest relative residual | VegaFEM (ms) | VegaFEM solver | speed-up per tet | upper bound on CPU time | goal met |")
+        out.append("|---|---|---|---|---|---|---|---|---|---|---|")
         for r in steps:
             solver = r["name"].split("/")[1]
-            reference = REFERENCE_OF_SOLVER.get(solver)
+            at_direct_accuracy = r["name"].startswith("backward_euler_step_direct_accuracy/")
+            reference = "direct" if at_direct_accuracy else REFERENCE_OF_SOLVER.get(solver)
             tets = r["counters"].get("tets")
             if not tets or not reference:
                 continue
@@ -128,7 +132,9 @@ def fem_tables(rows):
             # main-thread CPU time misses the second assembly thread: an upper bound
             cpu_speedup = (VEGA_MS[reference][i] / VEGA_TETS[i]) / (r["cpu_ms"] / tets)
             iterations = r["counters"].get("linear_iterations")
-            out.append(f"| {r['name']} | {int(tets)} | {fmt(r['ms'])} | {fmt(r['cpu_ms'])} | {fmt(iterations)} | "
+            residual = r["counters"].get("max_linear_residual")
+            residual_text = f"{residual:.1e}" if residual is not None else "-"
+            out.append(f"| {r['name']} | {int(tets)} | {fmt(r['ms'])} | {fmt(r['cpu_ms'])} | {fmt(iterations)} | {residual_text} | "
                        f"{fmt(VEGA_MS[reference][i])} | {reference} | {fmt(speedup, 2)} | {fmt(cpu_speedup, 2)} | "
                        f"{'yes' if speedup >= STEP_GOAL_SPEEDUP else 'no'} |")
         out.append("")

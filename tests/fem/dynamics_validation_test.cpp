@@ -9,8 +9,11 @@
 #include <vector>
 
 #include "beam_systems.h"
+#include "softcut/fem/dirichlet_constraints.h"
 #include "softcut/fem/fem_state.h"
+#include "softcut/fem/fem_system.h"
 #include "softcut/fem/integrator.h"
+#include "softcut/fem/mesh_generators.h"
 #include "softcut/fem/stability_probes.h"
 
 namespace softcut::fem {
@@ -267,6 +270,41 @@ TEST(IntegratorsAndSolvers, EveryIntegratorAgreesWithTheReference) {
     std::printf("%s vs reference: %.3g\n", integrator.c_str(), error);
     EXPECT_LT(error, bound) << integrator;
   }
+}
+
+// "At equal tolerance" with a direct solver (issue 3's benchmark compares a PCG step at 1e-14
+// with VegaFEM's direct step): on the issue's beam (make_beam_mesh(4), E = 1e4, nu = 0.45,
+// rho = 1000, gravity, x = 0 fixed, dt = 0.01, no damping), a 50-step fall with pcg-jacobi at a
+// relative residual of 1e-14 ends where the cholmod fall does. Each solve is off by at most
+// cond(A) x 1e-14 of its step (cond ~ 18 by CHOLMOD's rcond here), and backward Euler does not
+// amplify earlier errors, so the falls differ by ~2e-13 of the displacement at worst: bound 1e-12
+// (measured 6e-16). At 1e-10 they differ by ~4e-12 and the test fails.
+TEST(IntegratorsAndSolvers, PcgAtDirectAccuracyFollowsTheCholmodFall) {
+  const TetMesh mesh = make_beam_mesh(4);
+  FemSystemOptions options;
+  options.material = {.youngs_modulus = 1e4, .poisson_ratio = 0.45, .density = 1000};
+  options.loads.gravity = Vec3(0, 0, -9.81);
+  FemSystem system(mesh, options);
+  system.constraints().fix(mesh, nodes_in_box(mesh, Vec3(-1, -1, -1), Vec3(1e-9, 2, 2)));
+  constexpr double kDirectAccuracy = 1e-14;
+  const auto fall = [&](const std::string& solver) {
+    IntegratorOptions integrator_options;
+    integrator_options.linear_solver = solver;
+    integrator_options.linear_solver_options.relative_tolerance = kDirectAccuracy;
+    auto integrator = make_integrator("backward-euler", integrator_options);
+    FemState state = make_rest_state(mesh);
+    for (int step = 0; step < 50; ++step) {
+      const StepReport report = integrator->step(system, state, 0.01);
+      EXPECT_TRUE(report.converged) << solver << " step " << step;
+      EXPECT_LE(report.linear_residual, kDirectAccuracy) << solver << " step " << step;
+    }
+    return state.positions;
+  };
+  const Eigen::VectorXd with_cholmod = fall("cholmod");
+  const Eigen::VectorXd with_pcg = fall("pcg-jacobi");
+  const double displacement = (with_cholmod - make_rest_state(mesh).positions).norm();
+  ASSERT_GT(displacement, 0.1);  // the beam has fallen (its tip by tens of cm)
+  EXPECT_LT((with_pcg - with_cholmod).norm() / displacement, 1e-12);
 }
 
 }  // namespace
