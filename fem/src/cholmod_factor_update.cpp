@@ -174,28 +174,36 @@ void ModifiableCholmodFactor::analyze(const SparseMatrix& matrix) {
   // The matrix's own order (postordered) instead, unless it costs more than
   // kNaturalOrderAllowance times the flops or the entries of L of CHOLMOD's fill-reducing one. A
   // mesh numbered slice by slice along its longest axis (make_beam_mesh) gives a banded matrix,
-  // whose supernodes are whole slices, larger than a fill-reducing order's, so its flops run
-  // faster. Measured on the beams (step-at-direct-accuracy.md):
-  //   3075 dofs:  1.15x AMD's flops, 1.16x its entries: the factorisation in 0.7x the time;
-  //   19683 dofs: 1.43 GFlop against 2.36 (AMD) and 1.94 (METIS), the same entries: a step of
-  //               3.1 against 4.3 us per tet;
-  //   61347 dofs: 18.2 GFlop against 19.8 (METIS), but 1.31x its entries: the step 8% slower,
-  //               so METIS's order stays.
+  // with fewer flops than a fill-reducing order or with larger supernodes (whole slices) whose
+  // flops run faster. Measured on the beams (step-at-direct-accuracy.md):
+  //   3075 dofs:  1.15x AMD's flops and 1.16x its entries, factorised in 0.7x its time;
+  //   19683 dofs: 1.43 GFlop against 2.36 (AMD) and 1.94 (METIS), the same entries: the
+  //               factorisation in 76 against 111 ms, the step 3.3 against 4.3 us per tet;
+  //   61347 dofs: 18.2 GFlop against 19.8 (METIS), but 1.31x its entries and 5% slower: METIS
+  //               stays.
   // CHOLMOD's own choice among several methods goes by the entries alone. The natural analysis
   // costs 1-27 ms on those beams, against 6-380 ms for CHOLMOD's.
+  // Not for a factor that has been asked to follow a topology change (modify()): a band's
+  // elimination tree is a chain, every row's path to the root holds most of L, and the cost
+  // model refuses every in-place modification. pcg-factor on the 19683-dof beam, cuts of one
+  // bisection (27 rows): 280-300 ms of refactorisation at every cut on the band, against 25 ms
+  // for a modification on AMD's order.
   constexpr double kNaturalOrderAllowance = 1.25;
-  const double fill_reducing_flops = common_.fl, fill_reducing_entries = common_.lnz;
-  const int saved_methods_for_natural = common_.nmethods, saved_ordering_for_natural = common_.method[0].ordering;
-  common_.nmethods = 1;
-  common_.method[0].ordering = CHOLMOD_NATURAL;
-  cholmod_factor* natural = cholmod_analyze(&view, &common_);
-  common_.nmethods = saved_methods_for_natural;
-  common_.method[0].ordering = saved_ordering_for_natural;
-  natural_order_kept_ = natural != nullptr && common_.status >= CHOLMOD_OK &&
-                       common_.fl <= kNaturalOrderAllowance * fill_reducing_flops &&
-                       common_.lnz <= kNaturalOrderAllowance * fill_reducing_entries;
-  if (natural_order_kept_) std::swap(ordering, natural);
-  if (natural != nullptr) cholmod_free_factor(&natural, &common_);
+  natural_order_kept_ = false;
+  if (!follows_topology_changes_) {
+    const double fill_reducing_flops = common_.fl, fill_reducing_entries = common_.lnz;
+    const int saved_methods = common_.nmethods, saved_ordering = common_.method[0].ordering;
+    common_.nmethods = 1;
+    common_.method[0].ordering = CHOLMOD_NATURAL;
+    cholmod_factor* natural = cholmod_analyze(&view, &common_);
+    common_.nmethods = saved_methods;
+    common_.method[0].ordering = saved_ordering;
+    natural_order_kept_ = natural != nullptr && common_.status >= CHOLMOD_OK &&
+                         common_.fl <= kNaturalOrderAllowance * fill_reducing_flops &&
+                         common_.lnz <= kNaturalOrderAllowance * fill_reducing_entries;
+    if (natural_order_kept_) std::swap(ordering, natural);
+    if (natural != nullptr) cholmod_free_factor(&natural, &common_);
+  }
   std::vector<int> permutation(static_cast<std::size_t>(capacity_));
   std::copy_n(static_cast<const int*>(ordering->Perm), n, permutation.begin());
   cholmod_free_factor(&ordering, &common_);
@@ -310,10 +318,17 @@ WholeRows whole_changed_rows(const SparseMatrix& matrix, SymmetricStorage storag
   const double* value = matrix.valuePtr();
   WholeRows rows;
   rows.start.assign(changed_rows.size() + 1, 0);
+  const bool lower = storage == SymmetricStorage::lower_triangle;
+  // A row's own entries: all of them, or in a lower triangle those left of and on the diagonal
+  // (anything right of it is not part of the triangle, as Eigen's expansion ignored it too).
+  const auto own_end = [&](int row) {
+    if (!lower) return outer[row + 1];
+    return static_cast<int>(std::upper_bound(inner + outer[row], inner + outer[row + 1], row) - inner);
+  };
   for (std::size_t k = 0; k < changed_rows.size(); ++k)
-    rows.start[k + 1] = outer[changed_rows[k] + 1] - outer[changed_rows[k]];
+    rows.start[k + 1] = own_end(changed_rows[k]) - outer[changed_rows[k]];
   std::vector<int> slot;  // lower triangle: slot[r] = k if r = changed_rows[k], else -1
-  if (storage == SymmetricStorage::lower_triangle) {
+  if (lower) {
     slot.assign(static_cast<std::size_t>(matrix.rows()), -1);
     for (std::size_t k = 0; k < changed_rows.size(); ++k) slot[static_cast<std::size_t>(changed_rows[k])] = static_cast<int>(k);
     for (int row = 0; row < matrix.rows(); ++row)
@@ -326,12 +341,13 @@ WholeRows whole_changed_rows(const SparseMatrix& matrix, SymmetricStorage storag
   std::vector<int> next(rows.start.begin(), rows.start.end() - 1);  // where row k's next entry goes
   for (std::size_t k = 0; k < changed_rows.size(); ++k) {
     const int row = changed_rows[k];
-    for (int e = outer[row]; e < outer[row + 1]; ++e) {
+    const int end = own_end(row);
+    for (int e = outer[row]; e < end; ++e) {
       rows.columns[static_cast<std::size_t>(next[k])] = inner[e];
       rows.values[static_cast<std::size_t>(next[k]++)] = value[e];
     }
   }
-  if (storage == SymmetricStorage::lower_triangle) {
+  if (lower) {
     for (int row = 0; row < matrix.rows(); ++row)
       for (int e = outer[row]; e < outer[row + 1]; ++e) {
         if (inner[e] >= row) continue;
@@ -352,6 +368,7 @@ FactorModification ModifiableCholmodFactor::modify(const SparseMatrix& matrix, s
 
 FactorModification ModifiableCholmodFactor::modify(const SparseMatrix& matrix, SymmetricStorage storage,
                                                    std::span<const int> changed_rows) {
+  follows_topology_changes_ = true;  // from now on analyses keep to fill-reducing orders
   if (!matrix.isCompressed() || matrix.rows() != matrix.cols())
     throw std::invalid_argument(owner_ + ": need a square compressed matrix");
   const int new_rows = static_cast<int>(matrix.rows());

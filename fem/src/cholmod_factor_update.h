@@ -87,8 +87,9 @@ class ModifiableCholmodFactor {
   double modification_cost_ratio(std::span<const int> changed_rows) const;
   // Symbolic analyses done so far (factorize() re-analyses when it cannot reuse the last one).
   int symbolic_analyses() const { return symbolic_analyses_; }
-  // Whether the last symbolic analysis kept the matrix's own order (it took fewer flops than
-  // CHOLMOD's fill-reducing one).
+  // Whether the last symbolic analysis kept the matrix's own order: at most 1.25x the flops and
+  // the entries of L of CHOLMOD's fill-reducing one, and no modify() asked for before (see the
+  // .cpp for why and the measurements).
   bool natural_order_kept() const { return natural_order_kept_; }
   // CHOLMOD's estimate of 1 / cond(A) (cholmod_rcond) of the current factor.
   double reciprocal_condition() const { return rcond_; }
@@ -121,6 +122,7 @@ class ModifiableCholmodFactor {
   double rcond_ = 0.0;
   int symbolic_analyses_ = 0;
   bool natural_order_kept_ = false;
+  bool follows_topology_changes_ = false;  // modify() has been called: fill-reducing orders only
 };
 
 // True if `before` and `after` have the same rows except the rows (= columns) `changed_rows`

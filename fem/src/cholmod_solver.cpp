@@ -99,15 +99,19 @@ class CholmodSolver final : public LinearSolver {
     analysis_outdated_ = false;
     const int analyses_before = factor_.symbolic_analyses();
     ++counters_.numeric_factorizations;
+    // The analysis is counted whether or not the numeric factorisation then fails.
+    const auto count_analysis = [&] {
+      counters_.symbolic_analyses += factor_.symbolic_analyses() - analyses_before;
+      if (factor_.symbolic_analyses() > analyses_before && factor_.natural_order_kept()) ++counters_.natural_orderings;
+    };
     try {
       factor_.factorize(matrix, ModifiableCholmodFactor::default_spare_rows(static_cast<int>(matrix.rows())),
                         same_pattern);
     } catch (const LinearSolverError&) {
-      counters_.symbolic_analyses += factor_.symbolic_analyses() - analyses_before;
+      count_analysis();
       throw;
     }
-    counters_.symbolic_analyses += factor_.symbolic_analyses() - analyses_before;
-    if (factor_.symbolic_analyses() > analyses_before && factor_.natural_order_kept()) ++counters_.natural_orderings;
+    count_analysis();
     factorised_ = matrix;
   }
 

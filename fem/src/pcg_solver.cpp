@@ -344,7 +344,7 @@ class ConstantFactorPreconditioner final : public Preconditioner {
     factor_.solve(residual, result);
   }
   // The factor is CHOLMOD's (which reads the CSR lower triangle of either storage); its in-place
-  // modification reads whole rows of C, which a lower-triangle C gives by expansion (at a cut only).
+  // modification reads whole rows of C, gathered from a lower-triangle C by one pass (at a cut only).
   bool accepts_lower_triangle() const override { return true; }
   void invalidate(const LinearSystemChange& change) override {
     if (!pending_change_) {

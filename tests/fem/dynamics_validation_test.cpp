@@ -275,10 +275,13 @@ TEST(IntegratorsAndSolvers, EveryIntegratorAgreesWithTheReference) {
 // "At equal tolerance" with a direct solver (issue 3's benchmark compares a PCG step at 1e-14
 // with VegaFEM's direct step): on the issue's beam (make_beam_mesh(4), E = 1e4, nu = 0.45,
 // rho = 1000, gravity, x = 0 fixed, dt = 0.01, no damping), a 50-step fall with pcg-jacobi at a
-// relative residual of 1e-14 ends where the cholmod fall does. Each solve is off by at most
-// cond(A) x 1e-14 of its step (cond ~ 18 by CHOLMOD's rcond here), and backward Euler does not
-// amplify earlier errors, so the falls differ by ~2e-13 of the displacement at worst: bound 1e-12
-// (measured 6e-16). At 1e-10 they differ by ~4e-12 and the test fails.
+// relative residual of 1e-14 ends where the cholmod fall does. Each solve is off by about
+// cond(A) x 1e-14 of its step (cond ~ 18 here by CHOLMOD's rcond, which estimates it from the
+// factor's diagonal, a lower bound), and backward Euler does not amplify earlier errors, so the
+// falls should differ by ~2e-13 of the displacement at worst: bound 1e-12 (measured 6e-16). At
+// 1e-10 they differ by 3.5e-12 and the test fails. PCG stops on its recurrence residual and
+// reports the true one, which may end a little above the tolerance (9.1e-15 at most here): the
+// reported residual is held to 2e-14.
 TEST(IntegratorsAndSolvers, PcgAtDirectAccuracyFollowsTheCholmodFall) {
   const TetMesh mesh = make_beam_mesh(4);
   FemSystemOptions options;
@@ -296,7 +299,7 @@ TEST(IntegratorsAndSolvers, PcgAtDirectAccuracyFollowsTheCholmodFall) {
     for (int step = 0; step < 50; ++step) {
       const StepReport report = integrator->step(system, state, 0.01);
       EXPECT_TRUE(report.converged) << solver << " step " << step;
-      EXPECT_LE(report.linear_residual, kDirectAccuracy) << solver << " step " << step;
+      EXPECT_LE(report.linear_residual, 2 * kDirectAccuracy) << solver << " step " << step;
     }
     return state.positions;
   };

@@ -13,6 +13,7 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "softcut/fem/edge_bisection.h"
@@ -102,8 +103,8 @@ class FollowedSystem {
   // model is switched off (a huge ratio) unless a test sets `max_cost_ratio`.
   // `storage`: the solver is given the matrices in full or as their lower triangles.
   FollowedSystem(const std::string& solver, bool modify_in_place = true, double max_cost_ratio = 1e9,
-                 SymmetricStorage storage = SymmetricStorage::full)
-      : mesh_(test_box()), system_(std::make_unique<FemSystem>(mesh_, tissue())), storage_(storage) {
+                 SymmetricStorage storage = SymmetricStorage::full, TetMesh mesh = test_box())
+      : mesh_(std::move(mesh)), system_(std::make_unique<FemSystem>(mesh_, tissue())), storage_(storage) {
     LinearSolverOptions options;
     options.relative_tolerance = 1e-12;
     options.modify_factor_in_place = modify_in_place;
@@ -193,6 +194,33 @@ TEST(FactorModification, CholmodFactorFollowsRandomCutsWithoutRefactorising) {
     EXPECT_EQ(counters.numeric_factorizations, 1);  // the first setup only
     EXPECT_EQ(counters.symbolic_analyses, 1);       // new nodes went into spare rows
     EXPECT_GT(counters.rows_modified, 12 * 3);
+  }
+}
+
+// A banded matrix's own order is kept at the first factorisation (the beam, numbered slice by
+// slice), but on its elimination tree, a chain, the cost model refuses every in-place
+// modification. So a factor asked to follow a topology change goes over to CHOLMOD's
+// fill-reducing order at its next analysis, and later cuts can be modified in place again. The
+// cost model is on, as by default (max_cost_ratio 1): on this small beam it modifies one of the
+// four cuts and refactorises for the others; left on the band, it modifies none.
+TEST(FactorModification, ABandedFactorGoesOverToAFillReducingOrderOnceItFollowsCuts) {
+  for (const std::string solver : {"cholmod", "pcg-factor"}) {
+    SCOPED_TRACE(solver);
+    FollowedSystem followed(solver, true, 1.0, SymmetricStorage::lower_triangle, make_beam_mesh(4));
+    EXPECT_EQ(followed.solver().counters().natural_orderings, 1);
+    std::mt19937 rng(6);
+    for (int cut = 0; cut < 4; ++cut) {
+      SCOPED_TRACE("cut " + std::to_string(cut));
+      followed.apply(bisect_edge_near(followed.mesh(), rng, Vec3(2.0 + 2.0 * cut, 0.5, 0.5), 0.3));
+      const Eigen::VectorXd b = test_rhs(followed.matrix().rows());
+      Eigen::VectorXd x;
+      const LinearSolveReport report = followed.solver().solve(b, x);
+      EXPECT_TRUE(report.converged);
+      EXPECT_LT(relative_residual(followed.matrix(), b, x), kResidualTolerance);
+    }
+    const LinearSolverCounters& counters = followed.solver().counters();
+    EXPECT_EQ(counters.natural_orderings, 1);  // the first analysis only
+    EXPECT_GE(counters.factor_modifications, 1) << counters.full_refactorizations << " full refactorisations";
   }
 }
 

@@ -98,8 +98,9 @@ struct LinearSolverCounters {
   int rows_modified = 0;           // rows deleted and re-added (or added) by those modifications
   int full_refactorizations = 0;   // changes answered by a full factorisation instead
   // cholmod, pcg-factor: symbolic analyses that kept the matrix's own (postordered) row order,
-  // which took fewer flops than CHOLMOD's fill-reducing order (a banded matrix: a mesh numbered
-  // slice by slice along its longest axis, as make_beam_mesh does).
+  // at most 1.25x the flops and the entries of L of CHOLMOD's fill-reducing order (a banded
+  // matrix: a mesh numbered slice by slice along its longest axis, as make_beam_mesh does);
+  // never once the factor has been asked to follow a topology change in place.
   int natural_orderings = 0;
   int unchanged_matrix_reuses = 0; // cholmod: setups whose matrix equalled the factorised one
   int preconditioner_reuses = 0;   // pcg-ic: setups that kept the factor of an earlier matrix
