@@ -435,6 +435,16 @@ void factor_after_cut_step(benchmark::State& state, const std::string& solver_na
   const TetMesh original = cut_benchmark_mesh(static_cast<int>(state.range(0)));
   const int mode = static_cast<int>(state.range(2));
   const bool lower_triangle = state.range(3) != 0;
+  // The matrix as the solver is given it, and its setup in that storage.
+  const auto as_stored = [&](const SparseMatrix& full) {
+    return lower_triangle ? SparseMatrix(full.triangularView<Eigen::Lower>()) : full;
+  };
+  const auto set_up = [&](LinearSolver& solver, const SparseMatrix& matrix) {
+    if (lower_triangle)
+      solver.setup_lower_triangle(matrix);
+    else
+      solver.setup(matrix);
+  };
   LinearSolverCounters counters;
   std::size_t changed_rows = 0, rows = 0;
   double solve_seconds = 0.0;
@@ -445,12 +455,8 @@ void factor_after_cut_step(benchmark::State& state, const std::string& solver_na
     auto solver = make_linear_solver(solver_name, LinearSolverOptions{.relative_tolerance = 1e-6,
                                                                       .modify_factor_in_place = mode != 0,
                                                                       .max_modification_cost_ratio = mode == 2 ? 1e9 : 1.0});
-    const SparseMatrix before_full = rest_system_matrix(*system, 0.01);
-    const SparseMatrix before = lower_triangle ? SparseMatrix(before_full.triangularView<Eigen::Lower>()) : before_full;
-    if (lower_triangle)
-      solver->setup_lower_triangle(before);
-    else
-      solver->setup(before);
+    const SparseMatrix before = as_stored(rest_system_matrix(*system, 0.01));
+    set_up(*solver, before);
     const std::uint64_t revision = system->topology_revision();
     const TopologyUpdateReport report =
         system->apply_topology_change(bisect_edges_near_centre(*mesh, static_cast<int>(state.range(1))));
@@ -458,16 +464,12 @@ void factor_after_cut_step(benchmark::State& state, const std::string& solver_na
     change.pattern_changed = report.pattern_changed;
     change.changed_rows = system->dofs_changed_since(revision);
     change.num_rows = static_cast<int>(system->num_dofs());
-    const SparseMatrix after_full = rest_system_matrix(*system, 0.01);
-    const SparseMatrix after = lower_triangle ? SparseMatrix(after_full.triangularView<Eigen::Lower>()) : after_full;
+    const SparseMatrix after = as_stored(rest_system_matrix(*system, 0.01));
     changed_rows = change.changed_rows.size();
     rows = static_cast<std::size_t>(after.rows());
     state.ResumeTiming();
     solver->notify_topology_change(change);
-    if (lower_triangle)
-      solver->setup_lower_triangle(after);
-    else
-      solver->setup(after);
+    set_up(*solver, after);
     state.PauseTiming();
     const Eigen::VectorXd rhs = Eigen::VectorXd::Ones(after.rows());
     Eigen::VectorXd solution;

@@ -189,7 +189,6 @@ void ModifiableCholmodFactor::analyze(const SparseMatrix& matrix) {
   // bisection (27 rows): 280-300 ms of refactorisation at every cut on the band, against 25 ms
   // for a modification on AMD's order.
   constexpr double kNaturalOrderAllowance = 1.25;
-  natural_order_kept_ = false;
   if (!follows_topology_changes_) {
     const double fill_reducing_flops = common_.fl, fill_reducing_entries = common_.lnz;
     const int saved_methods = common_.nmethods, saved_ordering = common_.method[0].ordering;
@@ -198,10 +197,13 @@ void ModifiableCholmodFactor::analyze(const SparseMatrix& matrix) {
     cholmod_factor* natural = cholmod_analyze(&view, &common_);
     common_.nmethods = saved_methods;
     common_.method[0].ordering = saved_ordering;
-    natural_order_kept_ = natural != nullptr && common_.status >= CHOLMOD_OK &&
-                         common_.fl <= kNaturalOrderAllowance * fill_reducing_flops &&
-                         common_.lnz <= kNaturalOrderAllowance * fill_reducing_entries;
-    if (natural_order_kept_) std::swap(ordering, natural);
+    const bool keep_natural = natural != nullptr && common_.status >= CHOLMOD_OK &&
+                              common_.fl <= kNaturalOrderAllowance * fill_reducing_flops &&
+                              common_.lnz <= kNaturalOrderAllowance * fill_reducing_entries;
+    if (keep_natural) {
+      std::swap(ordering, natural);
+      ++natural_orderings_;
+    }
     if (natural != nullptr) cholmod_free_factor(&natural, &common_);
   }
   std::vector<int> permutation(static_cast<std::size_t>(capacity_));
@@ -327,13 +329,21 @@ WholeRows whole_changed_rows(const SparseMatrix& matrix, SymmetricStorage storag
   };
   for (std::size_t k = 0; k < changed_rows.size(); ++k)
     rows.start[k + 1] = own_end(changed_rows[k]) - outer[changed_rows[k]];
-  std::vector<int> slot;  // lower triangle: slot[r] = k if r = changed_rows[k], else -1
+  // Lower triangle: slot[r] = k if r = changed_rows[k], else -1; and a visit of every entry
+  // (row, r) below the diagonal in the column r of a changed row, i.e. (r, row) right of it.
+  std::vector<int> slot;
+  const auto for_each_entry_right_of_diagonal = [&](auto&& visit) {
+    for (int row = 0; row < matrix.rows(); ++row)
+      for (int e = outer[row]; e < outer[row + 1]; ++e) {
+        if (inner[e] >= row) continue;
+        const int k = slot[static_cast<std::size_t>(inner[e])];
+        if (k >= 0) visit(static_cast<std::size_t>(k), row, value[e]);
+      }
+  };
   if (lower) {
     slot.assign(static_cast<std::size_t>(matrix.rows()), -1);
     for (std::size_t k = 0; k < changed_rows.size(); ++k) slot[static_cast<std::size_t>(changed_rows[k])] = static_cast<int>(k);
-    for (int row = 0; row < matrix.rows(); ++row)
-      for (int e = outer[row]; e < outer[row + 1]; ++e)
-        if (inner[e] < row && slot[static_cast<std::size_t>(inner[e])] >= 0) ++rows.start[slot[static_cast<std::size_t>(inner[e])] + 1];
+    for_each_entry_right_of_diagonal([&](std::size_t k, int, double) { ++rows.start[k + 1]; });
   }
   for (std::size_t k = 0; k < changed_rows.size(); ++k) rows.start[k + 1] += rows.start[k];
   rows.columns.resize(static_cast<std::size_t>(rows.start.back()));
@@ -348,14 +358,10 @@ WholeRows whole_changed_rows(const SparseMatrix& matrix, SymmetricStorage storag
     }
   }
   if (lower) {
-    for (int row = 0; row < matrix.rows(); ++row)
-      for (int e = outer[row]; e < outer[row + 1]; ++e) {
-        if (inner[e] >= row) continue;
-        const int k = slot[static_cast<std::size_t>(inner[e])];
-        if (k < 0) continue;
-        rows.columns[static_cast<std::size_t>(next[static_cast<std::size_t>(k)])] = row;
-        rows.values[static_cast<std::size_t>(next[static_cast<std::size_t>(k)]++)] = value[e];
-      }
+    for_each_entry_right_of_diagonal([&](std::size_t k, int column, double entry) {
+      rows.columns[static_cast<std::size_t>(next[k])] = column;
+      rows.values[static_cast<std::size_t>(next[k]++)] = entry;
+    });
   }
   return rows;
 }

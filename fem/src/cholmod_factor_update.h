@@ -87,10 +87,10 @@ class ModifiableCholmodFactor {
   double modification_cost_ratio(std::span<const int> changed_rows) const;
   // Symbolic analyses done so far (factorize() re-analyses when it cannot reuse the last one).
   int symbolic_analyses() const { return symbolic_analyses_; }
-  // Whether the last symbolic analysis kept the matrix's own order: at most 1.25x the flops and
-  // the entries of L of CHOLMOD's fill-reducing one, and no modify() asked for before (see the
-  // .cpp for why and the measurements).
-  bool natural_order_kept() const { return natural_order_kept_; }
+  // Those of them that kept the matrix's own order: at most 1.25x the flops and the entries of L
+  // of CHOLMOD's fill-reducing one, and no modify() asked for before (see the .cpp for why and
+  // the measurements).
+  int natural_orderings() const { return natural_orderings_; }
   // CHOLMOD's estimate of 1 / cond(A) (cholmod_rcond) of the current factor.
   double reciprocal_condition() const { return rcond_; }
   // Nonzeros of L (with the diagonal), a measure of the fill modifications add.
@@ -121,7 +121,7 @@ class ModifiableCholmodFactor {
   std::size_t nonzeros_after_conversion_ = 0;  // 0: not yet converted to simplicial LDL'
   double rcond_ = 0.0;
   int symbolic_analyses_ = 0;
-  bool natural_order_kept_ = false;
+  int natural_orderings_ = 0;
   bool follows_topology_changes_ = false;  // modify() has been called: fill-reducing orders only
 };
 

@@ -98,11 +98,12 @@ class CholmodSolver final : public LinearSolver {
   void factorize(const SparseMatrix& matrix, bool same_pattern) {
     analysis_outdated_ = false;
     const int analyses_before = factor_.symbolic_analyses();
+    const int natural_orderings_before = factor_.natural_orderings();
     ++counters_.numeric_factorizations;
     // The analysis is counted whether or not the numeric factorisation then fails.
     const auto count_analysis = [&] {
       counters_.symbolic_analyses += factor_.symbolic_analyses() - analyses_before;
-      if (factor_.symbolic_analyses() > analyses_before && factor_.natural_order_kept()) ++counters_.natural_orderings;
+      counters_.natural_orderings += factor_.natural_orderings() - natural_orderings_before;
     };
     try {
       factor_.factorize(matrix, ModifiableCholmodFactor::default_spare_rows(static_cast<int>(matrix.rows())),

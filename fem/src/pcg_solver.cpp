@@ -417,10 +417,10 @@ class ConstantFactorPreconditioner final : public Preconditioner {
 
   void factorize(bool same_pattern, LinearSolverCounters& counters) {
     ++counters.numeric_factorizations;
-    const int analyses_before = factor_.symbolic_analyses();
+    const int natural_orderings_before = factor_.natural_orderings();
     factor_.factorize(constant_, ModifiableCholmodFactor::default_spare_rows(static_cast<int>(constant_.rows())),
                       same_pattern);
-    if (factor_.symbolic_analyses() > analyses_before && factor_.natural_order_kept()) ++counters.natural_orderings;
+    counters.natural_orderings += factor_.natural_orderings() - natural_orderings_before;
   }
 
   LinearSolverOptions options_;

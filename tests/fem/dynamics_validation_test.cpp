@@ -9,7 +9,6 @@
 #include <vector>
 
 #include "beam_systems.h"
-#include "softcut/fem/dirichlet_constraints.h"
 #include "softcut/fem/fem_state.h"
 #include "softcut/fem/fem_system.h"
 #include "softcut/fem/integrator.h"
@@ -287,8 +286,7 @@ TEST(IntegratorsAndSolvers, PcgAtDirectAccuracyFollowsTheCholmodFall) {
   FemSystemOptions options;
   options.material = {.youngs_modulus = 1e4, .poisson_ratio = 0.45, .density = 1000};
   options.loads.gravity = Vec3(0, 0, -9.81);
-  FemSystem system(mesh, options);
-  system.constraints().fix(mesh, nodes_in_box(mesh, Vec3(-1, -1, -1), Vec3(1e-9, 2, 2)));
+  const auto system = testing::make_clamped_system(mesh, options);
   constexpr double kDirectAccuracy = 1e-14;
   const auto fall = [&](const std::string& solver) {
     IntegratorOptions integrator_options;
@@ -297,7 +295,7 @@ TEST(IntegratorsAndSolvers, PcgAtDirectAccuracyFollowsTheCholmodFall) {
     auto integrator = make_integrator("backward-euler", integrator_options);
     FemState state = make_rest_state(mesh);
     for (int step = 0; step < 50; ++step) {
-      const StepReport report = integrator->step(system, state, 0.01);
+      const StepReport report = integrator->step(*system, state, 0.01);
       EXPECT_TRUE(report.converged) << solver << " step " << step;
       EXPECT_LE(report.linear_residual, 2 * kDirectAccuracy) << solver << " step " << step;
     }

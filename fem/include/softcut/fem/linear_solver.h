@@ -144,8 +144,8 @@ class LinearSolver {
   // lower triangle alone (SymmetricStorage::lower_triangle). Every solver takes full storage;
   // the default answer for the lower triangle is no, so a solver that reads whole rows (a user's
   // own, registered with register_linear_solver) is always given the whole matrix. Every
-  // built-in solver says yes (cholmod and pcg-factor expand the matrix for the in-place
-  // modification of their factor at a cut, which reads whole rows). Every implicit integrator
+  // built-in solver says yes (cholmod and pcg-factor gather the changed rows whole from it for the
+  // in-place modification of their factor at a cut). Every implicit integrator
   // (backward-euler, backward-euler-newton, quasi-static, sundials-arkode) asks, and assembles
   // only the lower triangle (half the memory, 78 of 144 entries per tet scattered) for a solver
   // that says yes.
